@@ -1,0 +1,71 @@
+"""Material presets: the lecture's table (``data/materials.csv``), shininess in GL units.
+
+The table is the one from the Light & Material tutor (19 rows, from the classic SGI/Devernay
+list) plus Devernay's plastic and rubber rows. Shininess is stored as OpenGL takes it
+(``GL_SHININESS``, 0..128), i.e. already multiplied by 128.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+from functools import lru_cache
+from importlib import resources
+
+RGBA = tuple[float, float, float, float]
+
+
+@dataclass(frozen=True)
+class Preset:
+    """One row of the material table.
+
+    Attributes:
+        name: Key used in scene files (``preset = "polished_gold"``).
+        ambient: Ka, RGBA.
+        diffuse: Kd, RGBA.
+        specular: Ks, RGBA.
+        shininess: Se in GL units, 0..128.
+        source: Where the row comes from ("tutor" or "devernay").
+    """
+
+    name: str
+    ambient: RGBA
+    diffuse: RGBA
+    specular: RGBA
+    shininess: float
+    source: str
+
+    @property
+    def label(self) -> str:
+        """Human-readable name, as the tutor's menu shows it ("polished bronze")."""
+        return self.name.replace("_", " ")
+
+
+def _rgba(row: dict[str, str], prefix: str) -> RGBA:
+    return tuple(float(row[f"{prefix}_{c}"]) for c in "rgba")  # type: ignore[return-value]
+
+
+@lru_cache(maxsize=1)
+def presets() -> dict[str, Preset]:
+    """All presets by name, in table order (the tutor's 19 first)."""
+    text = resources.files("pv112demo").joinpath("data/materials.csv").read_text("utf-8")
+    table: dict[str, Preset] = {}
+    for row in csv.DictReader(text.splitlines()):
+        table[row["name"]] = Preset(
+            name=row["name"],
+            ambient=_rgba(row, "ambient"),
+            diffuse=_rgba(row, "diffuse"),
+            specular=_rgba(row, "specular"),
+            shininess=float(row["shininess"]),
+            source=row["source"],
+        )
+    return table
+
+
+def preset(name: str) -> Preset:
+    """The preset called ``name``.
+
+    Raises:
+        KeyError: if there is no such preset.
+    """
+    return presets()[name]

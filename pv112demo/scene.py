@@ -1,0 +1,846 @@
+"""The lit scene: dataclasses named as the GL calls name them, TOML load/save and validation.
+
+A scene holds exactly what the two tutors can set (``gluLookAt``/``gluPerspective``,
+``glLightModel``, ``glLight``, ``glMaterial``) plus what the lecture adds (several lights,
+shading and specular models, toon shading, front/back materials). Anything a file leaves out
+takes OpenGL's default (spec 2.14, Mesa's ``light.c``), except the camera, which defaults to
+the Light & Material tutor's (GL's identity modelview would put the eye inside the model).
+
+Every problem in a file is refused with a one-line :class:`SceneError` naming the file, the
+key, the value and what is allowed. Nothing is silently ignored: an unknown key is an error.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+import os
+import sys
+import tempfile
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - exercised only on Python 3.10
+    import tomli as tomllib
+
+from pv112demo.materials import presets
+
+Vec3 = tuple[float, float, float]
+Vec4 = tuple[float, float, float, float]
+
+MAX_LIGHTS = 8
+#: Coordinates (positions, directions) are limited to this magnitude: far beyond any scene a
+#: lecture needs, and small enough that squared distances stay far from float64 overflow.
+COORD_LIMIT = 1.0e6
+#: Upper limit of each attenuation coefficient.
+ATTENUATION_LIMIT = 1.0e6
+
+SHADING_MODES = ("gouraud", "phong", "flat", "toon")
+SPECULAR_MODELS = ("blinn", "phong")
+LIGHT_SPACES = ("world", "eye")
+NORMAL_MODES = ("auto", "analytic", "average", "area", "angle", "file")
+
+
+@dataclass(frozen=True)
+class ShapeInfo:
+    """A built-in shape's tessellation parameters.
+
+    Attributes:
+        params: What each tessellation number means, for messages and the UI.
+        default: The default tessellation.
+        low: Smallest allowed value of each number.
+        high: Largest allowed value of each number.
+    """
+
+    params: tuple[str, ...]
+    default: tuple[int, ...]
+    low: tuple[int, ...]
+    high: tuple[int, ...]
+
+
+#: The built-in shapes, with their tessellation (see :mod:`pv112demo.meshes`).
+SHAPES: dict[str, ShapeInfo] = {
+    "torus": ShapeInfo(("sides", "rings"), (28, 28), (3, 3), (1024, 1024)),
+    "sphere": ShapeInfo(("slices", "stacks"), (32, 16), (3, 2), (2048, 1024)),
+    "icosphere": ShapeInfo(("subdivisions",), (3,), (0,), (7,)),
+    "cube": ShapeInfo(("divisions",), (1,), (1,), (512,)),
+    "plane": ShapeInfo(("x_divisions", "y_divisions"), (32, 32), (1, 1), (1024, 1024)),
+    "cylinder": ShapeInfo(("slices", "stacks"), (32, 1), (3, 1), (2048, 1024)),
+    "cone": ShapeInfo(("slices", "stacks"), (32, 1), (3, 1), (2048, 1024)),
+    "teapot": ShapeInfo(("patch_divisions",), (8,), (1,), (64,)),
+    "soccer": ShapeInfo(("subdivisions",), (3,), (0,), (6,)),
+}
+
+
+class SceneError(ValueError):
+    """A scene (file or in-memory) that cannot be used; the message is one line."""
+
+
+# --------------------------------------------------------------------------------------------
+# Value kinds: each parses one TOML value and says what it allows.
+# --------------------------------------------------------------------------------------------
+
+
+def _show(value: Any) -> str:
+    """A value as TOML would write it, for messages."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_show(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{...}"
+    return repr(value)
+
+
+class _Problem(Exception):
+    """Raised by a kind; turned into a SceneError with file and key by the caller."""
+
+    def __init__(self, problem: str, allowed: str) -> None:
+        super().__init__(problem)
+        self.problem = problem
+        self.allowed = allowed
+
+
+def _number(x: Any, allowed: str) -> float:
+    # bool is an int in Python; `true` where a number belongs is a mistake, not 1.0.
+    if isinstance(x, bool) or not isinstance(x, (int, float)):
+        raise _Problem("not a number", allowed)
+    if isinstance(x, float) and math.isnan(x):
+        raise _Problem("NaN is not a value", allowed)
+    if isinstance(x, float) and math.isinf(x):
+        raise _Problem("infinity is not a value", allowed)
+    return float(x)
+
+
+def _fmt(x: float) -> str:
+    return f"{x:g}"
+
+
+@dataclass(frozen=True)
+class Real:
+    """A number in [low, high] (open ends optional), or one of a few extra values."""
+
+    low: float
+    high: float
+    low_open: bool = False
+    high_open: bool = False
+    extra: tuple[float, ...] = ()
+    note: str = ""
+
+    @property
+    def allowed(self) -> str:
+        lo = f"greater than {_fmt(self.low)}" if self.low_open else None
+        hi = f"less than {_fmt(self.high)}" if self.high_open else None
+        if lo or hi:
+            text = " and ".join(
+                p for p in (lo or f"at least {_fmt(self.low)}", hi or f"at most {_fmt(self.high)}")
+            )
+        else:
+            text = f"{_fmt(self.low)}..{_fmt(self.high)}"
+        if self.extra:
+            text += ", or " + ", ".join(_fmt(e) for e in self.extra)
+        return text + (f" ({self.note})" if self.note else "")
+
+    def check(self, x: float) -> bool:
+        """Whether x (finite) is allowed."""
+        if x in self.extra:
+            return True
+        lo_ok = x > self.low if self.low_open else x >= self.low
+        hi_ok = x < self.high if self.high_open else x <= self.high
+        return lo_ok and hi_ok
+
+    def parse(self, value: Any) -> float:
+        x = _number(value, self.allowed)
+        if not self.check(x):
+            raise _Problem("out of range", self.allowed)
+        return x
+
+
+@dataclass(frozen=True)
+class Numbers:
+    """A fixed-length list of numbers, each checked by ``element`` (or ``last`` for the last)."""
+
+    length: int
+    element: Real
+    last: Real | None = None
+    what: str = "numbers"
+
+    @property
+    def allowed(self) -> str:
+        text = f"{self.length} {self.what}, each {self.element.allowed}"
+        if self.last is not None:
+            text = f"{self.length} {self.what}: the first {self.length - 1} each " \
+                   f"{self.element.allowed}, the last {self.last.allowed}"
+        return text
+
+    def parse(self, value: Any) -> tuple[float, ...]:
+        if not isinstance(value, list):
+            raise _Problem("not a list", self.allowed)
+        if len(value) != self.length:
+            raise _Problem(f"has {len(value)} elements", self.allowed)
+        out = []
+        for i, v in enumerate(value):
+            kind = self.last if (self.last is not None and i == self.length - 1) else self.element
+            x = _number(v, self.allowed)
+            if not kind.check(x):
+                raise _Problem(f"element {i} ({_fmt(x)}) is out of range", self.allowed)
+            out.append(x)
+        return tuple(out)
+
+
+@dataclass(frozen=True)
+class Flag:
+    """A boolean."""
+
+    allowed: str = "true or false"
+
+    def parse(self, value: Any) -> bool:
+        if not isinstance(value, bool):
+            raise _Problem("not a boolean", self.allowed)
+        return value
+
+
+@dataclass(frozen=True)
+class Choice:
+    """One string of a fixed set."""
+
+    options: tuple[str, ...]
+
+    @property
+    def allowed(self) -> str:
+        return ", ".join(f'"{o}"' for o in self.options)
+
+    def parse(self, value: Any) -> str:
+        if not isinstance(value, str):
+            raise _Problem("not a string", self.allowed)
+        if value not in self.options:
+            close = difflib.get_close_matches(value, self.options, n=1)
+            hint = f"unknown (did you mean \"{close[0]}\"?)" if close else "unknown"
+            raise _Problem(hint, self.allowed)
+        return value
+
+
+@dataclass(frozen=True)
+class OptionalText:
+    """A string, or absent (None)."""
+
+    allowed: str = "a string"
+
+    def parse(self, value: Any) -> str:
+        if not isinstance(value, str) or not value:
+            raise _Problem("not a non-empty string", self.allowed)
+        return value
+
+
+@dataclass(frozen=True)
+class Integers:
+    """A list of 1..max_length integers (range checks that depend on context come later)."""
+
+    max_length: int
+
+    @property
+    def allowed(self) -> str:
+        return f"a list of 1 to {self.max_length} integers"
+
+    def parse(self, value: Any) -> tuple[int, ...]:
+        if not isinstance(value, list) or not 1 <= len(value) <= self.max_length:
+            raise _Problem("not a list of the right length", self.allowed)
+        for v in value:
+            if isinstance(v, bool) or not isinstance(v, int):
+                raise _Problem("holds something that is not an integer", self.allowed)
+        return tuple(value)
+
+
+@dataclass(frozen=True)
+class NumberLists:
+    """A fixed number of fixed-length number lists (the toon colours)."""
+
+    count: int
+    inner: Numbers
+
+    @property
+    def allowed(self) -> str:
+        return f"{self.count} lists of {self.inner.allowed}"
+
+    def parse(self, value: Any) -> tuple[tuple[float, ...], ...]:
+        if not isinstance(value, list) or len(value) != self.count:
+            raise _Problem(f"not a list of {self.count} lists", self.allowed)
+        out = []
+        for v in value:
+            try:
+                out.append(self.inner.parse(v))
+            except _Problem as p:
+                raise _Problem(p.problem, self.allowed) from None
+        return tuple(out)
+
+
+UNIT = Real(0.0, 1.0)
+#: A coefficient is 0 or at least 1e-30: below that a float32 shader would flush it to zero
+#: (denormal) while the float64 core would not, and the two pictures would disagree.
+ATTENUATION_COEFFICIENT = Real(1.0e-30, ATTENUATION_LIMIT, extra=(0.0,))
+COORD = Real(-COORD_LIMIT, COORD_LIMIT)
+COLOR3 = Numbers(3, UNIT, what="numbers (RGB)")
+COLOR4 = Numbers(4, UNIT, what="numbers (RGBA)")
+VEC3 = Numbers(3, COORD)
+POSITION = Numbers(4, COORD, last=Real(0.0, 1.0, note="0 directional, 0 < w <= 1 positional"),
+                   what="numbers (x, y, z, w)")
+
+
+def _kind(kind: Any, doc: str = "") -> dict[str, Any]:
+    return {"kind": kind, "doc": doc}
+
+
+def _f(default: Any, kind: Any, doc: str = "") -> Any:
+    # Defaults are tuples (immutable), so sharing them between instances is safe.
+    return field(default=default, metadata=_kind(kind, doc))
+
+
+# --------------------------------------------------------------------------------------------
+# The scene
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass
+class Camera:
+    """``gluLookAt(eye, center, up)`` and ``gluPerspective(fovy, aspect, near, far)``."""
+
+    eye: Vec3 = _f((0.0, 0.0, 3.0), VEC3, "gluLookAt eye: where the viewer stands")
+    center: Vec3 = _f((0.0, 0.0, 0.0), VEC3, "gluLookAt center: the point looked at")
+    up: Vec3 = _f((0.0, 1.0, 0.0), VEC3, "gluLookAt up: which way is up on screen")
+    fovy: float = _f(60.0, Real(0.0, 180.0, low_open=True, high_open=True),
+                     "gluPerspective fovy: vertical field of view, degrees")
+    near: float = _f(0.5, Real(0.0, COORD_LIMIT, low_open=True), "near clipping plane distance")
+    far: float = _f(8.0, Real(0.0, COORD_LIMIT, low_open=True), "far clipping plane distance")
+
+
+@dataclass
+class LightModel:
+    """``glLightModel``: global ambient, local viewer, two-sided lighting."""
+
+    ambient: Vec4 = _f((0.2, 0.2, 0.2, 1.0), COLOR4,
+                       "GL_LIGHT_MODEL_AMBIENT: light arriving from nowhere in particular")
+    local_viewer: bool = _f(False, Flag(),
+                            "GL_LIGHT_MODEL_LOCAL_VIEWER: specular uses the true direction to "
+                            "the eye (else the eye is infinitely far along +z)")
+    two_side: bool = _f(False, Flag(),
+                        "GL_LIGHT_MODEL_TWO_SIDE: back faces use the back material and a "
+                        "flipped normal")
+
+
+@dataclass
+class Light:
+    """One ``GL_LIGHTi``. Defaults are GL_LIGHT0's; lights 1..7 default to black diffuse and
+    specular, as in GL."""
+
+    position: Vec4 = _f((0.0, 0.0, 1.0, 0.0), POSITION,
+                        "GL_POSITION: homogeneous; w = 0 directional, w > 0 positional")
+    space: str = _f("world", Choice(LIGHT_SPACES),
+                    "world: set after gluLookAt (fixed in the world); "
+                    "eye: set before it (moves with the viewer)")
+    ambient: Vec4 = _f((0.0, 0.0, 0.0, 1.0), COLOR4, "GL_AMBIENT: light's ambient colour")
+    diffuse: Vec4 = _f((1.0, 1.0, 1.0, 1.0), COLOR4, "GL_DIFFUSE: light's diffuse colour")
+    specular: Vec4 = _f((1.0, 1.0, 1.0, 1.0), COLOR4, "GL_SPECULAR: light's specular colour")
+    spot_direction: Vec3 = _f((0.0, 0.0, -1.0), VEC3, "GL_SPOT_DIRECTION: axis of the cone")
+    spot_exponent: float = _f(0.0, Real(0.0, 128.0),
+                              "GL_SPOT_EXPONENT: fall-off from the cone's axis")
+    spot_cutoff: float = _f(180.0, Real(0.0, 90.0, extra=(180.0,), note="180 = not a spot"),
+                            "GL_SPOT_CUTOFF: half-angle of the cone, degrees")
+    attenuation: Vec3 = _f((1.0, 0.0, 0.0), Numbers(3, ATTENUATION_COEFFICIENT,
+                                                      what="numbers (constant, linear, quadratic)"),
+                           "1 / (Kc + Kl d + Kq d^2), positional lights only")
+    enabled: bool = _f(True, Flag(), "glEnable(GL_LIGHTi)")
+
+    @property
+    def is_directional(self) -> bool:
+        """w == 0: a direction, no position (no attenuation, no spot)."""
+        return self.position[3] == 0.0
+
+    @property
+    def is_spot(self) -> bool:
+        """A positional light with a cone (cutoff other than 180)."""
+        return not self.is_directional and self.spot_cutoff != 180.0
+
+
+def _black_light() -> dict[str, Any]:
+    # GL's defaults for GL_LIGHT1..7: only GL_LIGHT0 is white.
+    return {"diffuse": (0.0, 0.0, 0.0, 1.0), "specular": (0.0, 0.0, 0.0, 1.0)}
+
+
+@dataclass
+class Material:
+    """``glMaterial`` for one side. Defaults are GL's."""
+
+    ambient: Vec4 = _f((0.2, 0.2, 0.2, 1.0), COLOR4, "GL_AMBIENT: Ka")
+    diffuse: Vec4 = _f((0.8, 0.8, 0.8, 1.0), COLOR4,
+                       "GL_DIFFUSE: Kd (its alpha is the lit colour's alpha)")
+    specular: Vec4 = _f((0.0, 0.0, 0.0, 1.0), COLOR4, "GL_SPECULAR: Ks")
+    emission: Vec4 = _f((0.0, 0.0, 0.0, 1.0), COLOR4, "GL_EMISSION: Ke, light the surface gives off")
+    shininess: float = _f(0.0, Real(0.0, 128.0), "GL_SHININESS: specular exponent Se")
+
+    @classmethod
+    def from_preset(cls, name: str) -> Material:
+        """A material set from a preset as the tutor's menu does: Ka, Kd, Ks, Se; Ke zeroed."""
+        p = presets()[name]
+        return cls(p.ambient, p.diffuse, p.specular, (0.0, 0.0, 0.0, 0.0), p.shininess)
+
+    def matching_preset(self) -> str | None:
+        """The name of the preset these values equal (emission black), if any."""
+        for name in presets():
+            m = Material.from_preset(name)
+            if (m.ambient, m.diffuse, m.specular, m.shininess) == (
+                self.ambient, self.diffuse, self.specular, self.shininess
+            ) and self.emission[:3] == (0.0, 0.0, 0.0):
+                return name
+        return None
+
+
+@dataclass
+class Model:
+    """What is drawn: a built-in shape or a mesh file, and how its normals are made."""
+
+    shape: str = _f("torus", Choice(tuple(SHAPES)), "a built-in shape")
+    path: str | None = _f(None, OptionalText("a path to an OBJ, STL, PLY, OFF or GLB file"),
+                          "a mesh file (relative to the scene file); replaces shape")
+    normals: str = _f("auto", Choice(NORMAL_MODES),
+                      "analytic (exact, built-in shapes), average (lecture), area, angle, file; "
+                      "auto = analytic for shapes, the file's when it has them, else average")
+    tessellation: tuple[int, ...] | None = _f(None, Integers(2),
+                                              "the shape's subdivision; its default if left out")
+    orientation: Vec4 = _f((1.0, 0.0, 0.0, 0.0), Numbers(4, Real(-1.0e3, 1.0e3)),
+                           "model rotation as a quaternion (w, x, y, z)")
+    vertex_colors: bool = _f(True, Flag(),
+                             "use the mesh's own colours where it has them (GL_COLOR_MATERIAL, "
+                             "ambient and diffuse)")
+
+    def tessellation_or_default(self) -> tuple[int, ...]:
+        """The tessellation to use: the scene's, else the shape's default."""
+        return self.tessellation if self.tessellation is not None else SHAPES[self.shape].default
+
+
+TOON_THRESHOLDS = (0.95, 0.5, 0.25)
+TOON_COLORS = ((1.0, 0.5, 0.5), (0.6, 0.3, 0.3), (0.4, 0.2, 0.2), (0.2, 0.1, 0.1))
+
+
+@dataclass
+class Shading:
+    """How the equation is evaluated and drawn."""
+
+    mode: str = _f("gouraud", Choice(SHADING_MODES),
+                   "gouraud: per vertex (fixed-function GL); phong: per fragment; "
+                   "flat: face normals; toon: the lecture's four bands")
+    specular: str = _f("blinn", Choice(SPECULAR_MODELS),
+                       "blinn: (N.H)^s as GL; phong: (R.Eye)^s as the lecture's slide")
+    background: Vec3 = _f((0.2, 0.2, 0.2), COLOR3, "screen view clear colour")
+    toon_thresholds: Vec3 = _f(TOON_THRESHOLDS, Numbers(3, UNIT),
+                               "intensity = N.L above which each band starts, descending")
+    toon_colors: tuple[Vec3, ...] = _f(TOON_COLORS, NumberLists(4, COLOR3),
+                                       "the four band colours, brightest first")
+
+
+@dataclass
+class WorldView:
+    """The outside camera of the world-space view (orbit about the origin)."""
+
+    distance: float = _f(6.0, Real(0.1, 1.0e4), "distance from the origin")
+    yaw: float = _f(-45.0, Real(-360.0, 360.0), "rotation about y, degrees")
+    pitch: float = _f(0.0, Real(-89.0, 89.0), "rotation about x, degrees")
+    fovy: float = _f(60.0, Real(1.0, 179.0), "vertical field of view, degrees")
+    show_model: bool = _f(True, Flag(), "draw the model in the world view")
+
+
+@dataclass
+class Scene:
+    """Everything that decides the picture."""
+
+    camera: Camera = field(default_factory=Camera)
+    light_model: LightModel = field(default_factory=LightModel)
+    lights: list[Light] = field(default_factory=lambda: [Light()])
+    material: Material = field(default_factory=Material)
+    back_material: Material = field(default_factory=Material)
+    model: Model = field(default_factory=Model)
+    shading: Shading = field(default_factory=Shading)
+    world_view: WorldView = field(default_factory=WorldView)
+
+    def enabled_lights(self) -> list[tuple[int, Light]]:
+        """(index, light) of every enabled light, in order."""
+        return [(i, light) for i, light in enumerate(self.lights) if light.enabled]
+
+    def copy(self) -> Scene:
+        """A deep copy (values are tuples, so a structural copy suffices)."""
+        return dataclasses.replace(
+            self,
+            camera=dataclasses.replace(self.camera),
+            light_model=dataclasses.replace(self.light_model),
+            lights=[dataclasses.replace(light) for light in self.lights],
+            material=dataclasses.replace(self.material),
+            back_material=dataclasses.replace(self.back_material),
+            model=dataclasses.replace(self.model),
+            shading=dataclasses.replace(self.shading),
+            world_view=dataclasses.replace(self.world_view),
+        )
+
+
+#: Top-level tables and their classes (``lights`` is an array of tables).
+_TABLES: dict[str, type] = {
+    "camera": Camera,
+    "light_model": LightModel,
+    "material": Material,
+    "back_material": Material,
+    "model": Model,
+    "shading": Shading,
+    "world_view": WorldView,
+}
+_TOP_KEYS = ("camera", "light_model", "lights", "material", "back_material", "model", "shading",
+             "world_view")
+
+
+def field_doc(cls: type, name: str) -> str:
+    """The one-line description of a scene field (for tooltips)."""
+    for f in dataclasses.fields(cls):
+        if f.name == name:
+            return f.metadata.get("doc", "")
+    raise KeyError(name)
+
+
+def field_kind(cls: type, name: str) -> Any:
+    """The value kind (range) of a scene field."""
+    for f in dataclasses.fields(cls):
+        if f.name == name:
+            return f.metadata["kind"]
+    raise KeyError(name)
+
+
+# --------------------------------------------------------------------------------------------
+# Parsing
+# --------------------------------------------------------------------------------------------
+
+
+class _Reader:
+    """Turns a TOML document into a Scene, raising SceneError with file and key."""
+
+    def __init__(self, name: str, base_dir: Path | None) -> None:
+        self.name = name
+        self.base_dir = base_dir
+
+    def fail(self, key: str, value: Any, problem: str, allowed: str) -> SceneError:
+        return SceneError(f"{self.name}: {key} = {_show(value)}: {problem} (allowed: {allowed})")
+
+    def unknown(self, key: str, where: str, allowed: Sequence[str]) -> SceneError:
+        close = difflib.get_close_matches(key, allowed, n=1)
+        hint = f"; did you mean '{close[0]}'?" if close else ""
+        table = f" in [{where}]" if where else ""
+        return SceneError(
+            f"{self.name}: unknown key '{key}'{table}{hint} (allowed: {', '.join(allowed)})"
+        )
+
+    def table(self, cls: type, data: Any, where: str, defaults: dict[str, Any] | None = None,
+              extra: tuple[str, ...] = ()) -> tuple[Any, dict[str, Any]]:
+        """Build ``cls`` from a TOML table; returns (object, the extra keys' raw values)."""
+        if not isinstance(data, dict):
+            raise self.fail(where, data, "not a table", f"a [{where}] table")
+        fields = {f.name: f for f in dataclasses.fields(cls)}
+        allowed = (*extra, *fields)
+        for key in data:
+            if key not in fields and key not in extra:
+                raise self.unknown(key, where, allowed)
+        values: dict[str, Any] = dict(defaults or {})
+        for key, f in fields.items():
+            if key in data:
+                try:
+                    values[key] = f.metadata["kind"].parse(data[key])
+                except _Problem as p:
+                    raise self.fail(f"{where}.{key}", data[key], p.problem, p.allowed) from None
+        return cls(**values), {k: data[k] for k in extra if k in data}
+
+    def material(self, data: Any, where: str) -> Material:
+        defaults: dict[str, Any] = {}
+        if isinstance(data, dict) and "preset" in data:
+            name = data["preset"]
+            names = tuple(presets())
+            try:
+                Choice(names).parse(name)
+            except _Problem as p:
+                raise self.fail(f"{where}.preset", name, p.problem, p.allowed) from None
+            defaults = dataclasses.asdict(Material.from_preset(name))
+        mat, _ = self.table(Material, data, where, defaults, extra=("preset",))
+        return mat
+
+    def scene(self, doc: dict[str, Any]) -> Scene:
+        for key in doc:
+            if key not in _TOP_KEYS:
+                raise self.unknown(key, "", _TOP_KEYS)
+        parts: dict[str, Any] = {}
+        for key, cls in _TABLES.items():
+            if key not in doc:
+                continue
+            if cls is Material:
+                parts[key] = self.material(doc[key], key)
+            else:
+                parts[key], _ = self.table(cls, doc[key], key)
+        if "lights" in doc:
+            raw = doc["lights"]
+            if not isinstance(raw, list):
+                raise self.fail("lights", raw, "not an array of tables",
+                                f"[[lights]] tables, at most {MAX_LIGHTS}")
+            if len(raw) > MAX_LIGHTS:
+                raise self.fail("lights", f"<{len(raw)} lights>", "too many lights",
+                                f"at most {MAX_LIGHTS} (GL_LIGHT0..GL_LIGHT7)")
+            parts["lights"] = [
+                self.table(Light, item, f"lights[{i}]", None if i == 0 else _black_light())[0]
+                for i, item in enumerate(raw)
+            ]
+        scene = Scene(**parts)
+        if scene.model.path is not None and self.base_dir is not None:
+            path = Path(scene.model.path).expanduser()
+            if not path.is_absolute():
+                path = self.base_dir / path
+            scene.model.path = str(path.resolve())
+        self.check(scene, shape_given="shape" in doc.get("model", {}))
+        return scene
+
+    def check(self, scene: Scene, shape_given: bool = False) -> None:
+        """Rules that tie several values together."""
+        cam = scene.camera
+        view = tuple(c - e for c, e in zip(cam.center, cam.eye))
+        norm_view = math.sqrt(sum(v * v for v in view))
+        if norm_view <= 1e-9 * max(1.0, *map(abs, cam.eye)):
+            raise self.fail("camera.center", cam.center, "equals camera.eye",
+                            "a point other than the eye")
+        up_len = math.sqrt(sum(u * u for u in cam.up))
+        if up_len == 0.0:
+            raise self.fail("camera.up", cam.up, "is the zero vector", "a non-zero vector")
+        cross = (
+            cam.up[1] * view[2] - cam.up[2] * view[1],
+            cam.up[2] * view[0] - cam.up[0] * view[2],
+            cam.up[0] * view[1] - cam.up[1] * view[0],
+        )
+        if math.sqrt(sum(c * c for c in cross)) <= 1e-6 * up_len * norm_view:
+            raise self.fail("camera.up", cam.up, "is parallel to the view direction",
+                            "a vector not parallel to center - eye")
+        if cam.far <= cam.near:
+            raise self.fail("camera.far", cam.far, f"is not beyond near ({_fmt(cam.near)})",
+                            "far > near")
+        model = scene.model
+        if model.path is not None and shape_given:
+            raise self.fail("model.path", model.path, "given together with model.shape",
+                            "either shape or path")
+        if model.path is None:
+            if model.normals == "file":
+                raise self.fail("model.normals", model.normals,
+                                "a built-in shape has no file normals",
+                                '"auto", "analytic", "average", "area", "angle"')
+            info = SHAPES[model.shape]
+            tess = model.tessellation
+            if tess is not None:
+                ranges = ", ".join(f"{p} {lo}..{hi}" for p, lo, hi in
+                                   zip(info.params, info.low, info.high))
+                allowed = f"{len(info.params)} integers for {model.shape}: {ranges}"
+                if len(tess) != len(info.params) or not all(
+                        lo <= t <= hi for t, lo, hi in zip(tess, info.low, info.high)):
+                    raise self.fail("model.tessellation", list(tess), "does not fit the shape",
+                                    allowed)
+        else:
+            if model.normals == "analytic":
+                raise self.fail("model.normals", model.normals,
+                                "a mesh file has no analytic normals",
+                                '"auto", "average", "area", "angle", "file"')
+            if model.tessellation is not None:
+                raise self.fail("model.tessellation", list(model.tessellation),
+                                "a mesh file has no tessellation", "leave it out for a file")
+        q = model.orientation
+        if math.sqrt(sum(c * c for c in q)) < 1e-6:
+            raise self.fail("model.orientation", q, "is (almost) zero",
+                            "a non-zero quaternion (w, x, y, z)")
+        th = scene.shading.toon_thresholds
+        if not th[0] >= th[1] >= th[2]:
+            raise self.fail("shading.toon_thresholds", th, "not descending",
+                            "3 numbers in 0..1, first >= second >= third")
+
+
+def _toml_error_line(err: Exception) -> str:
+    text = str(err)
+    lineno = getattr(err, "lineno", None)
+    if lineno is None and "(at line " in text:
+        lineno = text.split("(at line ", 1)[1].split(",", 1)[0].split(")", 1)[0]
+    msg = text.split(" (at line ")[0]
+    return f"line {lineno}: {msg}" if lineno is not None else msg
+
+
+def loads_scene(text: str, name: str = "<scene>", base_dir: str | Path | None = None) -> Scene:
+    """Parse a scene from TOML text.
+
+    Args:
+        text: The TOML document.
+        name: What to call it in messages (usually the file name).
+        base_dir: Where a relative ``model.path`` is resolved from.
+
+    Returns:
+        The validated scene.
+
+    Raises:
+        SceneError: with a one-line message naming the key, value and what is allowed.
+    """
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise SceneError(f"{name}: TOML syntax error at {_toml_error_line(e)}") from None
+    return _Reader(name, Path(base_dir) if base_dir is not None else None).scene(doc)
+
+
+def load_scene(path: str | Path) -> Scene:
+    """Read and validate a scene file.
+
+    Args:
+        path: The ``.toml`` file.
+
+    Returns:
+        The scene; a relative ``model.path`` is made absolute.
+
+    Raises:
+        SceneError: a missing or unreadable file, bad TOML, or any invalid value.
+    """
+    path = Path(path)
+    try:
+        raw = path.read_bytes()
+    except FileNotFoundError:
+        raise SceneError(f"{path}: no such scene file") from None
+    except IsADirectoryError:
+        raise SceneError(f"{path}: is a directory, not a scene file") from None
+    except OSError as e:
+        raise SceneError(f"{path}: cannot read: {e.strerror}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise SceneError(f"{path}: not UTF-8 text (byte {e.start})") from None
+    return loads_scene(text, str(path), path.parent.resolve())
+
+
+def validate_scene(scene: Scene, name: str = "scene") -> Scene:
+    """Check an in-memory scene by the same rules as a file.
+
+    Returns:
+        A validated copy (the round trip through TOML's data model).
+
+    Raises:
+        SceneError: if any value is out of range.
+    """
+    return _Reader(name, None).scene(_to_doc(scene, None))
+
+
+# --------------------------------------------------------------------------------------------
+# Writing
+# --------------------------------------------------------------------------------------------
+
+
+def _toml_value(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        # repr is the shortest string that reads back to the same float: exact round trip.
+        return repr(value)
+    if isinstance(value, str):
+        escaped = value.replace("\\", "\\\\").replace('"', '\\"')
+        escaped = "".join(c if c >= " " else f"\\u{ord(c):04x}" for c in escaped)
+        return f'"{escaped}"'
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    raise TypeError(f"cannot write {type(value).__name__} to TOML")
+
+
+def _plain(value: Any) -> Any:
+    """Tuples as lists, as tomllib gives them."""
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    return value
+
+
+def _table_doc(obj: Any) -> dict[str, Any]:
+    return {f.name: _plain(getattr(obj, f.name)) for f in dataclasses.fields(obj)
+            if getattr(obj, f.name) is not None}
+
+
+def _to_doc(scene: Scene, base_dir: Path | None) -> dict[str, Any]:
+    doc: dict[str, Any] = {}
+    for key in _TOP_KEYS:
+        if key == "lights":
+            doc["lights"] = [_table_doc(light) for light in scene.lights]
+            continue
+        obj = getattr(scene, key)
+        table = _table_doc(obj)
+        if key == "model" and scene.model.path is not None:
+            table.pop("shape", None)
+            if base_dir is not None:
+                try:
+                    table["path"] = os.path.relpath(scene.model.path, base_dir)
+                except ValueError:  # another drive on Windows
+                    table["path"] = scene.model.path
+        doc[key] = table
+    return doc
+
+
+def dumps_scene(scene: Scene, base_dir: str | Path | None = None) -> str:
+    """The scene as TOML text; every value written, so nothing depends on defaults.
+
+    Args:
+        scene: The scene.
+        base_dir: Where the file will live: ``model.path`` is written relative to it.
+    """
+    doc = _to_doc(scene, Path(base_dir) if base_dir is not None else None)
+    lines = ["# pv112demo scene (see README.md for every key)"]
+    for key in _TOP_KEYS:
+        if key == "lights":
+            for i, light in enumerate(doc["lights"]):
+                lines += ["", f"[[lights]]  # GL_LIGHT{i}"]
+                lines += [f"{k} = {_toml_value(v)}" for k, v in light.items()]
+            if not doc["lights"]:
+                lines += ["", "lights = []"]
+            continue
+        lines += ["", f"[{key}]"]
+        if key in ("material", "back_material"):
+            name = getattr(scene, key).matching_preset()
+            if name is not None:
+                lines.append(f'preset = "{name}"')
+        lines += [f"{k} = {_toml_value(v)}" for k, v in doc[key].items()]
+    return "\n".join(lines) + "\n"
+
+
+def save_scene(scene: Scene, path: str | Path, overwrite: bool = False) -> Path:
+    """Write a scene file atomically (a half-written file never replaces a good one).
+
+    Args:
+        scene: The scene.
+        path: Target ``.toml`` file.
+        overwrite: Replace an existing file; without it an existing file is an error.
+
+    Returns:
+        The path written.
+
+    Raises:
+        SceneError: the file exists and ``overwrite`` is false, or it cannot be written.
+    """
+    path = Path(path)
+    if path.exists() and not overwrite:
+        raise SceneError(f"{path}: exists; not overwritten (choose another name or overwrite)")
+    text = dumps_scene(scene, path.parent.resolve())
+    try:
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except OSError as e:
+        raise SceneError(f"{path}: cannot write: {e.strerror}") from None
+    return path
+
+
+def default_scene() -> Scene:
+    """GL's defaults (one white GL_LIGHT0 from +z) with the tutor's camera and torus."""
+    return Scene()

@@ -1,0 +1,324 @@
+"""The lighting equation of fixed-function OpenGL 2.1 (spec 2.14.1), exactly, in numpy.
+
+This is the reference every picture is checked against. It reads like ``shaders/lighting.glsl``:
+the same names (``N``, ``L``, ``E``, ``H``, ``n_dot_l``, ...), the same order, one short comment
+per term. Lighting is computed in world space (GL uses eye space; lighting is invariant under
+the rigid view transform, so the results are the same):
+
+    color = emission + global_ambient * Ka
+          + sum over enabled lights of attenuation * spot * (ambient + diffuse + f * specular)
+
+clamped to [0, 1]; alpha is the material's diffuse alpha.
+
+Edge cases (every one defined and finite; the tests pin them down):
+
+* **Normals** are normalized here (the shaders do the same); a zero normal stays zero, so the
+  point gets emission and ambient only. Any finite length works (1e-30 and 1e30 included):
+  the vector is scaled by its largest component before its length is taken.
+* **pow(0, 0) = 1** (spec 2.1.1): with shininess 0 the specular term is Ks * Is wherever the
+  light is in front (``f = 1``).
+* **w -> 0**: a positional light's direction is ``normalize(P.xyz - w V)``, which never
+  divides by w, so w = 1e-30 gives the direction of w = 0. The distance ``d = |P.xyz - w V| / w``
+  may overflow to infinity, which makes the attenuation exactly 0, its true limit. GL's
+  definition is itself discontinuous at w = 0: a w = 0 light has no attenuation and no spot
+  (as in Mesa), so w -> 0 converges to the directional light only with attenuation (1, 0, 0)
+  and cutoff 180; otherwise to 1/Kc (Kl = Kq = 0) or 0, and a spot keeps its cone.
+* **A light exactly at the point**: L is the zero vector, so n.L = 0, no diffuse and no
+  specular; d = 0, so the attenuation is 1/Kc; the spot's cosine is 0, inside the cone only for
+  cutoff 90 (and then 0^exponent: 1 for exponent 0, else 0).
+* **Attenuation coefficients summing to 0** (or Kc = 0 with the light on the point): the
+  denominator is floored at 1e-30, so the attenuation is at most ``ATTENUATION_MAX`` = 1e30
+  (GL would divide by zero); the sum is then clamped as usual.
+* **Spot cutoff 0** lights only points exactly on the axis (cos >= 1); **cutoff 90** lights
+  the half-space in front of the light (its cosine is exactly 0 here, not cos(pi/2) = 6e-17);
+  **exponent 128** is just a steep fall-off. Spot and attenuation apply only to positional
+  lights (as in Mesa: a directional light has neither).
+* **A zero spot direction** stays zero: the spot cosine is 0 everywhere.
+* **Blinn with L = -E** (light exactly behind the viewer's direction): H is the zero vector, so
+  n.H = 0.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from pv112demo.scene import Light, Material, Scene
+from pv112demo.transforms import eye_to_world
+
+#: Largest attenuation the core (and the shaders) produce: 1 / ATTENUATION_MIN_DENOMINATOR.
+ATTENUATION_MAX = 1.0e30
+ATTENUATION_MIN_DENOMINATOR = 1.0e-30
+
+
+@dataclass
+class LightInWorld:
+    """A light as the shaders receive it: world-space position and spot direction.
+
+    Attributes:
+        position: Homogeneous world-space position (w kept: never divided).
+        spot_direction: Unit world-space spot axis (zero if the scene's is zero).
+        positional: w != 0 (decided on the exact float64 w).
+        spot_cos_cutoff: cos(cutoff), exactly 0 at 90 and 1 at 0; -1 for 180 (not a spot).
+        constant_attenuation: Whether Kl = Kq = 0 (attenuation is the constant 1/Kc).
+    """
+
+    position: np.ndarray
+    spot_direction: np.ndarray
+    positional: bool
+    spot_cos_cutoff: float
+    constant_attenuation: bool
+
+
+def spot_cos_cutoff(cutoff: float) -> float:
+    """cos(cutoff) with the two ends exact (cos 90 is 0, not 6e-17); -1 for 180 (no spot)."""
+    if cutoff == 180.0:
+        return -1.0
+    if cutoff == 90.0:
+        return 0.0
+    return math.cos(math.radians(cutoff))
+
+
+def normalize(v: np.ndarray) -> np.ndarray:
+    """Unit vectors along the last axis; zero vectors stay zero. Any finite length works."""
+    v = np.asarray(v)
+    m = np.max(np.abs(v), axis=-1, keepdims=True)
+    # Scaling by the largest component first keeps the squares far from over/underflow.
+    scale = np.where(m > 0, m, 1)
+    u = v / scale
+    length = np.sqrt(np.sum(u * u, axis=-1, keepdims=True))
+    return np.where(m > 0, u / np.where(length > 0, length, 1), 0)
+
+
+def light_in_world(light: Light, scene: Scene) -> LightInWorld:
+    """Where a light is in world space.
+
+    A light in eye space was specified before ``gluLookAt`` (identity modelview), so its
+    position and spot direction are mapped by the inverse view matrix; a world-space light was
+    specified after it and is already in world coordinates.
+    """
+    p = np.asarray(light.position, dtype=np.float64)
+    s = np.asarray(light.spot_direction, dtype=np.float64)
+    if light.space == "eye":
+        to_world = eye_to_world(scene.camera)
+        p = to_world @ p  # w is preserved: the light stays directional or positional
+        s = to_world[:3, :3] @ s
+    k0, k1, k2 = light.attenuation
+    return LightInWorld(
+        position=p,
+        spot_direction=normalize(s),
+        positional=light.position[3] != 0.0,
+        spot_cos_cutoff=spot_cos_cutoff(light.spot_cutoff),
+        constant_attenuation=(k1 == 0.0 and k2 == 0.0),
+    )
+
+
+def viewer_direction(scene: Scene) -> np.ndarray:
+    """The infinite viewer's direction in world space: eye space's +z, i.e. towards the eye."""
+    cam = scene.camera
+    return normalize(np.asarray(cam.eye, dtype=np.float64) - np.asarray(cam.center))
+
+
+@dataclass
+class Lighting:
+    """The lit colour of each point and every term that made it.
+
+    Per-light arrays have one row per light of ``scene.lights`` (disabled lights are zero).
+    The terms are before attenuation and spot: a light contributes
+    ``attenuation * spot * (ambient + diffuse + specular)``.
+
+    Attributes:
+        color: (N, 4) final RGBA, clamped to [0, 1].
+        unclamped: (N, 3) the sum before clamping.
+        emission: (N, 3) Ke.
+        global_ambient: (N, 3) light-model ambient * Ka.
+        ambient: (L, N, 3) Ka * Ia per light.
+        diffuse: (L, N, 3) max(n.L, 0) * Kd * Id per light.
+        specular: (L, N, 3) f * max(n.H, 0)^s * Ks * Is (or R.E for Phong) per light.
+        attenuation: (L, N) per light.
+        spot: (L, N) per light.
+        n_dot_l: (L, N) cosine between the normal and the direction to the light.
+        spec_dot: (L, N) n.H (Blinn) or R.E (Phong), before clamping.
+        spot_cos: (L, N) cosine between the spot axis and the light-to-point direction.
+        normal: (N, 3) the unit normal used (flipped on back faces with two-sided lighting).
+        front: (N,) whether the front material was used.
+        toon_intensity: (N,) n.L of the first enabled light (toon mode), else None.
+        toon_band: (N,) index of the toon colour used (0 brightest), else None.
+    """
+
+    color: np.ndarray
+    unclamped: np.ndarray
+    emission: np.ndarray
+    global_ambient: np.ndarray
+    ambient: np.ndarray
+    diffuse: np.ndarray
+    specular: np.ndarray
+    attenuation: np.ndarray
+    spot: np.ndarray
+    n_dot_l: np.ndarray
+    spec_dot: np.ndarray
+    spot_cos: np.ndarray
+    normal: np.ndarray
+    front: np.ndarray
+    toon_intensity: np.ndarray | None = None
+    toon_band: np.ndarray | None = None
+
+
+def _per_point(front: np.ndarray, fm: Material, bm: Material, name: str,
+               dtype: np.dtype) -> np.ndarray:
+    f = np.asarray(getattr(fm, name), dtype=dtype)
+    b = np.asarray(getattr(bm, name), dtype=dtype)
+    return np.where(front[:, None] if f.ndim else front, f, b)
+
+
+def shade(scene: Scene, positions: np.ndarray, normals: np.ndarray,
+          front_facing: np.ndarray | None = None, colors: np.ndarray | None = None,
+          dtype: type = np.float64) -> Lighting:
+    """Light points of a surface as fixed-function OpenGL would.
+
+    Args:
+        scene: The scene (camera, light model, lights, materials, shading mode).
+        positions: (N, 3) world-space points V.
+        normals: (N, 3) world-space normals (any length; zero allowed).
+        front_facing: (N,) bool; False selects the back material and a flipped normal when
+            ``light_model.two_side`` is on. None means every point is front-facing.
+        colors: (N, 4) per-point colours that replace Ka and Kd on both sides
+            (``GL_COLOR_MATERIAL`` with ``GL_AMBIENT_AND_DIFFUSE``), or None.
+        dtype: np.float64 (the reference) or np.float32 (to measure what precision costs).
+
+    Returns:
+        A :class:`Lighting` with the final colour and every term.
+    """
+    V = np.asarray(positions, dtype=dtype).reshape(-1, 3)
+    count = V.shape[0]
+    N = normalize(np.asarray(normals, dtype=dtype).reshape(-1, 3))
+    front = (np.ones(count, dtype=bool) if front_facing is None
+             else np.asarray(front_facing, dtype=bool).reshape(-1))
+
+    lm = scene.light_model
+    two_side = lm.two_side
+    if not two_side:
+        front = np.ones(count, dtype=bool)
+    # Two-sided lighting lights a back face as seen from behind: the normal turns around.
+    N = np.where(front[:, None], N, -N)
+
+    fm, bm = scene.material, scene.back_material
+    Ka = _per_point(front, fm, bm, "ambient", dtype)
+    Kd = _per_point(front, fm, bm, "diffuse", dtype)
+    Ks = _per_point(front, fm, bm, "specular", dtype)
+    Ke = _per_point(front, fm, bm, "emission", dtype)
+    Se = _per_point(front, fm, bm, "shininess", dtype)
+    if colors is not None:
+        Ka = Kd = np.asarray(colors, dtype=dtype).reshape(-1, 4)
+
+    eye = np.asarray(scene.camera.eye, dtype=dtype)
+    # E: direction to the viewer; the infinite viewer looks along eye space's -z everywhere.
+    if lm.local_viewer:
+        E = normalize(eye - V)
+    else:
+        E = np.broadcast_to(viewer_direction(scene).astype(dtype), V.shape)
+
+    # emission: light the surface gives off itself
+    emission = Ke[:, :3]
+    # global ambient: the light model's ambient, reflected by Ka
+    global_ambient = np.asarray(lm.ambient[:3], dtype=dtype) * Ka[:, :3]
+    total = emission + global_ambient
+
+    L_count = len(scene.lights)
+    ambient = np.zeros((L_count, count, 3), dtype=dtype)
+    diffuse = np.zeros_like(ambient)
+    specular = np.zeros_like(ambient)
+    attenuation = np.zeros((L_count, count), dtype=dtype)
+    spot = np.zeros_like(attenuation)
+    n_dot_l_all = np.zeros_like(attenuation)
+    spec_dot_all = np.zeros_like(attenuation)
+    spot_cos_all = np.zeros_like(attenuation)
+    blinn = scene.shading.specular == "blinn"
+
+    with np.errstate(under="ignore"):  # underflow to 0 is the right answer everywhere here
+        for i, light in scene.enabled_lights():
+            lw = light_in_world(light, scene)
+            P = lw.position.astype(dtype)
+            # L: towards the light. w-scaled (P.xyz - w V) instead of P.xyz / w - V: never
+            # divides by w, and w = 0 gives the directional light's direction.
+            L_vec = P[:3] - P[3] * V
+            L = normalize(L_vec)
+            n_dot_l = np.sum(N * L, axis=1)
+
+            # ambient: Ka * Ia, no direction at all
+            ambient[i] = Ka[:, :3] * np.asarray(light.ambient[:3], dtype=dtype)
+            # diffuse: Lambert's cosine law, max(n.L, 0) * Kd * Id
+            diffuse[i] = np.maximum(n_dot_l, 0)[:, None] * Kd[:, :3] * np.asarray(
+                light.diffuse[:3], dtype=dtype)
+            # specular: f * max(n.H, 0)^Se * Ks * Is, f = 0 where the light is behind (n.L <= 0)
+            if blinn:
+                H = normalize(L + E)  # half vector
+                spec_dot = np.sum(N * H, axis=1)
+            else:
+                R = 2 * n_dot_l[:, None] * N - L  # L mirrored about N
+                spec_dot = np.sum(R * E, axis=1)
+            f = n_dot_l > 0
+            # numpy's power gives pow(0, 0) = 1 as the GL spec asks
+            spec_power = np.where(f, np.power(np.maximum(spec_dot, 0), Se), 0)
+            specular[i] = spec_power[:, None] * Ks[:, :3] * np.asarray(
+                light.specular[:3], dtype=dtype)
+
+            # attenuation: 1 / (Kc + Kl d + Kq d^2), positional lights only
+            k0, k1, k2 = (dtype(k) for k in light.attenuation)
+            if not lw.positional:
+                att = np.ones(count, dtype=dtype)
+            elif lw.constant_attenuation:
+                att = np.full(count, 1 / max(k0, dtype(ATTENUATION_MIN_DENOMINATOR)), dtype=dtype)
+            else:
+                with np.errstate(over="ignore", divide="ignore"):
+                    # d = |P.xyz - w V| / w may overflow to inf: then att is 0, its limit.
+                    d = np.sqrt(np.sum(L_vec * L_vec, axis=1)) / P[3]
+                    inner = k1 + (k2 * d if k2 > 0 else 0)  # Horner; no 0 * inf
+                    den = k0 + d * inner
+                att = 1 / np.maximum(den, dtype(ATTENUATION_MIN_DENOMINATOR))
+
+            # spot: max(-L . S, 0)^exponent inside the cone, 0 outside, 1 for cutoff 180
+            spot_cos = -np.sum(L * lw.spot_direction.astype(dtype), axis=1)
+            if not lw.positional or light.spot_cutoff == 180.0:
+                sp = np.ones(count, dtype=dtype)
+            else:
+                inside = spot_cos >= dtype(lw.spot_cos_cutoff)
+                sp = np.where(inside, np.power(np.maximum(spot_cos, 0), dtype(light.spot_exponent)),
+                              0)
+
+            total = total + (att * sp)[:, None] * (ambient[i] + diffuse[i] + specular[i])
+            attenuation[i], spot[i] = att, sp
+            n_dot_l_all[i], spec_dot_all[i], spot_cos_all[i] = n_dot_l, spec_dot, spot_cos
+
+    color = np.empty((count, 4), dtype=dtype)
+    color[:, :3] = np.clip(total, 0, 1)
+    color[:, 3] = np.clip(Kd[:, 3], 0, 1)
+
+    toon_intensity = toon_band = None
+    if scene.shading.mode == "toon":
+        toon_intensity, toon_band, rgb = toon(scene, n_dot_l_all)
+        color[:, :3] = rgb
+
+    return Lighting(color, total, emission, global_ambient, ambient, diffuse, specular,
+                   attenuation, spot, n_dot_l_all, spec_dot_all, spot_cos_all, N, front,
+                   toon_intensity, toon_band)
+
+
+def toon(scene: Scene, n_dot_l: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The lecture's toon shading: four colours chosen by thresholds of n.L.
+
+    ``intensity`` is n.L of the first enabled light (0 when none is on); the first threshold
+    it exceeds picks its band, brightest first.
+
+    Returns:
+        (intensity (N,), band index (N,), RGB (N, 3)).
+    """
+    enabled = scene.enabled_lights()
+    count = n_dot_l.shape[1]
+    intensity = n_dot_l[enabled[0][0]] if enabled else np.zeros(count, dtype=n_dot_l.dtype)
+    t0, t1, t2 = scene.shading.toon_thresholds
+    band = np.where(intensity > t0, 0, np.where(intensity > t1, 1, np.where(intensity > t2, 2, 3)))
+    colors = np.asarray(scene.shading.toon_colors, dtype=n_dot_l.dtype)
+    return intensity, band, colors[band]

@@ -1,0 +1,121 @@
+"""Camera and model matrices in float64 (numpy), as gluLookAt / gluPerspective build them.
+
+Matrices are row-major numpy arrays acting on column vectors (``M @ v``); upload them to GL
+transposed (``M.T``, column-major) or via ``.T.astype("f4").tobytes()``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from pv112demo.scene import Camera, Model, WorldView
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    n = float(np.linalg.norm(v))
+    if n == 0.0:
+        raise ValueError("cannot normalize the zero vector")
+    return v / n
+
+
+def look_at(eye: Sequence[float], center: Sequence[float], up: Sequence[float]) -> np.ndarray:
+    """The view matrix of ``gluLookAt``.
+
+    Args:
+        eye: Where the viewer stands.
+        center: The point looked at.
+        up: Up direction (not parallel to center - eye).
+
+    Returns:
+        4x4 float64 world-to-eye matrix.
+    """
+    eye_v = np.asarray(eye, dtype=np.float64)
+    f = _unit(np.asarray(center, dtype=np.float64) - eye_v)
+    s = _unit(np.cross(f, np.asarray(up, dtype=np.float64)))
+    u = np.cross(s, f)
+    m = np.eye(4)
+    m[0, :3], m[1, :3], m[2, :3] = s, u, -f
+    m[:3, 3] = -m[:3, :3] @ eye_v
+    return m
+
+
+def perspective(fovy: float, aspect: float, near: float, far: float) -> np.ndarray:
+    """The projection matrix of ``gluPerspective`` (fovy in degrees)."""
+    f = 1.0 / math.tan(math.radians(fovy) / 2.0)
+    m = np.zeros((4, 4))
+    m[0, 0] = f / aspect
+    m[1, 1] = f
+    m[2, 2] = (far + near) / (near - far)
+    m[2, 3] = 2.0 * far * near / (near - far)
+    m[3, 2] = -1.0
+    return m
+
+
+def view_matrix(camera: Camera) -> np.ndarray:
+    """The scene camera's view matrix."""
+    return look_at(camera.eye, camera.center, camera.up)
+
+
+def eye_to_world(camera: Camera) -> np.ndarray:
+    """Inverse of the view matrix, exact for a rigid lookAt (R^T and the eye)."""
+    v = view_matrix(camera)
+    m = np.eye(4)
+    m[:3, :3] = v[:3, :3].T
+    m[:3, 3] = np.asarray(camera.eye, dtype=np.float64)
+    return m
+
+
+def quaternion_matrix(q: Sequence[float]) -> np.ndarray:
+    """3x3 rotation of a (not necessarily unit) quaternion (w, x, y, z)."""
+    w, x, y, z = np.asarray(q, dtype=np.float64) / np.linalg.norm(q)
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def quaternion_multiply(a: Sequence[float], b: Sequence[float]) -> tuple[float, ...]:
+    """Hamilton product a * b (apply b, then a)."""
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return (
+        aw * bw - ax * bx - ay * by - az * bz,
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+    )
+
+
+def axis_angle_quaternion(axis: Sequence[float], degrees: float) -> tuple[float, ...]:
+    """Unit quaternion rotating by ``degrees`` about ``axis``."""
+    a = _unit(np.asarray(axis, dtype=np.float64))
+    h = math.radians(degrees) / 2.0
+    s = math.sin(h)
+    return (math.cos(h), float(a[0] * s), float(a[1] * s), float(a[2] * s))
+
+
+def model_matrix(model: Model) -> np.ndarray:
+    """4x4 model matrix: the model's orientation (meshes are already unitized)."""
+    m = np.eye(4)
+    m[:3, :3] = quaternion_matrix(model.orientation)
+    return m
+
+
+def world_view_matrix(view: WorldView) -> np.ndarray:
+    """The outside camera: translate (0, 0, -distance) * rotate pitch about x * yaw about y."""
+    t = np.eye(4)
+    t[2, 3] = -view.distance
+    rx, ry = np.eye(4), np.eye(4)
+    p, y = math.radians(view.pitch), math.radians(view.yaw)
+    rx[1:3, 1:3] = [[math.cos(p), -math.sin(p)], [math.sin(p), math.cos(p)]]
+    ry[0, 0], ry[0, 2], ry[2, 0], ry[2, 2] = math.cos(y), math.sin(y), -math.sin(y), math.cos(y)
+    return t @ rx @ ry
+
+
+def gl_bytes(m: np.ndarray) -> bytes:
+    """A matrix as column-major float32 bytes, for a GLSL mat uniform."""
+    return np.ascontiguousarray(m.T, dtype="f4").tobytes()
