@@ -99,7 +99,7 @@ def _show(value: Any) -> str:
     return repr(value)
 
 
-class _Problem(Exception):
+class _KindError(Exception):
     """Raised by a kind; turned into a SceneError with file and key by the caller."""
 
     def __init__(self, problem: str, allowed: str) -> None:
@@ -111,11 +111,11 @@ class _Problem(Exception):
 def _number(x: Any, allowed: str) -> float:
     # bool is an int in Python; `true` where a number belongs is a mistake, not 1.0.
     if isinstance(x, bool) or not isinstance(x, (int, float)):
-        raise _Problem("not a number", allowed)
+        raise _KindError("not a number", allowed)
     if isinstance(x, float) and math.isnan(x):
-        raise _Problem("NaN is not a value", allowed)
+        raise _KindError("NaN is not a value", allowed)
     if isinstance(x, float) and math.isinf(x):
-        raise _Problem("infinity is not a value", allowed)
+        raise _KindError("infinity is not a value", allowed)
     return float(x)
 
 
@@ -136,6 +136,7 @@ class Real:
 
     @property
     def allowed(self) -> str:
+        """What the kind allows, for messages."""
         lo = f"greater than {_fmt(self.low)}" if self.low_open else None
         hi = f"less than {_fmt(self.high)}" if self.high_open else None
         if lo or hi:
@@ -157,9 +158,10 @@ class Real:
         return lo_ok and hi_ok
 
     def parse(self, value: Any) -> float:
+        """The value, checked; raises _KindError."""
         x = _number(value, self.allowed)
         if not self.check(x):
-            raise _Problem("out of range", self.allowed)
+            raise _KindError("out of range", self.allowed)
         return x
 
 
@@ -174,6 +176,7 @@ class Numbers:
 
     @property
     def allowed(self) -> str:
+        """What the kind allows, for messages."""
         text = f"{self.length} {self.what}, each {self.element.allowed}"
         if self.last is not None:
             text = f"{self.length} {self.what}: the first {self.length - 1} each " \
@@ -181,16 +184,17 @@ class Numbers:
         return text
 
     def parse(self, value: Any) -> tuple[float, ...]:
+        """The value, checked; raises _KindError."""
         if not isinstance(value, list):
-            raise _Problem("not a list", self.allowed)
+            raise _KindError("not a list", self.allowed)
         if len(value) != self.length:
-            raise _Problem(f"has {len(value)} elements", self.allowed)
+            raise _KindError(f"has {len(value)} elements", self.allowed)
         out = []
         for i, v in enumerate(value):
             kind = self.last if (self.last is not None and i == self.length - 1) else self.element
             x = _number(v, self.allowed)
             if not kind.check(x):
-                raise _Problem(f"element {i} ({_fmt(x)}) is out of range", self.allowed)
+                raise _KindError(f"element {i} ({_fmt(x)}) is out of range", self.allowed)
             out.append(x)
         return tuple(out)
 
@@ -202,8 +206,9 @@ class Flag:
     allowed: str = "true or false"
 
     def parse(self, value: Any) -> bool:
+        """The value, checked; raises _KindError."""
         if not isinstance(value, bool):
-            raise _Problem("not a boolean", self.allowed)
+            raise _KindError("not a boolean", self.allowed)
         return value
 
 
@@ -215,15 +220,17 @@ class Choice:
 
     @property
     def allowed(self) -> str:
+        """What the kind allows, for messages."""
         return ", ".join(f'"{o}"' for o in self.options)
 
     def parse(self, value: Any) -> str:
+        """The value, checked; raises _KindError."""
         if not isinstance(value, str):
-            raise _Problem("not a string", self.allowed)
+            raise _KindError("not a string", self.allowed)
         if value not in self.options:
             close = difflib.get_close_matches(value, self.options, n=1)
             hint = f"unknown (did you mean \"{close[0]}\"?)" if close else "unknown"
-            raise _Problem(hint, self.allowed)
+            raise _KindError(hint, self.allowed)
         return value
 
 
@@ -234,8 +241,9 @@ class OptionalText:
     allowed: str = "a string"
 
     def parse(self, value: Any) -> str:
+        """The value, checked; raises _KindError."""
         if not isinstance(value, str) or not value:
-            raise _Problem("not a non-empty string", self.allowed)
+            raise _KindError("not a non-empty string", self.allowed)
         return value
 
 
@@ -247,14 +255,16 @@ class Integers:
 
     @property
     def allowed(self) -> str:
+        """What the kind allows, for messages."""
         return f"a list of 1 to {self.max_length} integers"
 
     def parse(self, value: Any) -> tuple[int, ...]:
+        """The value, checked; raises _KindError."""
         if not isinstance(value, list) or not 1 <= len(value) <= self.max_length:
-            raise _Problem("not a list of the right length", self.allowed)
+            raise _KindError("not a list of the right length", self.allowed)
         for v in value:
             if isinstance(v, bool) or not isinstance(v, int):
-                raise _Problem("holds something that is not an integer", self.allowed)
+                raise _KindError("holds something that is not an integer", self.allowed)
         return tuple(value)
 
 
@@ -267,17 +277,19 @@ class NumberLists:
 
     @property
     def allowed(self) -> str:
+        """What the kind allows, for messages."""
         return f"{self.count} lists of {self.inner.allowed}"
 
     def parse(self, value: Any) -> tuple[tuple[float, ...], ...]:
+        """The value, checked; raises _KindError."""
         if not isinstance(value, list) or len(value) != self.count:
-            raise _Problem(f"not a list of {self.count} lists", self.allowed)
+            raise _KindError(f"not a list of {self.count} lists", self.allowed)
         out = []
         for v in value:
             try:
                 out.append(self.inner.parse(v))
-            except _Problem as p:
-                raise _Problem(p.problem, self.allowed) from None
+            except _KindError as p:
+                raise _KindError(p.problem, self.allowed) from None
         return tuple(out)
 
 
@@ -336,8 +348,11 @@ class LightModel:
 
 @dataclass
 class Light:
-    """One ``GL_LIGHTi``. Defaults are GL_LIGHT0's; lights 1..7 default to black diffuse and
-    specular, as in GL."""
+    """One ``GL_LIGHTi``.
+
+    Defaults are GL_LIGHT0's; in a file, lights 1..7 default to black diffuse and specular,
+    as in GL.
+    """
 
     position: Vec4 = _f((0.0, 0.0, 1.0, 0.0), POSITION,
                         "GL_POSITION: homogeneous; w = 0 directional, w > 0 positional")
@@ -359,7 +374,7 @@ class Light:
 
     @property
     def is_directional(self) -> bool:
-        """w == 0: a direction, no position (no attenuation, no spot)."""
+        """Whether w == 0: a direction, no position (no attenuation, no spot)."""
         return self.position[3] == 0.0
 
     @property
@@ -381,7 +396,8 @@ class Material:
     diffuse: Vec4 = _f((0.8, 0.8, 0.8, 1.0), COLOR4,
                        "GL_DIFFUSE: Kd (its alpha is the lit colour's alpha)")
     specular: Vec4 = _f((0.0, 0.0, 0.0, 1.0), COLOR4, "GL_SPECULAR: Ks")
-    emission: Vec4 = _f((0.0, 0.0, 0.0, 1.0), COLOR4, "GL_EMISSION: Ke, light the surface gives off")
+    emission: Vec4 = _f((0.0, 0.0, 0.0, 1.0), COLOR4,
+                        "GL_EMISSION: Ke, light the surface gives off")
     shininess: float = _f(0.0, Real(0.0, 128.0), "GL_SHININESS: specular exponent Se")
 
     @classmethod
@@ -555,7 +571,7 @@ class _Reader:
             if key in data:
                 try:
                     values[key] = f.metadata["kind"].parse(data[key])
-                except _Problem as p:
+                except _KindError as p:
                     raise self.fail(f"{where}.{key}", data[key], p.problem, p.allowed) from None
         return cls(**values), {k: data[k] for k in extra if k in data}
 
@@ -566,7 +582,7 @@ class _Reader:
             names = tuple(presets())
             try:
                 Choice(names).parse(name)
-            except _Problem as p:
+            except _KindError as p:
                 raise self.fail(f"{where}.preset", name, p.problem, p.allowed) from None
             defaults = dataclasses.asdict(Material.from_preset(name))
         mat, _ = self.table(Material, data, where, defaults, extra=("preset",))
@@ -796,13 +812,13 @@ def dumps_scene(scene: Scene, base_dir: str | Path | None = None) -> str:
     """
     doc = _to_doc(scene, Path(base_dir) if base_dir is not None else None)
     lines = ["# pv112demo scene (see README.md for every key)"]
+    if not doc["lights"]:
+        lines.append("lights = []")  # a bare key must come before the first [table]
     for key in _TOP_KEYS:
         if key == "lights":
             for i, light in enumerate(doc["lights"]):
                 lines += ["", f"[[lights]]  # GL_LIGHT{i}"]
                 lines += [f"{k} = {_toml_value(v)}" for k, v in light.items()]
-            if not doc["lights"]:
-                lines += ["", "lights = []"]
             continue
         lines += ["", f"[{key}]"]
         if key in ("material", "back_material"):

@@ -49,8 +49,8 @@ from pv112demo.scene import Light, Material, Scene
 from pv112demo.transforms import eye_to_world
 
 #: Largest attenuation the core (and the shaders) produce: 1 / ATTENUATION_MIN_DENOMINATOR.
-ATTENUATION_MAX = 1.0e30
 ATTENUATION_MIN_DENOMINATOR = 1.0e-30
+ATTENUATION_MAX = 1.0 / ATTENUATION_MIN_DENOMINATOR
 
 
 @dataclass
@@ -191,6 +191,15 @@ def shade(scene: Scene, positions: np.ndarray, normals: np.ndarray,
     Returns:
         A :class:`Lighting` with the final colour and every term.
     """
+    # Underflow to 0 is the right answer everywhere in the equation (tiny colours, x^128 of
+    # small x); overflow, invalid operations and division by zero are never expected.
+    with np.errstate(under="ignore"):
+        return _shade(scene, positions, normals, front_facing, colors, dtype)
+
+
+def _shade(scene: Scene, positions: np.ndarray, normals: np.ndarray,
+           front_facing: np.ndarray | None, colors: np.ndarray | None,
+           dtype: type) -> Lighting:
     V = np.asarray(positions, dtype=dtype).reshape(-1, 3)
     count = V.shape[0]
     N = normalize(np.asarray(normals, dtype=dtype).reshape(-1, 3))
@@ -237,60 +246,59 @@ def shade(scene: Scene, positions: np.ndarray, normals: np.ndarray,
     spot_cos_all = np.zeros_like(attenuation)
     blinn = scene.shading.specular == "blinn"
 
-    with np.errstate(under="ignore"):  # underflow to 0 is the right answer everywhere here
-        for i, light in scene.enabled_lights():
-            lw = light_in_world(light, scene)
-            P = lw.position.astype(dtype)
-            # L: towards the light. w-scaled (P.xyz - w V) instead of P.xyz / w - V: never
-            # divides by w, and w = 0 gives the directional light's direction.
-            L_vec = P[:3] - P[3] * V
-            L = normalize(L_vec)
-            n_dot_l = np.sum(N * L, axis=1)
+    for i, light in scene.enabled_lights():
+        lw = light_in_world(light, scene)
+        P = lw.position.astype(dtype)
+        # L: towards the light. w-scaled (P.xyz - w V) instead of P.xyz / w - V: never
+        # divides by w, and w = 0 gives the directional light's direction.
+        L_vec = P[:3] - P[3] * V
+        L = normalize(L_vec)
+        n_dot_l = np.sum(N * L, axis=1)
 
-            # ambient: Ka * Ia, no direction at all
-            ambient[i] = Ka[:, :3] * np.asarray(light.ambient[:3], dtype=dtype)
-            # diffuse: Lambert's cosine law, max(n.L, 0) * Kd * Id
-            diffuse[i] = np.maximum(n_dot_l, 0)[:, None] * Kd[:, :3] * np.asarray(
-                light.diffuse[:3], dtype=dtype)
-            # specular: f * max(n.H, 0)^Se * Ks * Is, f = 0 where the light is behind (n.L <= 0)
-            if blinn:
-                H = normalize(L + E)  # half vector
-                spec_dot = np.sum(N * H, axis=1)
-            else:
-                R = 2 * n_dot_l[:, None] * N - L  # L mirrored about N
-                spec_dot = np.sum(R * E, axis=1)
-            f = n_dot_l > 0
-            # numpy's power gives pow(0, 0) = 1 as the GL spec asks
-            spec_power = np.where(f, np.power(np.maximum(spec_dot, 0), Se), 0)
-            specular[i] = spec_power[:, None] * Ks[:, :3] * np.asarray(
-                light.specular[:3], dtype=dtype)
+        # ambient: Ka * Ia, no direction at all
+        ambient[i] = Ka[:, :3] * np.asarray(light.ambient[:3], dtype=dtype)
+        # diffuse: Lambert's cosine law, max(n.L, 0) * Kd * Id
+        diffuse[i] = np.maximum(n_dot_l, 0)[:, None] * Kd[:, :3] * np.asarray(
+            light.diffuse[:3], dtype=dtype)
+        # specular: f * max(n.H, 0)^Se * Ks * Is, f = 0 where the light is behind (n.L <= 0)
+        if blinn:
+            H = normalize(L + E)  # half vector
+            spec_dot = np.sum(N * H, axis=1)
+        else:
+            R = 2 * n_dot_l[:, None] * N - L  # L mirrored about N
+            spec_dot = np.sum(R * E, axis=1)
+        f = n_dot_l > 0
+        # numpy's power gives pow(0, 0) = 1 as the GL spec asks
+        spec_power = np.where(f, np.power(np.maximum(spec_dot, 0), Se), 0)
+        specular[i] = spec_power[:, None] * Ks[:, :3] * np.asarray(
+            light.specular[:3], dtype=dtype)
 
-            # attenuation: 1 / (Kc + Kl d + Kq d^2), positional lights only
-            k0, k1, k2 = (dtype(k) for k in light.attenuation)
-            if not lw.positional:
-                att = np.ones(count, dtype=dtype)
-            elif lw.constant_attenuation:
-                att = np.full(count, 1 / max(k0, dtype(ATTENUATION_MIN_DENOMINATOR)), dtype=dtype)
-            else:
-                with np.errstate(over="ignore", divide="ignore"):
-                    # d = |P.xyz - w V| / w may overflow to inf: then att is 0, its limit.
-                    d = np.sqrt(np.sum(L_vec * L_vec, axis=1)) / P[3]
-                    inner = k1 + (k2 * d if k2 > 0 else 0)  # Horner; no 0 * inf
-                    den = k0 + d * inner
-                att = 1 / np.maximum(den, dtype(ATTENUATION_MIN_DENOMINATOR))
+        # attenuation: 1 / (Kc + Kl d + Kq d^2), positional lights only
+        k0, k1, k2 = (dtype(k) for k in light.attenuation)
+        if not lw.positional:
+            att = np.ones(count, dtype=dtype)
+        elif lw.constant_attenuation:
+            att = np.full(count, 1 / max(k0, dtype(ATTENUATION_MIN_DENOMINATOR)), dtype=dtype)
+        else:
+            with np.errstate(over="ignore", divide="ignore"):
+                # d = |P.xyz - w V| / w may overflow to inf: then att is 0, its limit.
+                d = np.sqrt(np.sum(L_vec * L_vec, axis=1)) / P[3]
+                inner = k1 + (k2 * d if k2 > 0 else 0)  # Horner; no 0 * inf
+                den = k0 + d * inner
+            att = 1 / np.maximum(den, dtype(ATTENUATION_MIN_DENOMINATOR))
 
-            # spot: max(-L . S, 0)^exponent inside the cone, 0 outside, 1 for cutoff 180
-            spot_cos = -np.sum(L * lw.spot_direction.astype(dtype), axis=1)
-            if not lw.positional or light.spot_cutoff == 180.0:
-                sp = np.ones(count, dtype=dtype)
-            else:
-                inside = spot_cos >= dtype(lw.spot_cos_cutoff)
-                sp = np.where(inside, np.power(np.maximum(spot_cos, 0), dtype(light.spot_exponent)),
-                              0)
+        # spot: max(-L . S, 0)^exponent inside the cone, 0 outside, 1 for cutoff 180
+        spot_cos = -np.sum(L * lw.spot_direction.astype(dtype), axis=1)
+        if not lw.positional or light.spot_cutoff == 180.0:
+            sp = np.ones(count, dtype=dtype)
+        else:
+            inside = spot_cos >= dtype(lw.spot_cos_cutoff)
+            sp = np.where(inside, np.power(np.maximum(spot_cos, 0), dtype(light.spot_exponent)),
+                          0)
 
-            total = total + (att * sp)[:, None] * (ambient[i] + diffuse[i] + specular[i])
-            attenuation[i], spot[i] = att, sp
-            n_dot_l_all[i], spec_dot_all[i], spot_cos_all[i] = n_dot_l, spec_dot, spot_cos
+        total = total + (att * sp)[:, None] * (ambient[i] + diffuse[i] + specular[i])
+        attenuation[i], spot[i] = att, sp
+        n_dot_l_all[i], spec_dot_all[i], spot_cos_all[i] = n_dot_l, spec_dot, spot_cos
 
     color = np.empty((count, 4), dtype=dtype)
     color[:, :3] = np.clip(total, 0, 1)

@@ -1,0 +1,1 @@
+"""The window: ImGui renderer and input, panels, the command manipulation window."""

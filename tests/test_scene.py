@@ -1,0 +1,280 @@
+"""Scene files: the issue's example, GL defaults, round trips, and one test per kind of error."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import pytest
+from hypothesis import given
+from strategies import scenes
+
+from pv112demo.materials import presets
+from pv112demo.scene import (
+    Light,
+    Material,
+    Scene,
+    SceneError,
+    dumps_scene,
+    load_scene,
+    loads_scene,
+    save_scene,
+    validate_scene,
+)
+
+DATA = Path(__file__).parent / "data"
+
+
+def error_of(text: str, name: str = "bad.toml") -> str:
+    with pytest.raises(SceneError) as info:
+        loads_scene(text, name)
+    message = str(info.value)
+    assert "\n" not in message
+    assert message.startswith(name + ":")
+    return message
+
+
+# --- the example and the defaults ----------------------------------------------------------
+
+
+def test_issue_example_loads_as_written():
+    scene = load_scene(DATA / "example.toml")
+    assert scene.camera.eye == (0.0, 0.0, 3.0)
+    assert scene.camera.fovy == 60.0 and scene.camera.near == 0.5 and scene.camera.far == 8.0
+    (light,) = scene.lights
+    assert light.position == (-2.0, 2.0, 2.0, 1.0)
+    assert light.spot_direction == (1.0, -1.0, -1.0)
+    assert light.spot_exponent == 30.0 and light.spot_cutoff == 180.0
+    pewter = presets()["pewter"]
+    assert scene.material.ambient == pewter.ambient
+    assert scene.material.diffuse == pewter.diffuse
+    assert scene.material.shininess == pytest.approx(9.84615)
+    assert scene.material.emission == (0.0, 0.0, 0.0, 1.0)  # the file overrides the preset
+    assert scene.back_material.diffuse == presets()["ruby"].diffuse
+    assert scene.model.shape == "torus" and scene.model.normals == "analytic"
+    assert scene.shading.mode == "gouraud" and scene.shading.specular == "blinn"
+
+
+def test_empty_file_is_gl_defaults():
+    scene = loads_scene("")
+    assert scene == Scene()
+    (light,) = scene.lights
+    # Spec table 2.14 / Mesa light.c: GL_LIGHT0 is white from +z, directional.
+    assert light.position == (0.0, 0.0, 1.0, 0.0)
+    assert light.ambient == (0.0, 0.0, 0.0, 1.0)
+    assert light.diffuse == (1.0, 1.0, 1.0, 1.0) and light.specular == (1.0, 1.0, 1.0, 1.0)
+    assert light.spot_direction == (0.0, 0.0, -1.0)
+    assert light.spot_exponent == 0.0 and light.spot_cutoff == 180.0
+    assert light.attenuation == (1.0, 0.0, 0.0)
+    m = scene.material
+    assert m.ambient == (0.2, 0.2, 0.2, 1.0) and m.diffuse == (0.8, 0.8, 0.8, 1.0)
+    assert m.specular == (0.0, 0.0, 0.0, 1.0) and m.emission == (0.0, 0.0, 0.0, 1.0)
+    assert m.shininess == 0.0
+    assert scene.light_model.ambient == (0.2, 0.2, 0.2, 1.0)
+    assert not scene.light_model.local_viewer and not scene.light_model.two_side
+
+
+def test_lights_after_the_first_default_to_black_as_in_gl():
+    scene = loads_scene("[[lights]]\n[[lights]]\nposition = [1, 2, 3, 1]\n")
+    first, second = scene.lights
+    assert first.diffuse == (1.0, 1.0, 1.0, 1.0)
+    assert second.diffuse == (0.0, 0.0, 0.0, 1.0) and second.specular == (0.0, 0.0, 0.0, 1.0)
+    assert second.position == (1.0, 2.0, 3.0, 1.0)
+
+
+def test_no_lights_at_all():
+    assert loads_scene("lights = []").lights == []
+
+
+def test_preset_sets_ka_kd_ks_se_and_zeroes_ke():
+    m = loads_scene('[material]\npreset = "gold"').material
+    gold = presets()["gold"]
+    assert (m.ambient, m.diffuse, m.specular, m.shininess) == (
+        gold.ambient, gold.diffuse, gold.specular, gold.shininess)
+    assert m.emission == (0.0, 0.0, 0.0, 0.0)
+    assert m.matching_preset() == "gold"
+    m2 = loads_scene('[material]\npreset = "gold"\nshininess = 3').material
+    assert m2.shininess == 3.0 and m2.matching_preset() is None
+
+
+def test_every_csv_row_is_a_preset():
+    csv_lines = (Path(__file__).parents[1] / "pv112demo/data/materials.csv").read_text()
+    names = [line.split(",")[0] for line in csv_lines.splitlines()[1:] if line]
+    assert list(presets()) == names and len(names) == 29
+    # The tutor's 19 come first, shininess already in GL units (x128).
+    assert presets()["pewter"].shininess == pytest.approx(9.84615)
+    assert presets()["polished_silver"].shininess == pytest.approx(89.6, abs=1e-4)
+    assert all(0 <= p.shininess <= 128 for p in presets().values())
+
+
+# --- round trips ---------------------------------------------------------------------------
+
+
+def test_example_round_trip(tmp_path):
+    scene = load_scene(DATA / "example.toml")
+    out = save_scene(scene, tmp_path / "again.toml")
+    assert load_scene(out) == scene
+
+
+@given(scenes())
+def test_round_trip_any_valid_scene(scene):
+    assert loads_scene(dumps_scene(scene)) == scene
+    assert validate_scene(scene) == scene
+
+
+def test_model_path_is_relative_to_the_scene_file(tmp_path):
+    (tmp_path / "models").mkdir()
+    mesh = tmp_path / "models" / "ball.obj"
+    mesh.write_text("v 0 0 0\n")
+    (tmp_path / "s.toml").write_text('[model]\npath = "models/ball.obj"\n')
+    scene = load_scene(tmp_path / "s.toml")
+    assert scene.model.path == str(mesh.resolve())
+    sub = tmp_path / "elsewhere"
+    sub.mkdir()
+    save_scene(scene, sub / "copy.toml")
+    assert 'path = "../models/ball.obj"' in (sub / "copy.toml").read_text()
+    assert load_scene(sub / "copy.toml") == scene
+
+
+def test_save_never_overwrites_silently(tmp_path):
+    target = tmp_path / "mine.toml"
+    target.write_text("# my work\n")
+    with pytest.raises(SceneError, match="exists"):
+        save_scene(Scene(), target)
+    assert target.read_text() == "# my work\n"
+    save_scene(Scene(), target, overwrite=True)
+    assert load_scene(target) == Scene()
+    assert [p.name for p in tmp_path.iterdir()] == ["mine.toml"]  # no temporary left behind
+
+
+# --- one test per kind of bad file ---------------------------------------------------------
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(SceneError, match=r"nope\.toml: no such scene file"):
+        load_scene(tmp_path / "nope.toml")
+
+
+def test_directory_instead_of_file(tmp_path):
+    with pytest.raises(SceneError, match="is a directory"):
+        load_scene(tmp_path)
+
+
+def test_not_utf8(tmp_path):
+    p = tmp_path / "latin1.toml"
+    p.write_bytes(b"# caf\xe9\n")
+    with pytest.raises(SceneError, match="not UTF-8"):
+        load_scene(p)
+
+
+def test_toml_syntax_error_names_the_line():
+    msg = error_of("[camera]\neye = [0, 0, 3]\nfovy = = 60\n")
+    assert "TOML syntax error at line 3" in msg
+
+
+def test_unknown_top_level_key():
+    msg = error_of("[lihgts]\n")
+    assert "unknown key 'lihgts'" in msg and "did you mean 'lights'" in msg
+
+
+def test_unknown_key_in_a_table_is_never_ignored():
+    msg = error_of("[[lights]]\ndifuse = [1, 1, 1, 1]\n")
+    assert "unknown key 'difuse' in [lights[0]]" in msg and "did you mean 'diffuse'" in msg
+    assert "allowed: position, space" in msg
+
+
+def test_wrong_type():
+    msg = error_of('[light_model]\nlocal_viewer = 1\n')
+    assert "light_model.local_viewer = 1: not a boolean (allowed: true or false)" in msg
+    msg = error_of('[material]\nshininess = "high"\n')
+    assert 'material.shininess = "high": not a number (allowed: 0..128)' in msg
+    msg = error_of("[material]\nshininess = true\n")
+    assert "material.shininess = true: not a number" in msg
+
+
+def test_wrong_length():
+    msg = error_of("[[lights]]\nposition = [1, 2, 3]\n")
+    assert "lights[0].position = [1, 2, 3]: has 3 elements" in msg
+    assert "allowed: 4 numbers (x, y, z, w)" in msg
+
+
+def test_values_out_of_range():
+    msg = error_of("[[lights]]\nspot_cutoff = 95\n")
+    assert "lights[0].spot_cutoff = 95: out of range (allowed: 0..90, or 180 (180 = not a spot))" \
+        in msg
+    msg = error_of("[material]\ndiffuse = [0.5, 1.5, 0.5, 1]\n")
+    assert "material.diffuse = [0.5, 1.5, 0.5, 1]: element 1 (1.5) is out of range" in msg
+    msg = error_of("[[lights]]\nposition = [0, 0, 1, 2]\n")
+    assert "element 3 (2) is out of range" in msg and "0 directional, 0 < w <= 1" in msg
+    msg = error_of("[[lights]]\nattenuation = [1, -0.5, 0]\n")
+    assert "lights[0].attenuation" in msg and "element 1 (-0.5) is out of range" in msg
+    msg = error_of("[[lights]]\nspot_exponent = 129\n")
+    assert "lights[0].spot_exponent = 129: out of range (allowed: 0..128)" in msg
+    msg = error_of("[camera]\nfovy = 180\n")
+    assert "camera.fovy = 180: out of range (allowed: greater than 0 and less than 180)" in msg
+
+
+def test_nan_and_infinity():
+    msg = error_of("[material]\nshininess = nan\n")
+    assert "material.shininess = nan: NaN is not a value" in msg
+    msg = error_of("[[lights]]\nposition = [inf, 0, 0, 1]\n")
+    assert "lights[0].position = [inf, 0, 0, 1]: infinity is not a value" in msg
+
+
+def test_unknown_preset():
+    msg = error_of('[material]\npreset = "pewtre"\n')
+    assert 'material.preset = "pewtre": unknown (did you mean "pewter"?)' in msg
+    assert '"brass", "bronze"' in msg
+
+
+def test_unknown_modes():
+    msg = error_of('[shading]\nmode = "goraud"\n')
+    assert 'shading.mode = "goraud": unknown (did you mean "gouraud"?)' in msg
+    assert 'allowed: "gouraud", "phong", "flat", "toon"' in msg
+    msg = error_of('[shading]\nspecular = "cook-torrance"\n')
+    assert 'allowed: "blinn", "phong"' in msg
+    msg = error_of('[[lights]]\nspace = "object"\n')
+    assert 'allowed: "world", "eye"' in msg
+    msg = error_of('[model]\nshape = "donut"\n')
+    assert 'model.shape = "donut": unknown' in msg and '"torus"' in msg
+
+
+def test_more_than_eight_lights():
+    msg = error_of("[[lights]]\n" * 9)
+    assert "lights = \"<9 lights>\": too many lights (allowed: at most 8" in msg
+
+
+def test_degenerate_camera():
+    assert "camera.center = [0.0, 0.0, 3.0]: equals camera.eye" in error_of(
+        "[camera]\neye = [0, 0, 3]\ncenter = [0, 0, 3]\n")
+    assert "camera.up = [0.0, 0.0, 2.0]: is parallel to the view direction" in error_of(
+        "[camera]\nup = [0, 0, 2]\n")
+    assert "camera.far = 0.4: is not beyond near (0.5)" in error_of("[camera]\nfar = 0.4\n")
+
+
+def test_model_rules(tmp_path):
+    assert "given together with model.shape" in error_of(
+        '[model]\nshape = "torus"\npath = "x.obj"\n')
+    assert "a mesh file has no analytic normals" in error_of(
+        '[model]\npath = "x.obj"\nnormals = "analytic"\n')
+    assert "a built-in shape has no file normals" in error_of('[model]\nnormals = "file"\n')
+    msg = error_of('[model]\nshape = "torus"\ntessellation = [2, 28]\n')
+    assert "model.tessellation = [2, 28]: does not fit the shape" in msg
+    assert "sides 3..1024, rings 3..1024" in msg
+
+
+def test_not_a_table():
+    assert "camera = 3: not a table" in error_of("camera = 3\n")
+    assert "lights = 3: not an array of tables" in error_of("lights = 3\n")
+
+
+def test_toon_thresholds_must_descend():
+    assert "not descending" in error_of("[shading]\ntoon_thresholds = [0.2, 0.5, 0.9]\n")
+
+
+def test_validate_in_memory_scene():
+    scene = Scene(lights=[dataclasses.replace(Light(), spot_cutoff=120.0)])
+    with pytest.raises(SceneError, match=r"lights\[0\]\.spot_cutoff = 120\.0: out of range"):
+        validate_scene(scene)
+    assert validate_scene(Scene(material=Material.from_preset("jade"))).material.matching_preset() \
+        == "jade"
