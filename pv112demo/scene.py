@@ -379,8 +379,8 @@ class Light:
 
     @property
     def is_spot(self) -> bool:
-        """A positional light with a cone (cutoff other than 180)."""
-        return not self.is_directional and self.spot_cutoff != 180.0
+        """Whether the light has a cone (cutoff other than 180); directional lights too."""
+        return self.spot_cutoff != 180.0
 
 
 def _black_light() -> dict[str, Any]:

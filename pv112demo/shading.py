@@ -20,9 +20,9 @@ Edge cases (every one defined and finite; the tests pin them down):
 * **w -> 0**: a positional light's direction is ``normalize(P.xyz - w V)``, which never
   divides by w, so w = 1e-30 gives the direction of w = 0. The distance ``d = |P.xyz - w V| / w``
   may overflow to infinity, which makes the attenuation exactly 0, its true limit. GL's
-  definition is itself discontinuous at w = 0: a w = 0 light has no attenuation and no spot
-  (as in Mesa), so w -> 0 converges to the directional light only with attenuation (1, 0, 0)
-  and cutoff 180; otherwise to 1/Kc (Kl = Kq = 0) or 0, and a spot keeps its cone.
+  definition is itself discontinuous at w = 0: a w = 0 light has no distance attenuation, so
+  w -> 0 converges to the directional light when Kl = Kq = 0 and Kc = 1; otherwise to 1/Kc
+  (Kl = Kq = 0) or to 0 (the light fades away), while w = 0 gives 1.
 * **A light exactly at the point**: L is the zero vector, so n.L = 0, no diffuse and no
   specular; d = 0, so the attenuation is 1/Kc; the spot's cosine is 0, inside the cone only for
   cutoff 90 (and then 0^exponent: 1 for exponent 0, else 0).
@@ -31,8 +31,9 @@ Edge cases (every one defined and finite; the tests pin them down):
   (GL would divide by zero); the sum is then clamped as usual.
 * **Spot cutoff 0** lights only points exactly on the axis (cos >= 1); **cutoff 90** lights
   the half-space in front of the light (its cosine is exactly 0 here, not cos(pi/2) = 6e-17);
-  **exponent 128** is just a steep fall-off. Spot and attenuation apply only to positional
-  lights (as in Mesa: a directional light has neither).
+  **exponent 128** is just a steep fall-off. The spot applies to directional lights too
+  (spec 2.14.1 has no w condition on it, and Mesa agrees): their cone factor is the same at
+  every point. Distance attenuation applies only to positional lights.
 * **A zero spot direction** stays zero: the spot cosine is 0 everywhere.
 * **Blinn with L = -E** (light exactly behind the viewer's direction): H is the zero vector, so
   n.H = 0.
@@ -58,7 +59,8 @@ class LightInWorld:
     """A light as the shaders receive it: world-space position and spot direction.
 
     Attributes:
-        position: Homogeneous world-space position (w kept: never divided).
+        position: Homogeneous world-space position (w kept: never divided), scaled so its
+            largest component is 1.
         spot_direction: Unit world-space spot axis (zero if the scene's is zero).
         positional: w != 0 (decided on the exact float64 w).
         spot_cos_cutoff: cos(cutoff), exactly 0 at 90 and 1 at 0; -1 for 180 (not a spot).
@@ -105,6 +107,11 @@ def light_in_world(light: Light, scene: Scene) -> LightInWorld:
         to_world = eye_to_world(scene.camera)
         p = to_world @ p  # w is preserved: the light stays directional or positional
         s = to_world[:3, :3] @ s
+    # A homogeneous position may be scaled by any s > 0 without changing the light; scaling
+    # its largest component to 1 keeps a float32 copy (the shaders') from flushing w to 0.
+    scale = float(np.max(np.abs(p)))
+    if scale > 0.0:
+        p = p / scale
     k0, k1, k2 = light.attenuation
     return LightInWorld(
         position=p,
@@ -289,7 +296,7 @@ def _shade(scene: Scene, positions: np.ndarray, normals: np.ndarray,
 
         # spot: max(-L . S, 0)^exponent inside the cone, 0 outside, 1 for cutoff 180
         spot_cos = -np.sum(L * lw.spot_direction.astype(dtype), axis=1)
-        if not lw.positional or light.spot_cutoff == 180.0:
+        if light.spot_cutoff == 180.0:
             sp = np.ones(count, dtype=dtype)
         else:
             inside = spot_cos >= dtype(lw.spot_cos_cutoff)

@@ -32,3 +32,36 @@ def _strict_floats():
     old = np.seterr(all="raise")
     yield
     np.seterr(**old)
+
+
+@pytest.fixture(scope="session")
+def gl_context():
+    """One headless OpenGL context for the whole run (EGL; Mesa's llvmpipe is enough)."""
+    from pv112demo.gpu.headless import HeadlessError, create_context
+
+    try:
+        ctx = create_context()
+    except HeadlessError as e:
+        pytest.skip(str(e))
+    yield ctx
+    ctx.release()
+
+
+@pytest.fixture
+def ctx(gl_context):
+    """The GL context, checked for errors after each test (as moderngl's own tests do)."""
+    # Other tests make their own contexts current (ImGui's, the fixed-function oracle's).
+    gl_context.__enter__()
+    gl_context.error  # noqa: B018 - reading it clears a stale error from an earlier test
+    yield gl_context
+    assert gl_context.error == "GL_NO_ERROR"
+
+
+@pytest.fixture
+def headless(ctx):
+    """A headless renderer of the screen and world views on the shared context."""
+    from pv112demo.gpu.headless import HeadlessRenderer
+
+    r = HeadlessRenderer(ctx)
+    yield r
+    r.release()

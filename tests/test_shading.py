@@ -158,12 +158,19 @@ def test_spot_cutoff_0_lights_only_the_axis():
     assert shade(scene, at_angle(1e-3), UP_Z).spot[0, 0] == 0.0
 
 
-def test_spot_and_attenuation_do_not_apply_to_directional_lights():
-    light = Light(position=(0.0, 0.0, 1.0, 0.0), spot_cutoff=10.0, spot_direction=(1.0, 0, 0),
-                  attenuation=(4.0, 1.0, 1.0))
+def test_attenuation_does_not_apply_to_directional_lights_but_the_spot_does():
+    light = Light(position=(0.0, 0.0, 1.0, 0.0), attenuation=(4.0, 1.0, 1.0))
     r = shade(lit([light]), ORIGIN, UP_Z)
-    assert r.spot[0, 0] == 1.0 and r.attenuation[0, 0] == 1.0
+    assert r.attenuation[0, 0] == 1.0 and r.spot[0, 0] == 1.0
     assert r.color[0, :3] == pytest.approx([1.0] * 3)
+    # Spec 2.14.1 puts no w condition on the spot (and Mesa agrees): the light comes from +z,
+    # so the direction from the light is -z, 45 degrees from this spot axis.
+    spot = dataclasses.replace(light, spot_cutoff=60.0, spot_exponent=2.0,
+                               spot_direction=(1.0, 0.0, -1.0))
+    r = shade(lit([spot]), np.array([[0.0, 0.0, 0.0], [5.0, 5.0, -9.0]]), np.tile(UP_Z, (2, 1)))
+    assert r.spot[0] == pytest.approx([0.5, 0.5])  # cos(45)^2, the same everywhere
+    outside = dataclasses.replace(spot, spot_direction=(1.0, 0.0, 0.0))
+    assert shade(lit([outside]), ORIGIN, UP_Z).spot[0, 0] == 0.0
 
 
 def test_emission_and_global_ambient_and_sum_clamped():
@@ -263,7 +270,8 @@ def test_w_to_zero_converges_to_the_directional_light(direction):
     rng = np.random.default_rng(7)
     pts = rng.uniform(-3, 3, (200, 3))
     nrm = rng.normal(size=(200, 3))
-    base = Light(position=(*direction, 0.0), spot_exponent=50.0)
+    base = Light(position=(*direction, 0.0), spot_exponent=50.0, spot_cutoff=80.0,
+                 spot_direction=(-1.0, -1.0, -2.0))
     mat = matte(kd=0.7, ks=0.9, shininess=20.0)
     directional = shade(lit([base], mat), pts, nrm)
     for w in (1e-30, 1e-300, 5e-324):

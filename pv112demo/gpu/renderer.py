@@ -1,0 +1,156 @@
+"""Draws the scene's model with the program its feature key picks.
+
+Data flows one way: the scene picks the mesh (cached GPU buffers) and the program (cached per
+feature key), fills the uniforms, and the model is drawn with the view and projection the
+caller gives (the screen view's camera or the world view's outside camera). The lighting is
+always the scene's: in the world view the model shows the colours the scene's eye sees.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import moderngl
+import numpy as np
+
+from pv112demo.gpu.programs import (
+    UNLIT_MODES,
+    FeatureKey,
+    ProgramCache,
+    feature_key,
+    set_lighting_uniforms,
+)
+from pv112demo.meshes import Mesh, mesh_for_model
+from pv112demo.normals import normal_matrix
+from pv112demo.scene import Model, Scene
+from pv112demo.transforms import gl_bytes, model_matrix
+
+#: Interleaved vertex layout: position, normal, colour (white where the mesh has none).
+VERTEX_FORMAT = "3f 3f 4f"
+VERTEX_ATTRIBUTES = ("in_position", "in_normal", "in_color")
+
+
+class GpuMesh:
+    """A mesh in GPU buffers (float32), with one vertex array per program.
+
+    Attributes:
+        mesh: The CPU mesh it came from.
+        has_colors: Whether the mesh brought colours of its own.
+    """
+
+    def __init__(self, ctx: moderngl.Context, mesh: Mesh) -> None:
+        self.ctx = ctx
+        self.mesh = mesh
+        self.has_colors = mesh.colors is not None
+        colors = mesh.colors if mesh.colors is not None else np.ones((len(mesh.vertices), 4))
+        data = np.hstack([mesh.vertices, mesh.normals, colors]).astype("f4")
+        self.vbo = ctx.buffer(data.tobytes())
+        self.ibo = ctx.buffer(np.ascontiguousarray(mesh.faces, dtype="u4").tobytes())
+        self.vertex_count = 3 * len(mesh.faces)
+        self._vaos: dict[int, moderngl.VertexArray] = {}
+
+    def vao(self, prog: moderngl.Program) -> moderngl.VertexArray:
+        """The vertex array binding this mesh to ``prog`` (attributes it lacks are skipped)."""
+        vao = self._vaos.get(prog.glo)
+        if vao is None:
+            # Attributes the program does not read are skipped as padding bytes.
+            fmt = " ".join(f if name in prog else f"{4 * int(f[0])}x"
+                           for f, name in zip(VERTEX_FORMAT.split(), VERTEX_ATTRIBUTES))
+            names = [name for name in VERTEX_ATTRIBUTES if name in prog]
+            vao = self.ctx.vertex_array(prog, [(self.vbo, fmt, *names)], self.ibo,
+                                        index_element_size=4)
+            self._vaos[prog.glo] = vao
+        return vao
+
+    def release(self) -> None:
+        """Free the GPU buffers."""
+        for vao in self._vaos.values():
+            vao.release()
+        self._vaos.clear()
+        self.vbo.release()
+        self.ibo.release()
+
+
+@dataclass(frozen=True)
+class _MeshKey:
+    model: tuple
+    flat: bool
+
+
+def _model_key(model: Model) -> tuple:
+    return (model.shape, model.path, model.normals, model.tessellation)
+
+
+class Renderer:
+    """Owns the program cache and the model's GPU mesh; draws the model for a camera.
+
+    Attributes:
+        programs: The compile cache (one program per feature key).
+    """
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        self.ctx = ctx
+        self.programs = ProgramCache(ctx)
+        self._meshes: dict[_MeshKey, GpuMesh] = {}
+
+    def gpu_mesh(self, scene: Scene, flat: bool = False) -> GpuMesh:
+        """The scene model's mesh on the GPU (unindexed with face normals for flat shading)."""
+        key = _MeshKey(_model_key(scene.model), flat)
+        gm = self._meshes.get(key)
+        if gm is None:
+            # Only the current model (smooth and flat) is kept: switching models frees the old.
+            for old_key in [k for k in self._meshes if k.model != key.model]:
+                self._meshes.pop(old_key).release()
+            mesh = mesh_for_model(scene.model)
+            gm = GpuMesh(self.ctx, mesh.unindexed() if flat else mesh)
+            self._meshes[key] = gm
+        return gm
+
+    @staticmethod
+    def flat_mesh(scene: Scene, mode: str) -> bool:
+        """Whether ``mode`` draws the unindexed face-normal mesh (flat, and its G-buffer)."""
+        return mode == "flat" or (mode in UNLIT_MODES and scene.shading.mode == "flat")
+
+    def key_for(self, scene: Scene, mode: str | None = None, general: bool = False) -> FeatureKey:
+        """The feature key the scene draws with (mode overrides the scene's shading mode)."""
+        mode = mode or scene.shading.mode
+        mesh = self.gpu_mesh(scene, flat=self.flat_mesh(scene, mode))
+        return feature_key(scene, mode=mode, general=general,
+                           color_material=mesh.has_colors and scene.model.vertex_colors)
+
+    def draw_model(self, scene: Scene, view: np.ndarray, projection: np.ndarray,
+                   mode: str | None = None, general: bool = False,
+                   constant_color: tuple[float, ...] = (1.0, 1.0, 1.0, 1.0)) -> FeatureKey:
+        """Draw the model into the bound framebuffer.
+
+        Args:
+            scene: The scene (model, orientation, lights, materials, shading mode).
+            view: 4x4 world-to-eye matrix of the camera looking.
+            projection: 4x4 projection of that camera.
+            mode: Override the shading mode ("gbuffer", "constant" for tests and benchmarks).
+            general: Use the general program instead of the specialized one.
+            constant_color: The colour of the "constant" mode.
+
+        Returns:
+            The feature key that drew it.
+        """
+        mode = mode or scene.shading.mode
+        key = self.key_for(scene, mode, general)
+        prog = self.programs.get(key)
+        m = model_matrix(scene.model)
+        prog["model"].write(gl_bytes(m))
+        if "normal_matrix" in prog:
+            prog["normal_matrix"].write(np.ascontiguousarray(normal_matrix(m).T, "f4").tobytes())
+        prog["view_projection"].write(gl_bytes(projection @ view))
+        if "constant_color" in prog:
+            prog["constant_color"].value = tuple(constant_color)
+        set_lighting_uniforms(prog, scene, key)
+        self.gpu_mesh(scene, flat=self.flat_mesh(scene, mode)).vao(prog).render(moderngl.TRIANGLES)
+        return key
+
+    def release(self) -> None:
+        """Free programs and meshes."""
+        for gm in self._meshes.values():
+            gm.release()
+        self._meshes.clear()
+        self.programs.release()

@@ -1,0 +1,169 @@
+"""The two 3D views, each rendered offscreen at its on-screen size.
+
+* :func:`render_screen_view`: what the eye sees (``gluLookAt`` + ``gluPerspective`` of the
+  scene's camera, the scene's background);
+* :func:`render_world_view`: the scene from outside (the world view's orbit camera, black
+  background): the model lit exactly as the eye sees it, plus the gizmos of
+  :mod:`pv112demo.gpu.gizmos`.
+
+Both draw into a :class:`RenderTarget` (an RGBA8 texture and a depth buffer) that the window
+shows with ``imgui.image`` and that screenshots read back.
+"""
+
+from __future__ import annotations
+
+import math
+
+import moderngl
+import numpy as np
+
+from pv112demo.gpu.gizmos import build_gizmos
+from pv112demo.gpu.programs import load_source
+from pv112demo.gpu.renderer import Renderer
+from pv112demo.scene import Scene
+from pv112demo.transforms import gl_bytes, perspective, view_matrix, world_view_matrix
+
+WORLD_BACKGROUND = (0.0, 0.0, 0.0)
+WORLD_NEAR, WORLD_FAR = 0.05, 500.0
+
+
+class RenderTarget:
+    """An offscreen colour texture with a depth buffer, resized on demand."""
+
+    def __init__(self, ctx: moderngl.Context, size: tuple[int, int],
+                 color_format: str = "f1", attachments: int = 1) -> None:
+        self.ctx = ctx
+        self.color_format = color_format
+        self.attachments = attachments
+        self.size = (0, 0)
+        self.textures: list[moderngl.Texture] = []
+        self.depth: moderngl.Renderbuffer | None = None
+        self.fbo: moderngl.Framebuffer | None = None
+        self.resize(size)
+
+    @property
+    def texture(self) -> moderngl.Texture:
+        """The (first) colour texture."""
+        return self.textures[0]
+
+    def resize(self, size: tuple[int, int]) -> bool:
+        """Make the target ``size`` (width, height) pixels; returns whether it changed."""
+        size = (max(1, int(size[0])), max(1, int(size[1])))
+        if size == self.size:
+            return False
+        self._free()
+        self.size = size
+        self.textures = [self.ctx.texture(size, 4, dtype=self.color_format)
+                         for _ in range(self.attachments)]
+        for t in self.textures:
+            t.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        self.depth = self.ctx.depth_renderbuffer(size)
+        self.fbo = self.ctx.framebuffer(self.textures, self.depth)
+        return True
+
+    def read(self, attachment: int = 0) -> np.ndarray:
+        """The pixels, top row first: (H, W, 4) uint8 or float32."""
+        dtype = np.uint8 if self.color_format == "f1" else np.float32
+        data = self.fbo.read(components=4, attachment=attachment, dtype=self.color_format)
+        img = np.frombuffer(data, dtype=dtype).reshape(self.size[1], self.size[0], 4)
+        return img[::-1].copy()
+
+    def _free(self) -> None:
+        if self.fbo is not None and self.ctx.fbo is self.fbo:
+            # moderngl rebinds ctx.fbo after creating a framebuffer: it must not be a deleted
+            # one (GL_INVALID_OPERATION). Park on the default framebuffer (0) instead.
+            (self.ctx.screen or self.ctx.detect_framebuffer(0)).use()
+        for obj in [self.fbo, self.depth, *self.textures]:
+            if obj is not None:
+                obj.release()
+        self.textures, self.depth, self.fbo = [], None, None
+
+    def release(self) -> None:
+        """Free the GL objects."""
+        self._free()
+
+
+def screen_camera(scene: Scene, aspect: float) -> tuple[np.ndarray, np.ndarray]:
+    """(view, projection) of the scene's camera for a view of this aspect."""
+    cam = scene.camera
+    return view_matrix(cam), perspective(cam.fovy, aspect, cam.near, cam.far)
+
+
+def world_camera(scene: Scene, aspect: float) -> tuple[np.ndarray, np.ndarray]:
+    """(view, projection) of the outside camera."""
+    wv = scene.world_view
+    return world_view_matrix(wv), perspective(wv.fovy, aspect, WORLD_NEAR, WORLD_FAR)
+
+
+def _begin(target: RenderTarget, background: tuple[float, ...], alpha: float = 1.0) -> None:
+    ctx = target.ctx
+    target.fbo.use()
+    ctx.viewport = (0, 0, *target.size)
+    ctx.scissor = None
+    ctx.enable_only(moderngl.DEPTH_TEST)
+    ctx.depth_func = "<"
+    target.fbo.clear(*background[:3], alpha, depth=1.0)
+
+
+def render_screen_view(renderer: Renderer, scene: Scene, target: RenderTarget,
+                       mode: str | None = None, general: bool = False) -> None:
+    """Draw what the scene's eye sees into ``target``."""
+    if mode == "gbuffer":
+        _begin(target, (0.0, 0.0, 0.0), alpha=0.0)  # alpha 0 marks uncovered pixels
+    else:
+        _begin(target, scene.shading.background)
+    w, h = target.size
+    view, proj = screen_camera(scene, w / h)
+    renderer.draw_model(scene, view, proj, mode=mode, general=general)
+
+
+class WorldViewRenderer:
+    """Draws the world-space view: the model (if shown) and the gizmos."""
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        self.ctx = ctx
+        self.program = ctx.program(vertex_shader=load_source("gizmo.vert"),
+                                   fragment_shader=load_source("gizmo.frag"))
+        self.vbo = ctx.buffer(reserve=4096)
+
+    def _draw(self, rows: np.ndarray, primitive: int) -> None:
+        if not len(rows):
+            return
+        data = rows.tobytes()
+        if len(data) > self.vbo.size:
+            self.vbo.orphan(max(len(data), 2 * self.vbo.size))
+        self.vbo.write(data)
+        vao = self.ctx.vertex_array(self.program,
+                                    [(self.vbo, "3f 4f", "in_position", "in_color")])
+        vao.render(primitive, vertices=len(rows))
+        vao.release()
+
+    def render(self, renderer: Renderer, scene: Scene, target: RenderTarget,
+               screen_aspect: float) -> None:
+        """Draw the world view into ``target``; the frustum has the screen view's aspect."""
+        _begin(target, WORLD_BACKGROUND)
+        w, h = target.size
+        view, proj = world_camera(scene, w / h)
+        if scene.world_view.show_model:
+            renderer.draw_model(scene, view, proj)
+        inv = np.linalg.inv(view)
+        right, up = inv[:3, 0], inv[:3, 1]
+        # Labels keep a constant size on screen: scale with the distance to the origin.
+        size = 0.02 * scene.world_view.distance * math.tan(math.radians(scene.world_view.fovy)
+                                                            / 2.0) / math.tan(math.radians(30))
+        g = build_gizmos(scene, screen_aspect, right, up, label_size=size * 4)
+        self.program["view_projection"].write(gl_bytes(proj @ view))
+        ctx = self.ctx
+        self._draw(g.array("triangles"), moderngl.TRIANGLES)
+        self._draw(g.array("lines"), moderngl.LINES)
+        ctx.enable(moderngl.BLEND)
+        ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
+        target.fbo.depth_mask = False
+        self._draw(g.array("translucent"), moderngl.TRIANGLES)
+        target.fbo.depth_mask = True
+        ctx.disable(moderngl.BLEND)
+
+    def release(self) -> None:
+        """Free the GL objects."""
+        self.vbo.release()
+        self.program.release()

@@ -1,0 +1,8 @@
+// gizmo.frag: the gizmo's own colour (alpha blends the translucent near plane).
+
+in vec4 v_color;
+out vec4 frag_color;
+
+void main() {
+    frag_color = v_color;
+}

@@ -1,0 +1,48 @@
+// surface.vert: the model's vertex shader for every shading mode. Gouraud lights each vertex
+// here (front and back colour, as fixed-function GL does with two-sided lighting); the
+// per-fragment modes (phong, flat, toon) and the G-buffer pass the world position and normal
+// on. Defines: SHADING_GOURAUD | SHADING_PHONG | SHADING_FLAT | SHADING_TOON | SHADING_CONSTANT
+// | GBUFFER, plus lighting.glsl's.
+
+in vec3 in_position;
+in vec3 in_normal;
+#if COLOR_ATTRIBUTE
+in vec4 in_color;
+#endif
+
+uniform mat4 model;          // object -> world
+uniform mat3 normal_matrix;  // inverse transpose of model's 3x3, computed on the CPU
+uniform mat4 view_projection;
+
+#ifdef SHADING_GOURAUD
+#include "lighting.glsl"
+out vec4 v_front_color;
+out vec4 v_back_color;
+#else
+out vec3 v_position;
+#ifdef SHADING_FLAT
+flat out vec3 v_normal;      // the face normal (the mesh is unindexed)
+#else
+out vec3 v_normal;
+#endif
+out vec4 v_color;
+#endif
+
+void main() {
+    vec4 world = model * vec4(in_position, 1.0);
+    vec3 N = normal_matrix * in_normal;
+#if COLOR_ATTRIBUTE
+    vec4 color = in_color;
+#else
+    vec4 color = vec4(1.0);
+#endif
+#ifdef SHADING_GOURAUD
+    v_front_color = lighting(world.xyz, N, true, color);
+    v_back_color = TWO_SIDE_ON ? lighting(world.xyz, N, false, color) : v_front_color;
+#else
+    v_position = world.xyz;
+    v_normal = N;
+    v_color = color;
+#endif
+    gl_Position = view_projection * world;
+}

@@ -1,0 +1,115 @@
+"""The command line: headless screenshots, --print-shader, and one-line errors."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def run(*args: str, env: dict | None = None) -> subprocess.CompletedProcess:
+    full_env = {**os.environ, **(env or {})}
+    return subprocess.run([sys.executable, str(ROOT / "app.py"), *args], capture_output=True,
+                          text=True, cwd=ROOT, env=full_env, timeout=120)
+
+
+def assert_one_line_error(p: subprocess.CompletedProcess, *fragments: str) -> None:
+    assert p.returncode == 2, p.stderr
+    assert "Traceback" not in p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1, p.stderr
+    for fragment in fragments:
+        assert fragment in lines[0]
+
+
+def test_help():
+    p = run("--help")
+    assert p.returncode == 0
+    for flag in ("--demo", "--scene", "--screenshot", "--view", "--print-shader", "--size"):
+        assert flag in p.stdout
+
+
+@pytest.mark.gl
+def test_screenshot_is_deterministic(tmp_path):
+    a, b = tmp_path / "a.png", tmp_path / "b.png"
+    for out in (a, b):
+        p = run("--scene", "tests/data/three_lights_teapot.toml", "--screenshot", str(out),
+                "--size", "200x150")
+        assert p.returncode == 0, p.stderr
+    assert a.read_bytes() == b.read_bytes()
+    img = Image.open(a)
+    assert img.size == (200, 150) and img.mode == "RGB"
+    assert np.asarray(img).std() > 5  # a picture, not a blank
+
+
+@pytest.mark.gl
+def test_world_view_screenshot_of_a_demo(tmp_path):
+    out = tmp_path / "w.png"
+    p = run("--demo", "position", "--screenshot", str(out), "--view", "world", "--size",
+            "256x256")
+    assert p.returncode == 0, p.stderr
+    px = np.asarray(Image.open(out))
+    assert (px[..., 1] > 200).any()  # the green frustum edges
+
+
+@pytest.mark.gl
+def test_screenshot_never_overwrites_silently(tmp_path):
+    out = tmp_path / "mine.png"
+    out.write_bytes(b"precious")
+    p = run("--screenshot", str(out))
+    assert_one_line_error(p, "mine.png", "exists", "--overwrite")
+    assert out.read_bytes() == b"precious"
+    assert run("--screenshot", str(out), "--overwrite", "--size", "64x64").returncode == 0
+    assert Image.open(out).size == (64, 64)
+
+
+def test_unknown_flag():
+    assert_one_line_error(run("--bogus"), "unrecognized arguments: --bogus")
+
+
+def test_bad_flag_values():
+    assert_one_line_error(run("--view", "side"), "--view", "invalid choice")
+    assert_one_line_error(run("--size", "big", "--screenshot", "x.png"), "--size")
+    assert_one_line_error(run("--screenshot", "x.jpg"), "must end in .png")
+    assert_one_line_error(run("--ui-scale", "9"), "--ui-scale", "0.5..4")
+    assert_one_line_error(run("--screenshot", "/no/such/dir/x.png"), "no such directory")
+
+
+def test_bad_scene_file(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[[lights]]\nspot_cutoff = 120\n")
+    assert_one_line_error(run("--scene", str(bad), "--screenshot", str(tmp_path / "o.png")),
+                          "bad.toml", "lights[0].spot_cutoff = 120", "0..90, or 180")
+    assert_one_line_error(run("--scene", str(tmp_path / "none.toml")), "no such scene file")
+
+
+def test_bad_mesh_file(tmp_path):
+    (tmp_path / "broken.obj").write_text("this is not an obj file\n")
+    scene = tmp_path / "s.toml"
+    scene.write_text('[model]\npath = "broken.obj"\n')
+    p = run("--scene", str(scene), "--screenshot", str(tmp_path / "o.png"))
+    assert_one_line_error(p, "broken.obj")
+    assert not (tmp_path / "o.png").exists()
+
+
+def test_print_shader_shows_the_specialized_source():
+    p = run("--scene", "tests/data/spot_plane.toml", "--print-shader")
+    assert p.returncode == 0, p.stderr
+    out = p.stdout
+    assert "#define SHADING_PHONG" in out and "#define LIGHT_SPOT bool[](true)" in out
+    assert "#define LIGHT_ATTENUATED bool[](true)" in out
+    assert "vec4 lighting(" in out and '#include' not in out
+
+
+def test_no_display_says_how_to_render_headless():
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    p = subprocess.run([sys.executable, str(ROOT / "app.py")], capture_output=True, text=True,
+                       cwd=ROOT, env=env, timeout=60)
+    assert_one_line_error(p, "no display", "--screenshot")

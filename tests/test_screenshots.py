@@ -1,0 +1,81 @@
+"""Reference screenshots of the views (small tolerance; ``pytest --regenerate`` rewrites them).
+
+On a mismatch the rendered image and a diff image (differences x8) are written to
+``tests/failures/`` (git-ignored) so a person can look at them.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from pv112demo.scene import load_scene
+
+pytestmark = pytest.mark.gl
+
+HERE = Path(__file__).parent
+REFERENCE = HERE / "reference"
+FAILURES = HERE / "failures"
+ROOT = HERE.parent
+
+#: Per-pixel tolerance (8-bit units) and the share of pixels allowed beyond it: other Mesa
+#: versions may round a few edge pixels differently; a real change moves many.
+TOLERANCE = 3
+ALLOWED_OUTLIERS = 0.002
+
+CASES = {
+    "light_material": ROOT / "assets/scenes/light_material.toml",
+    "light_position": ROOT / "assets/scenes/light_position.toml",
+    "spot_plane": HERE / "data/spot_plane.toml",
+    "eye_space_light": HERE / "data/eye_space_light.toml",
+    "three_lights_teapot": HERE / "data/three_lights_teapot.toml",
+    "toon_torus": HERE / "data/toon_torus.toml",
+}
+
+
+def compare_with_reference(image: np.ndarray, name: str, regenerate: bool) -> None:
+    """Compare an RGB(A) image with tests/reference/<name>.png (or rewrite it)."""
+    rgb = np.ascontiguousarray(image[..., :3])
+    ref_path = REFERENCE / f"{name}.png"
+    if regenerate or not ref_path.exists():
+        REFERENCE.mkdir(exist_ok=True)
+        Image.fromarray(rgb).save(ref_path)
+        if not regenerate:
+            pytest.fail(f"no reference {ref_path.name}: written now, check it and commit it")
+        return
+    ref = np.asarray(Image.open(ref_path).convert("RGB"))
+    if ref.shape != rgb.shape:
+        pytest.fail(f"{name}: size {rgb.shape[1]}x{rgb.shape[0]}, reference "
+                    f"{ref.shape[1]}x{ref.shape[0]} (regenerate with --regenerate)")
+    diff = np.abs(rgb.astype(int) - ref.astype(int)).max(axis=2)
+    outliers = float((diff > TOLERANCE).mean())
+    if outliers > ALLOWED_OUTLIERS:
+        FAILURES.mkdir(exist_ok=True)
+        Image.fromarray(rgb).save(FAILURES / f"{name}.png")
+        Image.fromarray(np.clip(diff * 8, 0, 255).astype(np.uint8)).save(
+            FAILURES / f"{name}.diff.png")
+        pytest.fail(f"{name}: {outliers:.2%} of pixels differ by more than {TOLERANCE}/255 "
+                    f"(max {diff.max()}); see tests/failures/{name}.png and .diff.png")
+
+
+@pytest.mark.parametrize("view", ["screen", "world"])
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_reference_screenshot(headless, request, name, view):
+    scene = load_scene(CASES[name])
+    image = headless.render(scene, view, (256, 256))
+    compare_with_reference(image, f"{name}_{view}", request.config.getoption("--regenerate"))
+
+
+def test_reference_comparison_catches_a_change(headless, monkeypatch, tmp_path):
+    """The comparison is not vacuous: a moved light fails it."""
+    scene = load_scene(CASES["light_material"])
+    scene.lights[0].position = (2.0, 2.0, 2.0, 1.0)
+    image = headless.render(scene, "screen", (256, 256))
+    monkeypatch.setattr(sys.modules[__name__], "FAILURES", tmp_path)
+    with pytest.raises(pytest.fail.Exception, match="differ by more than"):
+        compare_with_reference(image, "light_material_screen", regenerate=False)
+    assert (tmp_path / "light_material_screen.diff.png").exists()
