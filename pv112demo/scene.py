@@ -623,26 +623,10 @@ class _Reader:
 
     def check(self, scene: Scene, shape_given: bool = False) -> None:
         """Rules that tie several values together."""
-        cam = scene.camera
-        view = tuple(c - e for c, e in zip(cam.center, cam.eye))
-        norm_view = math.sqrt(sum(v * v for v in view))
-        if norm_view <= 1e-9 * max(1.0, *map(abs, cam.eye)):
-            raise self.fail("camera.center", cam.center, "equals camera.eye",
-                            "a point other than the eye")
-        up_len = math.sqrt(sum(u * u for u in cam.up))
-        if up_len == 0.0:
-            raise self.fail("camera.up", cam.up, "is the zero vector", "a non-zero vector")
-        cross = (
-            cam.up[1] * view[2] - cam.up[2] * view[1],
-            cam.up[2] * view[0] - cam.up[0] * view[2],
-            cam.up[0] * view[1] - cam.up[1] * view[0],
-        )
-        if math.sqrt(sum(c * c for c in cross)) <= 1e-6 * up_len * norm_view:
-            raise self.fail("camera.up", cam.up, "is parallel to the view direction",
-                            "a vector not parallel to center - eye")
-        if cam.far <= cam.near:
-            raise self.fail("camera.far", cam.far, f"is not beyond near ({_fmt(cam.near)})",
-                            "far > near")
+        problem = camera_problem(scene.camera)
+        if problem is not None:
+            key, value, what, allowed = problem
+            raise self.fail(key, value, what, allowed)
         model = scene.model
         if model.path is not None and shape_given:
             raise self.fail("model.path", model.path, "given together with model.shape",
@@ -678,6 +662,31 @@ class _Reader:
         if not th[0] >= th[1] >= th[2]:
             raise self.fail("shading.toon_thresholds", th, "not descending",
                             "3 numbers in 0..1, first >= second >= third")
+
+
+def camera_problem(cam: Camera) -> tuple[str, Any, str, str] | None:
+    """Why a camera cannot be used (key, value, problem, allowed), or None if it can.
+
+    gluLookAt needs the eye away from the center and an up vector not along the view.
+    """
+    view = tuple(c - e for c, e in zip(cam.center, cam.eye))
+    norm_view = math.sqrt(sum(v * v for v in view))
+    if norm_view <= 1e-9 * max(1.0, *map(abs, cam.eye)):
+        return "camera.center", cam.center, "equals camera.eye", "a point other than the eye"
+    up_len = math.sqrt(sum(u * u for u in cam.up))
+    if up_len == 0.0:
+        return "camera.up", cam.up, "is the zero vector", "a non-zero vector"
+    cross = (
+        cam.up[1] * view[2] - cam.up[2] * view[1],
+        cam.up[2] * view[0] - cam.up[0] * view[2],
+        cam.up[0] * view[1] - cam.up[1] * view[0],
+    )
+    if math.sqrt(sum(c * c for c in cross)) <= 1e-6 * up_len * norm_view:
+        return ("camera.up", cam.up, "is parallel to the view direction",
+                "a vector not parallel to center - eye")
+    if cam.far <= cam.near:
+        return "camera.far", cam.far, f"is not beyond near ({_fmt(cam.near)})", "far > near"
+    return None
 
 
 def _toml_error_line(err: Exception) -> str:

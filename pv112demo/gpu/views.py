@@ -151,7 +151,7 @@ class WorldViewRenderer:
         # Labels keep a constant size on screen: scale with the distance to the origin.
         size = 0.02 * scene.world_view.distance * math.tan(math.radians(scene.world_view.fovy)
                                                             / 2.0) / math.tan(math.radians(30))
-        g = build_gizmos(scene, screen_aspect, right, up, label_size=size * 4)
+        g = build_gizmos(scene, screen_aspect, right, up, label_size=size * 2.5)
         self.program["view_projection"].write(gl_bytes(proj @ view))
         ctx = self.ctx
         self._draw(g.array("triangles"), moderngl.TRIANGLES)

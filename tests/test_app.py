@@ -1,0 +1,243 @@
+"""The whole window, headless (EGL, synthetic mouse and keys) and in a real window (Xvfb)."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from test_screenshots import compare_with_reference
+
+from pv112demo.scene import load_scene
+from pv112demo.ui.app import SETTLE_FRAMES, create_headless
+
+pytestmark = pytest.mark.gl
+ROOT = Path(__file__).resolve().parents[1]
+SIZE = (1280, 720)
+
+
+@pytest.fixture
+def app_factory():
+    made = []
+
+    def make(*argv: str, size=SIZE):
+        app = create_headless(list(argv), size)
+        made.append(app)
+        for _ in range(SETTLE_FRAMES):
+            app.render_frame()
+        return app
+
+    yield make
+    for app in made:
+        app.close()
+        app.wnd.destroy()
+
+
+def settle(app) -> None:
+    for _ in range(10):
+        if not app.wants_frame():
+            return
+        app.render_frame()
+
+
+def drag(app, x: float, y: float, x2: float, y2: float, steps: int = 10) -> None:
+    """Press at (x, y), move in steps to (x2, y2), release; a frame after each event."""
+    app.on_mouse_position_event(x, y, 0, 0)
+    app.render_frame()
+    app.on_mouse_press_event(x, y, 1)
+    app.render_frame()
+    for k in range(1, steps + 1):
+        px, py = x + (x2 - x) * k / steps, y + (y2 - y) * k / steps
+        app.on_mouse_position_event(px, py, 0, 0)
+        app.render_frame()
+    app.on_mouse_release_event(x2, y2, 1)
+    app.render_frame()
+    settle(app)
+
+
+def press(app, key) -> None:
+    app.on_key_event(key, app.keys.ACTION_PRESS, app.wnd.modifiers)
+    app.on_key_event(key, app.keys.ACTION_RELEASE, app.wnd.modifiers)
+    app.render_frame()
+    settle(app)
+
+
+def screen_pixels(app) -> np.ndarray:
+    return app.targets["screen"].read().astype(int)
+
+
+def center(rect):
+    return rect.x + rect.w / 2, rect.y + rect.h / 2
+
+
+def test_drag_a_command_window_number(app_factory):
+    app = app_factory("--demo", "material")
+    st = app.state
+    before = screen_pixels(app)
+    x, y = center(st.rects["material.diffuse.r"])
+    drag(app, x, y, x, y - 25)  # 25 pixels up: +0.01 each
+    assert st.scene.material.diffuse[0] == pytest.approx(0.43 + 0.25)
+    assert st.held is None
+    assert np.abs(screen_pixels(app) - before).max() > 20  # the torus got redder
+    assert "{  0.68 ," in app.code()
+
+
+def test_drag_a_material_slider(app_factory):
+    app = app_factory("--demo", "material")
+    st = app.state
+    press(app, app.keys.M)  # the material page, in the command window and the panel
+    before = screen_pixels(app)
+    r = st.rects["panel.shininess"]
+    y = r.y + r.h / 2
+    drag(app, r.x + 2, y, r.x + r.w - 1, y)  # the whole width of the slider: 0 .. 128
+    assert st.scene.material.shininess == pytest.approx(128.0)
+    drag(app, r.x + r.w - 1, y, r.x + 1, y)
+    assert st.scene.material.shininess == pytest.approx(0.0)
+    assert np.abs(screen_pixels(app) - before).max() > 20  # the highlight spread
+    press(app, app.keys.R)
+    assert st.scene == load_scene(ROOT / "assets/scenes/light_material.toml")
+    assert np.abs(screen_pixels(app) - before).max() <= 1
+
+
+def test_pages_and_swap_keys(app_factory):
+    app = app_factory("--demo", "material")
+    press(app, app.keys.S)
+    assert app.state.page == "spot" and "light0.spot_cutoff" in app.state.rects
+    press(app, app.keys.L)
+    assert app.state.page == "lmodel"
+    pos = app_factory("--demo", "position")
+    press(pos, pos.keys.S)
+    assert pos.state.scene.lights[0].space == "eye"
+    assert pos.code().splitlines()[1].startswith("glLightfv")
+
+
+def test_rotate_the_model_in_the_screen_view(app_factory):
+    app = app_factory("--demo", "material")
+    before = screen_pixels(app)
+    x, y = center(app.state.rects["view.screen"])
+    drag(app, x, y, x + 60, y)
+    q1 = app.state.scene.model.orientation
+    drag(app, x, y, x + 60, y)
+    q2 = app.state.scene.model.orientation
+    assert q1 != (1.0, 0.0, 0.0, 0.0) and q2 != q1  # the second drag adds to the first
+    assert np.abs(screen_pixels(app) - before).max() > 20
+
+
+def test_orbit_the_world_view(app_factory):
+    app = app_factory("--demo", "position")
+    yaw = app.state.scene.world_view.yaw
+    x, y = center(app.state.rects["view.world"])
+    drag(app, x, y, x + 50, y)
+    assert app.state.scene.world_view.yaw == pytest.approx(yaw + 20.0, abs=1.0)
+
+
+def test_idle_window_draws_no_frames(app_factory):
+    app = app_factory("--demo", "material")
+    settle(app)
+    drawn = app.frames
+    for _ in range(50):  # the main loop asks this before every frame
+        if app.wants_frame():
+            app.render_frame()
+    assert app.frames == drawn
+    app.on_mouse_position_event(10, 10, 1, 1)
+    assert app.wants_frame()
+
+
+def test_views_are_rendered_only_when_the_scene_changes(app_factory, monkeypatch):
+    app = app_factory("--demo", "material")
+    calls = []
+    import pv112demo.ui.app as app_module
+
+    real = app_module.render_screen_view
+    monkeypatch.setattr(app_module, "render_screen_view",
+                        lambda *a, **k: (calls.append(1), real(*a, **k)))
+    app.on_mouse_position_event(300, 300, 1, 1)  # hover: ImGui redraws, the view does not
+    app.render_frame()
+    app.render_frame()
+    assert calls == []
+    app.state.rotate_model(5, 0)
+    app.render_frame()
+    assert calls == [1]
+
+
+def test_views_render_at_their_on_screen_size(app_factory):
+    app = app_factory("--demo", "material", size=(1000, 700))
+    r = app.state.rects["view.screen"]
+    assert app.targets["screen"].size == (int(r.w), int(r.h))
+    big = app_factory("--demo", "material", size=(1600, 1000))
+    assert big.targets["screen"].size[0] > app.targets["screen"].size[0]
+
+
+@pytest.mark.parametrize("demo", ["material", "position"])
+def test_reference_window_screenshot(app_factory, request, demo):
+    app = app_factory("--demo", demo)
+    compare_with_reference(app.read_window(), f"window_{demo}",
+                           request.config.getoption("--regenerate"))
+
+
+@pytest.mark.xvfb
+@pytest.mark.parametrize("demo", ["material", "position"])
+def test_real_window_under_xvfb(tmp_path, demo):
+    if shutil.which("xvfb-run") is None or shutil.which("xdotool") is None:
+        pytest.skip("xvfb-run or xdotool not installed (apt-get install xvfb xdotool)")
+    p = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1400x900x24", sys.executable,
+                        str(ROOT / "tests" / "xvfb_smoke.py"), str(tmp_path), demo],
+                       capture_output=True, text=True, timeout=240)
+    assert p.returncode == 0, p.stderr
+    result = json.loads(p.stdout.strip().splitlines()[-1])
+    assert result["window"], result
+    assert result["returncode"] == 0, result["stderr"]
+    assert result["std"] > 10  # a picture, not a blank screen
+    # frames: the start-up ones and a few after the mouse and Esc; none while idle
+    assert result["frames"] is not None and result["frames"] < 40, result
+
+
+def test_ui_scale_for_a_projector(app_factory):
+    small = app_factory("--demo", "material")
+    big = app_factory("--demo", "material", "--ui-scale", "1.5")
+    # the panel's text and widgets grow (the command window's font fits its width instead)
+    assert big.state.rects["tab.Light"].h > 1.3 * small.state.rects["tab.Light"].h
+    big.state.ui_scale = 2.0  # the panel's slider
+    big.render_frame()
+    assert imgui_font_scale() == pytest.approx(2.0)
+
+
+def imgui_font_scale() -> float:
+    from imgui_bundle import imgui
+
+    return imgui.get_style().font_scale_main
+
+
+def test_save_load_and_screenshots(app_factory, tmp_path):
+    app = app_factory("--demo", "material")
+    app.state.rotate_model(30, 10)
+    scene = app.state.scene.copy()
+    assert app.save(tmp_path / "mine.txt") == "the file name must end in .toml"
+    assert app.save(tmp_path / "mine.toml") is None
+    assert load_scene(tmp_path / "mine.toml") == scene
+    app.state.reset()
+    assert app.load(tmp_path / "mine.toml") is None
+    assert app.state.scene == scene
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[camera]\nfovy = 500\n")
+    assert "camera.fovy = 500" in app.load(bad)
+    assert app.state.scene == scene  # a bad file changes nothing
+    assert app.screenshot("screen", tmp_path / "s.png") is None
+    assert app.screenshot("window", tmp_path / "w.png") is None
+    app.render_frame()
+    from PIL import Image
+
+    assert Image.open(tmp_path / "s.png").size == app.targets["screen"].size
+    assert Image.open(tmp_path / "w.png").size == SIZE
+
+
+def test_open_a_mesh_file(app_factory, tmp_path):
+    app = app_factory("--demo", "position")
+    assert "no.obj" in app.open_mesh(tmp_path / "no.obj")
+    assert app.open_mesh(ROOT / "assets/models/flat_cube.obj") is None
+    app.render_frame()
+    assert app.state.scene.model.path.endswith("flat_cube.obj")

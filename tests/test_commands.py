@@ -1,0 +1,169 @@
+"""The command window's text: the tutors' lines, always equal to the state."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+
+from pv112demo.scene import Light, Material, load_scene
+from pv112demo.ui.commands import cells, command_text, format_value
+
+MATERIAL_TOP = """\
+GLfloat light_pos[] = { -2.00 ,  2.00 ,  2.00 ,  1.00 };
+GLfloat light_Ka[]  = {  0.00 ,  0.00 ,  0.00 ,  1.00 };
+GLfloat light_Kd[]  = {  1.00 ,  1.00 ,  1.00 ,  1.00 };
+GLfloat light_Ks[]  = {  1.00 ,  1.00 ,  1.00 ,  1.00 };
+glLightfv(GL_LIGHT0, GL_POSITION, light_pos);
+glLightfv(GL_LIGHT0, GL_AMBIENT, light_Ka);
+glLightfv(GL_LIGHT0, GL_DIFFUSE, light_Kd);
+glLightfv(GL_LIGHT0, GL_SPECULAR, light_Ks);
+"""
+
+MATERIAL_PAGE = """\
+GLfloat material_Ka[] = {  0.11 ,  0.06 ,  0.11 ,  1.00 };
+GLfloat material_Kd[] = {  0.43 ,  0.47 ,  0.54 ,  1.00 };
+GLfloat material_Ks[] = {  0.33 ,  0.33 ,  0.52 ,  1.00 };
+GLfloat material_Ke[] = {  0.00 ,  0.00 ,  0.00 ,  0.00 };
+GLfloat material_Se = 10 ;
+glMaterialfv(GL_FRONT, GL_AMBIENT, material_Ka);
+glMaterialfv(GL_FRONT, GL_DIFFUSE, material_Kd);
+glMaterialfv(GL_FRONT, GL_SPECULAR, material_Ks);
+glMaterialfv(GL_FRONT, GL_EMISSION, material_Ke);
+glMaterialf(GL_FRONT, GL_SHININESS, material_Se);"""
+
+SPOT_PAGE = """\
+GLfloat spot_direction[] = {  1.00 , -1.00 , -1.00 };
+GLint spot_exponent = 30 ,    spot_cutoff = 180 ;
+glLightfv(GL_LIGHT0, GL_SPOT_DIRECTION, spot_direction);
+glLighti(GL_LIGHT0, GL_SPOT_EXPONENT, spot_exponent);
+glLighti(GL_LIGHT0, GL_SPOT_CUTOFF, spot_cutoff);
+GLfloat Kc = 1.00 , Kl = 0.00 , Kq = 0.00 ;
+glLightf(GL_LIGHT0, GL_CONSTANT_ATTENUATION, Kc);
+glLightf(GL_LIGHT0, GL_LINEAR_ATTENUATION, Kl);
+glLightf(GL_LIGHT0, GL_QUADRATIC_ATTENUATION, Kq);"""
+
+LMODEL_PAGE = """\
+GLfloat lmodel_Ka[] = {  0.20 ,  0.20 ,  0.20 ,  1.00 };
+glLightModelfv(GL_LIGHT_MODEL_AMBIENT, lmodel_Ka);
+glLightModelf(GL_LIGHT_MODEL_LOCAL_VIEWER, 0.0 );
+glLightModelf(GL_LIGHT_MODEL_TWO_SIDE, 0.0 );"""
+
+POSITION = """\
+GLfloat pos[4] = {  1.50 ,  1.00 ,  1.00 ,  0.00 };
+        gluLookAt( 0.00 , 0.00 , 2.00 ,   <- eye
+                   0.00 , 0.00 , 0.00 ,   <- center
+                   0.00 , 1.00 , 0.00 );  <- up
+glLightfv(GL_LIGHT0, GL_POSITION, pos);"""
+
+POSITION_SWAPPED = """\
+GLfloat pos[4] = {  1.50 ,  1.00 ,  1.00 ,  1.00 };
+glLightfv(GL_LIGHT0, GL_POSITION, pos);
+        gluLookAt( 0.00 , 0.00 , 2.00 ,   <- eye
+                   0.00 , 0.00 , 0.00 ,   <- center
+                   0.00 , 1.00 , 0.00 );  <- up"""
+
+
+@pytest.fixture
+def material_scene():
+    return load_scene("assets/scenes/light_material.toml")
+
+
+@pytest.fixture
+def position_scene():
+    return load_scene("assets/scenes/light_position.toml")
+
+
+@pytest.mark.parametrize("page,expected", [("material", MATERIAL_PAGE), ("spot", SPOT_PAGE),
+                                           ("lmodel", LMODEL_PAGE)])
+def test_light_material_pages_at_start_up(material_scene, page, expected):
+    assert command_text(material_scene, "material", page) == MATERIAL_TOP + expected
+
+
+def test_light_positioning_at_start_up(position_scene):
+    assert command_text(position_scene, "position") == POSITION
+
+
+def test_swapped_light_positioning_reorders_the_calls(position_scene):
+    light = position_scene.lights[0]
+    position_scene.lights[0] = dataclasses.replace(light, space="eye",
+                                                   position=(1.5, 1.0, 1.0, 1.0))
+    assert command_text(position_scene, "position") == POSITION_SWAPPED
+
+
+def test_text_follows_every_change(material_scene):
+    s = material_scene
+    s.lights[0] = dataclasses.replace(s.lights[0], position=(0.5, 2.0, 2.0, 0.0),
+                                      spot_cutoff=45.0, attenuation=(1.0, 0.25, 0.0))
+    s.material = dataclasses.replace(s.material, shininess=64.0, diffuse=(1.0, 0.0, 0.5, 1.0))
+    s.light_model = dataclasses.replace(s.light_model, local_viewer=True)
+    text = command_text(s, "material", "material")
+    assert "GLfloat light_pos[] = {  0.50 ,  2.00 ,  2.00 ,  0.00 };" in text
+    assert "GLfloat material_Kd[] = {  1.00 ,  0.00 ,  0.50 ,  1.00 };" in text
+    assert "GLfloat material_Se = 64 ;" in text
+    spot = command_text(s, "material", "spot")
+    assert "GLint spot_exponent = 30 ,    spot_cutoff = 45 ;" in spot
+    assert "GLfloat Kc = 1.00 , Kl = 0.25 , Kq = 0.00 ;" in spot
+    assert "glLightModelf(GL_LIGHT_MODEL_LOCAL_VIEWER, 1.0 );" in command_text(s, "material",
+                                                                                "lmodel")
+
+
+def test_exact_values_are_shown_exactly(material_scene):
+    s = material_scene
+    s.material = Material.from_preset("pewter")
+    s.lights[0] = dataclasses.replace(s.lights[0], position=(-2.0, 2.0, 2.0, 0.537))
+    text = command_text(s, "material", "material")
+    assert "{  0.105882 ,  0.058824 ,  0.113725 ,  1.00 }" not in text  # no fake alignment
+    assert "0.105882" in text and "0.058824" in text and "9.84615" in text
+    assert "0.537 };" in text
+    s.lights[0] = dataclasses.replace(s.lights[0], spot_exponent=2.5)
+    spot = command_text(s, "material", "spot")
+    assert "GLfloat spot_exponent = 2.5" in spot and "glLightf(GL_LIGHT0, GL_SPOT_EXPONENT" in spot
+
+
+def test_back_material_lines_with_two_sided_lighting(material_scene):
+    material_scene.light_model.two_side = True
+    text = command_text(material_scene, "material", "material")
+    assert "GLfloat back_Kd[] =" in text and "glMaterialfv(GL_BACK, GL_DIFFUSE, back_Kd);" in text
+
+
+def test_comments_say_what_plain_gl_would_not(material_scene):
+    s = material_scene
+    s.lights.append(Light(position=(1, 1, 1, 1)))
+    s.shading.mode = "phong"
+    s.shading.specular = "phong"
+    text = command_text(s, "material", "material")
+    assert "/* also enabled: GL_LIGHT1" in text
+    assert "per fragment (Phong shading)" in text and "(R.Eye)^Se" in text
+    assert "glLightfv(GL_LIGHT1" in command_text(s, "material", "material", light_index=1)
+
+
+def test_cells_read_and_write_the_scene(material_scene):
+    s = material_scene
+    c = cells(s, "material", "spot")
+    assert c["light0.spot_cutoff"].get(s) == 180.0
+    c["light0.spot_direction.y"].set(s, 0.25)
+    assert s.lights[0].spot_direction == (1.0, 0.25, -1.0)
+    c["light0.attenuation.Kq"].set(s, 0.5)
+    assert s.lights[0].attenuation == (1.0, 0.0, 0.5)
+
+
+def test_drag_semantics():
+    s = load_scene("assets/scenes/light_material.toml")
+    c = cells(s, "material", "spot")
+    cutoff = c["light0.spot_cutoff"]
+    assert cutoff.drag_value(180.0, -1) == 90.0      # one pixel down from "off"
+    assert cutoff.drag_value(80.0, 11) == 180.0      # past 90: off
+    assert cutoff.drag_value(10.0, -50) == 0.0       # clamped
+    kd = cells(s, "material", "material")["material.diffuse.r"]
+    assert kd.drag_value(0.43, 30) == 0.73           # 0.01 per pixel, snapped
+    assert kd.drag_value(0.43, 100) == 1.0
+    w = cells(s, "material", "material")["light0.position.w"]
+    assert w.drag_value(1.0, -1) == 0.0 and w.drag_value(0.537, 1) == 1.0
+
+
+def test_format_value():
+    assert format_value(-2.0) == "-2.00"
+    assert format_value(0.105882) == "0.105882"
+    assert format_value(10.0, "whole") == "10" and format_value(9.84615, "whole") == "9.84615"
+    assert format_value(1.0, "flag") == "1.0"

@@ -1,0 +1,65 @@
+"""Run inside ``xvfb-run``: start the app in a real window, let it draw, screenshot, press Esc.
+
+Prints one JSON line: the app's exit code, whether the window appeared, the screenshot's
+path and statistics, and how many frames the app drew (PV112DEMO_FRAME_LOG).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from PIL import ImageGrab
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def xdotool(*args: str) -> str:
+    return subprocess.run(["xdotool", *args], capture_output=True, text=True,
+                          timeout=20).stdout.strip()
+
+
+def main(out_dir: str, demo: str) -> None:
+    out = Path(out_dir)
+    frame_log = out / f"frames-{demo}.txt"
+    env = {**os.environ, "PV112DEMO_FRAME_LOG": str(frame_log)}
+    proc = subprocess.Popen([sys.executable, str(ROOT / "app.py"), "--demo", demo, "--size",
+                             "1280x720"], cwd=ROOT, env=env, stderr=subprocess.PIPE, text=True)
+    window = ""
+    deadline = time.time() + 60
+    while time.time() < deadline and not window and proc.poll() is None:
+        window = xdotool("search", "--name", "PV112 lighting tutor").split("\n")[0]
+        time.sleep(0.5)
+    result = {"window": bool(window)}
+    if window:
+        time.sleep(3.0)  # let it draw, then stay idle
+        shot = out / f"xvfb-{demo}.png"
+        img = ImageGrab.grab(xdisplay=os.environ["DISPLAY"])
+        img.save(shot)
+        px = np.asarray(img.convert("RGB")).astype(float)
+        result.update(screenshot=str(shot), std=float(px.std()), size=list(img.size))
+        idle_start = frame_log.exists()
+        time.sleep(2.0)  # idle: nothing should be drawn now
+        xdotool("mousemove", "400", "300")
+        xdotool("windowactivate", "--sync", window)
+        xdotool("key", "--window", window, "Escape")
+        result["idle_log_written_early"] = idle_start
+    try:
+        _, err = proc.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        _, err = proc.communicate()
+        result["killed"] = True
+    result["returncode"] = proc.returncode
+    result["stderr"] = err[-2000:]
+    result["frames"] = int(frame_log.read_text()) if frame_log.exists() else None
+    print(json.dumps(result))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], sys.argv[2])
