@@ -103,7 +103,7 @@ def _print_shader(args: argparse.Namespace) -> int:
     from pv112demo.meshes import mesh_for_model
 
     scene = scene_from_args(args)
-    mesh = mesh_for_model(scene.model)
+    mesh = mesh_for_model(scene.model, scene.shading.mode)
     key = feature_key(scene, color_material=mesh.colors is not None and scene.model.vertex_colors)
     vs, fs = program_sources(key)
     print(f"// feature key: {key.describe()}")

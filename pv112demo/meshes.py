@@ -889,13 +889,14 @@ def _file_cached(path: str, mtime_ns: int, size: int, normals: str) -> Mesh:
     return load_mesh_file(path, normals)
 
 
-def mesh_for_model(model: Model) -> Mesh:
+def mesh_for_model(model: Model, mode: str = "gouraud") -> Mesh:
     """The mesh a scene's model draws, with its normals mode applied; cached.
 
     Shapes: "auto" and "analytic" give the exact normals; "average" / "area" / "angle" are
     computed on the welded mesh. Files: see :func:`load_mesh_file`. The result is shared with
     every other caller asking for the same model (arrays read-only): never mutate it.
     ``model.vertex_colors`` is the renderer's switch; the mesh keeps its colours either way.
+    ``mode`` (the shading mode) picks the default tessellation when the model has none.
 
     Raises:
         MeshError: as :func:`build_shape` and :func:`load_mesh_file`; also "file" normals
@@ -905,7 +906,7 @@ def mesh_for_model(model: Model) -> Mesh:
         if model.normals not in SHAPE_NORMALS:
             raise MeshError(f"{model.shape}: normals = '{model.normals}' is not allowed for a "
                             f"built-in shape (allowed: {', '.join(SHAPE_NORMALS)})")
-        tess = tuple(int(t) for t in model.tessellation_or_default())
+        tess = tuple(int(t) for t in model.tessellation_or_default(mode))
         return _shape_cached(model.shape, tess, model.normals)
     path = Path(model.path).expanduser()
     try:

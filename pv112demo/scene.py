@@ -52,28 +52,32 @@ class ShapeInfo:
 
     Attributes:
         params: What each tessellation number means, for messages and the UI.
-        default: The default tessellation.
+        default: The default tessellation (the tutors' look, per-vertex lighting).
         low: Smallest allowed value of each number.
         high: Largest allowed value of each number.
+        fragment_default: The default for per-fragment (phong) shading: the coarsest
+            tessellation whose picture is within 1/255 of the exact surface (BENCHMARKS.md);
+            measured for the torus and the sphere, the other shapes keep ``default``.
     """
 
     params: tuple[str, ...]
     default: tuple[int, ...]
     low: tuple[int, ...]
     high: tuple[int, ...]
+    fragment_default: tuple[int, ...] | None = None
 
 
 #: The built-in shapes, with their tessellation (see :mod:`pv112demo.meshes`).
 SHAPES: dict[str, ShapeInfo] = {
-    "torus": ShapeInfo(("sides", "rings"), (28, 28), (3, 3), (1024, 1024)),
-    "sphere": ShapeInfo(("slices", "stacks"), (32, 16), (3, 2), (2048, 1024)),
+    "torus": ShapeInfo(("sides", "rings"), (28, 28), (3, 3), (1024, 1024), (256, 256)),
+    "sphere": ShapeInfo(("slices", "stacks"), (32, 16), (3, 2), (2048, 1024), (256, 128)),
     "icosphere": ShapeInfo(("subdivisions",), (3,), (0,), (7,)),
     "cube": ShapeInfo(("divisions",), (1,), (1,), (512,)),
     "plane": ShapeInfo(("x_divisions", "y_divisions"), (32, 32), (1, 1), (1024, 1024)),
     "cylinder": ShapeInfo(("slices", "stacks"), (32, 1), (3, 1), (2048, 1024)),
     "cone": ShapeInfo(("slices", "stacks"), (32, 1), (3, 1), (2048, 1024)),
     "teapot": ShapeInfo(("patch_divisions",), (8,), (1,), (64,)),
-    "soccer": ShapeInfo(("subdivisions",), (3,), (0,), (6,)),
+    "soccer": ShapeInfo(("subdivisions",), (2,), (0,), (6,)),
 }
 
 
@@ -435,9 +439,18 @@ class Model:
                              "use the mesh's own colours where it has them (GL_COLOR_MATERIAL, "
                              "ambient and diffuse)")
 
-    def tessellation_or_default(self) -> tuple[int, ...]:
-        """The tessellation to use: the scene's, else the shape's default."""
-        return self.tessellation if self.tessellation is not None else SHAPES[self.shape].default
+    def tessellation_or_default(self, mode: str = "gouraud") -> tuple[int, ...]:
+        """The tessellation to use: the scene's, else the shape's default for the mode.
+
+        Per-fragment (phong) shading gets the finer ``fragment_default`` chosen from the
+        benchmark's error-against-time front; the other modes keep the tutors' look.
+        """
+        if self.tessellation is not None:
+            return self.tessellation
+        info = SHAPES[self.shape]
+        if mode == "phong" and info.fragment_default is not None:
+            return info.fragment_default
+        return info.default
 
 
 TOON_THRESHOLDS = (0.95, 0.5, 0.25)

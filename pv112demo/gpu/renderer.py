@@ -77,8 +77,9 @@ class _MeshKey:
     flat: bool
 
 
-def _model_key(model: Model) -> tuple:
-    return (model.shape, model.path, model.normals, model.tessellation)
+def _model_key(model: Model, mode: str) -> tuple:
+    tess = model.tessellation_or_default(mode) if model.path is None else None
+    return (model.shape, model.path, model.normals, tess)
 
 
 class Renderer:
@@ -95,13 +96,13 @@ class Renderer:
 
     def gpu_mesh(self, scene: Scene, flat: bool = False) -> GpuMesh:
         """The scene model's mesh on the GPU (unindexed with face normals for flat shading)."""
-        key = _MeshKey(_model_key(scene.model), flat)
+        key = _MeshKey(_model_key(scene.model, scene.shading.mode), flat)
         gm = self._meshes.get(key)
         if gm is None:
             # Only the current model (smooth and flat) is kept: switching models frees the old.
             for old_key in [k for k in self._meshes if k.model != key.model]:
                 self._meshes.pop(old_key).release()
-            mesh = mesh_for_model(scene.model)
+            mesh = mesh_for_model(scene.model, scene.shading.mode)
             gm = GpuMesh(self.ctx, mesh.unindexed() if flat else mesh)
             self._meshes[key] = gm
         return gm

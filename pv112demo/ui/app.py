@@ -187,8 +187,10 @@ class TutorApp(mglw.WindowConfig):
         flags = (imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize
                  | imgui.WindowFlags_.no_collapse | imgui.WindowFlags_.no_saved_settings)
         for name in ("screen", "world"):
+            # The image covers the window: no background to blend under it (pixels cost).
             self._window(rects[name], LABELS[name], flags | imgui.WindowFlags_.no_scrollbar
-                         | imgui.WindowFlags_.no_scroll_with_mouse,
+                         | imgui.WindowFlags_.no_scroll_with_mouse
+                         | imgui.WindowFlags_.no_background,
                          lambda name=name: self.draw_view(name, rects))
         title = LABELS["commands"]
         if st.demo == "material":

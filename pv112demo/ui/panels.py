@@ -288,14 +288,14 @@ def shading_page(state: AppState, open_mesh: Callable[[], None], info: str) -> N
     tip("A built-in shape, or a mesh file (OBJ, STL, PLY, OFF, GLB)")
     if model.path is None:
         info_shape = SHAPES[model.shape]
-        tess = list(model.tessellation_or_default())
+        tess = list(model.tessellation_or_default(scene.shading.mode))
         for n, name in enumerate(info_shape.params):
             hi = min(info_shape.high[n], 256)
             changed, v = imgui.slider_int(name, tess[n], info_shape.low[n], hi)
             tip("Tessellation: more vertices show per-vertex lighting (Gouraud) better")
             if changed:
                 tess[n] = v
-        if tuple(tess) != model.tessellation_or_default():
+        if tuple(tess) != model.tessellation_or_default(scene.shading.mode):
             model = _replace(model, tessellation=tuple(tess))
     modes = SHAPE_MESH_NORMALS if model.path is None else FILE_MESH_NORMALS
     current = model.normals if model.normals in modes else "auto"
