@@ -28,7 +28,7 @@ import numpy as np
 from pv112demo.gpu.headless import HeadlessRenderer
 from pv112demo.gpu.views import RenderTarget, render_screen_view
 from pv112demo.groundtruth import GroundTruth, ground_truth
-from pv112demo.scene import Light, Model, Scene, load_scene
+from pv112demo.scene import SHAPES, Light, Model, Scene, load_scene
 from pv112demo.shading import shade
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -64,7 +64,7 @@ class Row:
 
 
 def tessellation_for(shape: str, n: int) -> tuple[int, int]:
-    """n segments around; the sphere gets n / 2 stacks so its quads stay square."""
+    """The tessellation of n segments around (the sphere: n / 2 stacks, square quads)."""
     return (n, n) if shape == "torus" else (n, max(2, n // 2))
 
 
@@ -122,6 +122,7 @@ class Bench:
         """Median frame time of drawing the screen view (clear + model), GPU finished."""
         r = self.h.renderer
         target = target or self.target
+        self.ctx.__enter__()  # other contexts (the app's) may have been made current since
         for _ in range(3):  # compile, upload, warm caches
             render_screen_view(r, scene, target, mode=mode, general=general)
         self.ctx.finish()
@@ -144,6 +145,7 @@ class Bench:
     def error(self, scene: Scene) -> tuple[float, float, float, int, int]:
         """(mean, p99, max) in 1/255 over pixels both cover, silhouette mismatch, covered."""
         gt = self.truth(scene)
+        self.ctx.__enter__()
         render_screen_view(self.h.renderer, scene, self.target)
         image = self.target.read().astype(np.float64) / 255.0
         render_screen_view(self.h.renderer, scene, self.gbuffer, mode="gbuffer")
@@ -317,7 +319,6 @@ def run(quick: bool, size: tuple[int, int], frames: int, out_dir: Path,
         "size": size, "frames": frames, "quick": quick,
         "rows": [dataclasses.asdict(r) | {"ratio": r.ratio} for r in rows + extra],
         "core": core_cost(50_000 if quick else 200_000),
-        "app": app_frame_times(max(10, frames)),
     }
     chosen = {shape: choose_tessellation(rows, shape) for shape in ("torus", "sphere")}
     result["chosen"] = {k: (None if v is None else dataclasses.asdict(v))
@@ -328,8 +329,8 @@ def run(quick: bool, size: tuple[int, int], frames: int, out_dir: Path,
             g = next(x for x in extra if x.program == "general" and x.mode == r.mode
                      and x.lights == r.lights and x.specular == r.specular)
             speedups.append((r, g.ms / r.ms))
-    one_dir = _one_directional_speedup(b, mid)
-    result["one_directional_light"] = one_dir
+    result["one_directional_light"] = _one_directional_speedup(b, mid)
+    result["app"] = app_frame_times(max(10, frames))  # last: it makes its own contexts
     result["seconds"] = time.perf_counter() - started
     report = render_report(result, rows, extra, speedups, chosen)
     print(report)
@@ -405,7 +406,8 @@ def render_report(result: dict, rows: list[Row], extra: list[Row], speedups: lis
     one = result["one_directional_light"]
     lines += ["### One directional light, 1280x720 (the target: specialized at least 1.3x "
               "faster)", "",
-              "| mode | specialized ms | general ms | floor ms | speedup |", "|---|---|---|---|---|"]
+              "| mode | specialized ms | general ms | floor ms | speedup |",
+              "|---|---|---|---|---|"]
     for mode, v in one.items():
         lines.append(f"| {mode} | {v['specialized_ms']:.2f} | {v['general_ms']:.2f} | "
                      f"{v['floor_ms']:.2f} | {v['speedup']:.2f}x |")
@@ -435,9 +437,15 @@ def render_report(result: dict, rows: list[Row], extra: list[Row], speedups: lis
                      f"{row.p99:.2f}, {row.ms:.2f} ms, {row.ratio:.2f}x floor).")
     lines += ["",
               "The demos keep the tutors' look (Gouraud, torus 28x28). A model whose scene "
-              "leaves its tessellation out gets, in the per-fragment modes (phong, flat, toon), "
-              "the per-fragment default of `pv112demo.scene.SHAPES` (`fragment_default`), "
-              "chosen from this table."]
+              "leaves its tessellation out gets, with per-fragment (phong) shading, the "
+              "`fragment_default` of `pv112demo.scene.SHAPES`, chosen from this table "
+              "(flat and toon keep the coarse default: facets and bands are their point)."]
+    for shape, row in chosen.items():
+        used = SHAPES[shape].fragment_default
+        if row is not None and tuple(row.tessellation) != used:
+            lines.append(f"\n**Note**: this run's choice for the {shape} "
+                         f"({'x'.join(map(str, row.tessellation))}) differs from "
+                         f"`SHAPES['{shape}'].fragment_default` ({used}).")
     return "\n".join(lines)
 
 

@@ -70,7 +70,7 @@ class ShapeInfo:
 #: The built-in shapes, with their tessellation (see :mod:`pv112demo.meshes`).
 SHAPES: dict[str, ShapeInfo] = {
     "torus": ShapeInfo(("sides", "rings"), (28, 28), (3, 3), (1024, 1024), (256, 256)),
-    "sphere": ShapeInfo(("slices", "stacks"), (32, 16), (3, 2), (2048, 1024), (256, 128)),
+    "sphere": ShapeInfo(("slices", "stacks"), (32, 16), (3, 2), (2048, 1024), (384, 192)),
     "icosphere": ShapeInfo(("subdivisions",), (3,), (0,), (7,)),
     "cube": ShapeInfo(("divisions",), (1,), (1,), (512,)),
     "plane": ShapeInfo(("x_divisions", "y_divisions"), (32, 32), (1, 1), (1024, 1024)),

@@ -83,6 +83,11 @@ def spot_cos_cutoff(cutoff: float) -> float:
     return math.cos(math.radians(cutoff))
 
 
+def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise dot product of (N, 3) arrays, as GLSL's ``dot``."""
+    return np.einsum("...i,...i->...", a, b)
+
+
 def normalize(v: np.ndarray) -> np.ndarray:
     """Unit vectors along the last axis; zero vectors stay zero. Any finite length works."""
     v = np.asarray(v)
@@ -90,7 +95,7 @@ def normalize(v: np.ndarray) -> np.ndarray:
     # Scaling by the largest component first keeps the squares far from over/underflow.
     scale = np.where(m > 0, m, 1)
     u = v / scale
-    length = np.sqrt(np.sum(u * u, axis=-1, keepdims=True))
+    length = np.sqrt(dot(u, u))[..., None]
     return np.where(m > 0, u / np.where(length > 0, length, 1), 0)
 
 
@@ -103,19 +108,23 @@ def light_in_world(light: Light, scene: Scene) -> LightInWorld:
     """
     p = np.asarray(light.position, dtype=np.float64)
     s = np.asarray(light.spot_direction, dtype=np.float64)
-    if light.space == "eye":
-        to_world = eye_to_world(scene.camera)
-        p = to_world @ p  # w is preserved: the light stays directional or positional
-        s = to_world[:3, :3] @ s
-    # A homogeneous position may be scaled by any s > 0 without changing the light; scaling
-    # its largest component to 1 keeps a float32 copy (the shaders') from flushing w to 0.
-    scale = float(np.max(np.abs(p)))
-    if scale > 0.0:
-        p = p / scale
+    # Tiny components (w = 1e-300) may underflow to 0 on the way: that is their value.
+    with np.errstate(under="ignore"):
+        if light.space == "eye":
+            to_world = eye_to_world(scene.camera)
+            p = to_world @ p  # w is preserved: the light stays directional or positional
+            s = to_world[:3, :3] @ s
+        # A homogeneous position may be scaled by any s > 0 without changing the light;
+        # scaling its largest component to 1 keeps a float32 copy (the shaders') from
+        # flushing w to 0.
+        scale = float(np.max(np.abs(p)))
+        if scale > 0.0:
+            p = p / scale
+        s = normalize(s)
     k0, k1, k2 = light.attenuation
     return LightInWorld(
         position=p,
-        spot_direction=normalize(s),
+        spot_direction=s,
         positional=light.position[3] != 0.0,
         spot_cos_cutoff=spot_cos_cutoff(light.spot_cutoff),
         constant_attenuation=(k1 == 0.0 and k2 == 0.0),
@@ -176,6 +185,8 @@ class Lighting:
 def _per_point(front: np.ndarray, fm: Material, bm: Material, name: str,
                dtype: np.dtype) -> np.ndarray:
     f = np.asarray(getattr(fm, name), dtype=dtype)
+    if front.all():  # one-sided (the usual case): a broadcast view, no per-point copy
+        return np.broadcast_to(f, (front.shape[0], *f.shape))
     b = np.asarray(getattr(bm, name), dtype=dtype)
     return np.where(front[:, None] if f.ndim else front, f, b)
 
@@ -260,7 +271,7 @@ def _shade(scene: Scene, positions: np.ndarray, normals: np.ndarray,
         # divides by w, and w = 0 gives the directional light's direction.
         L_vec = P[:3] - P[3] * V
         L = normalize(L_vec)
-        n_dot_l = np.sum(N * L, axis=1)
+        n_dot_l = dot(N, L)
 
         # ambient: Ka * Ia, no direction at all
         ambient[i] = Ka[:, :3] * np.asarray(light.ambient[:3], dtype=dtype)
@@ -270,10 +281,10 @@ def _shade(scene: Scene, positions: np.ndarray, normals: np.ndarray,
         # specular: f * max(n.H, 0)^Se * Ks * Is, f = 0 where the light is behind (n.L <= 0)
         if blinn:
             H = normalize(L + E)  # half vector
-            spec_dot = np.sum(N * H, axis=1)
+            spec_dot = dot(N, H)
         else:
             R = 2 * n_dot_l[:, None] * N - L  # L mirrored about N
-            spec_dot = np.sum(R * E, axis=1)
+            spec_dot = dot(R, E)
         f = n_dot_l > 0
         # numpy's power gives pow(0, 0) = 1 as the GL spec asks
         spec_power = np.where(f, np.power(np.maximum(spec_dot, 0), Se), 0)
@@ -289,13 +300,13 @@ def _shade(scene: Scene, positions: np.ndarray, normals: np.ndarray,
         else:
             with np.errstate(over="ignore", divide="ignore"):
                 # d = |P.xyz - w V| / w may overflow to inf: then att is 0, its limit.
-                d = np.sqrt(np.sum(L_vec * L_vec, axis=1)) / P[3]
+                d = np.sqrt(dot(L_vec, L_vec)) / P[3]
                 inner = k1 + (k2 * d if k2 > 0 else 0)  # Horner; no 0 * inf
                 den = k0 + d * inner
             att = 1 / np.maximum(den, dtype(ATTENUATION_MIN_DENOMINATOR))
 
         # spot: max(-L . S, 0)^exponent inside the cone, 0 outside, 1 for cutoff 180
-        spot_cos = -np.sum(L * lw.spot_direction.astype(dtype), axis=1)
+        spot_cos = -dot(L, lw.spot_direction.astype(dtype))
         if light.spot_cutoff == 180.0:
             sp = np.ones(count, dtype=dtype)
         else:

@@ -65,3 +65,13 @@ def headless(ctx):
     r = HeadlessRenderer(ctx)
     yield r
     r.release()
+
+
+def pytest_terminal_summary(terminalreporter: pytest.TerminalReporter) -> None:
+    """Say how many cases the stress suite ran (its budget is --stress-budget)."""
+    import sys
+
+    module = sys.modules.get("test_stress")
+    if module is not None and module.CASES:
+        parts = ", ".join(f"{n} {what}" for what, n in module.CASES.items())
+        terminalreporter.write_line(f"stress suite: {parts}")

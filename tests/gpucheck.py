@@ -6,7 +6,8 @@ interpolated vertex colour in float32. The core, evaluated on those inputs, pred
 covered pixel of the lit image: they may differ by float32 arithmetic and the 8-bit rounding
 of the framebuffer, and, at points lying on a discontinuity of the equation (the n.L = 0
 switch of the specular term, a spot cone's edge, a toon threshold), by which side float32
-and float64 land on. Those points are excluded with a margin and counted.
+and float64 land on. A pixel that disagrees there is excused and counted; every other pixel
+must be within 1/255.
 """
 
 from __future__ import annotations
@@ -42,8 +43,8 @@ class Comparison:
     finite: bool
 
     def __str__(self) -> str:
-        return (f"{self.compared} px compared ({self.excluded} excluded near a discontinuity "
-                f"of {self.covered} covered), max error {self.max_error:.3f}/255")
+        return (f"{self.compared} px compared, {self.excluded} differing on a discontinuity "
+                f"(of {self.covered} covered), max error {self.max_error:.3f}/255")
 
 
 def gbuffer(headless, scene: Scene, size: tuple[int, int]) -> GBuffer:
@@ -59,11 +60,10 @@ def gbuffer(headless, scene: Scene, size: tuple[int, int]) -> GBuffer:
 
 
 def near_discontinuity(scene: Scene, lit: Lighting, margin: float = DISCONTINUITY_MARGIN):
+    """Points where float32 and float64 may land on different sides of a step."""
     bad = np.zeros(lit.color.shape[0], dtype=bool)
     for i, light in scene.enabled_lights():
-        uses_spec = np.any(lit.specular[i]) or True
-        if uses_spec:
-            bad |= np.abs(lit.n_dot_l[i]) < margin
+        bad |= np.abs(lit.n_dot_l[i]) < margin
         if light.is_spot:
             bad |= np.abs(lit.spot_cos[i] - spot_cos_cutoff(light.spot_cutoff)) < margin
     if lit.toon_intensity is not None:
@@ -84,7 +84,9 @@ def compare_with_core(headless, scene: Scene, size: tuple[int, int] = (160, 120)
                     colors=gb.color[mask] if mesh_colors else None)
     got = image[mask].astype(np.float64) / 255.0
     err = np.abs(got - lit.color).max(axis=1) * 255.0
-    skip = near_discontinuity(scene, lit)
+    # Only a pixel that disagrees *and* lies on a discontinuity is excused; one that agrees
+    # counts as compared wherever it is.
+    skip = near_discontinuity(scene, lit) & (err > 1.0)
     ok = ~skip
     worst = None
     if ok.any():

@@ -241,3 +241,25 @@ def test_open_a_mesh_file(app_factory, tmp_path):
     assert app.open_mesh(ROOT / "assets/models/flat_cube.obj") is None
     app.render_frame()
     assert app.state.scene.model.path.endswith("flat_cube.obj")
+
+
+def test_double_click_a_number_to_type_it(app_factory):
+    app = app_factory("--demo", "material")
+    st = app.state
+    press(app, app.keys.S)  # the spotlight page
+    x, y = center(st.rects["light0.spot_cutoff"])
+    app.on_mouse_position_event(x, y, 0, 0)
+    app.render_frame()
+    for _ in range(2):  # a double-click
+        app.on_mouse_press_event(x, y, 1)
+        app.render_frame()
+        app.on_mouse_release_event(x, y, 1)
+        app.render_frame()
+    assert st.editing == "light0.spot_cutoff"
+    app.render_frame()
+    for ch in "42":
+        app.on_unicode_char_entered(ch)
+        app.render_frame()
+    press(app, app.keys.ENTER)
+    assert st.scene.lights[0].spot_cutoff == 42.0 and st.editing is None
+    assert "spot_cutoff = 42 ;" in app.code()

@@ -37,7 +37,7 @@ def test_default_scenes_per_fragment_match_the_core(headless, name, mode):
     scene.shading.mode = mode
     c = compare_with_core(headless, scene, (200, 150))
     assert c.finite and c.covered > 4000
-    assert c.excluded <= 0.002 * c.covered
+    assert c.excluded <= 0.001 * c.covered
     assert c.max_error <= 1.0, str(c)
 
 
@@ -46,7 +46,7 @@ def test_random_scenes_per_fragment_match_the_core(headless, seed):
     scene = random_scene(np.random.default_rng([3, seed]), modes=PER_FRAGMENT)
     c = compare_with_core(headless, scene, (128, 96))
     assert c.finite
-    assert c.excluded <= 0.01 * c.covered + 2
+    assert c.excluded <= 0.005 * c.covered + 2
     assert c.max_error <= 1.0, f"{str(c)}; worst pixel (row, col) {c.worst_pixel}"
 
 

@@ -309,8 +309,7 @@ class TutorApp(mglw.WindowConfig):
                 if imgui.menu_item("swap gluLookAt / glLightfv", "s", False)[0]:
                     st.swap()
             if imgui.menu_item("copy the code", "", False)[0]:
-                imgui.set_clipboard_text(self.code())
-                st.message = "the command window's text is on the clipboard"
+                self.copy_code()
             if imgui.menu_item("reset", "r", False)[0]:
                 st.reset()
             if imgui.menu_item("quit", "Esc", False)[0]:
@@ -321,6 +320,16 @@ class TutorApp(mglw.WindowConfig):
         """The command window's text."""
         st = self.state
         return command_text(st.scene, st.demo, st.page, st.light_index)
+
+    def copy_code(self) -> None:
+        """Put the command window's text on the clipboard (the system's, with glfw)."""
+        text = self.code()
+        imgui.set_clipboard_text(text)
+        if self.wnd.name == "glfw":
+            import glfw
+
+            glfw.set_clipboard_string(self.wnd._window, text)  # noqa: SLF001
+        self.state.message = "the command window's text is on the clipboard"
 
     def info(self) -> str:
         """What the renderer is doing, for the shading page."""
@@ -382,8 +391,7 @@ class TutorApp(mglw.WindowConfig):
         if changed:
             st.ui_scale = round(float(scale), 2)
         if imgui.button("Copy the command window's code"):
-            imgui.set_clipboard_text(self.code())
-            st.message = "the command window's text is on the clipboard"
+            self.copy_code()
         if imgui.button("Reset (r)"):
             st.reset()
         imgui.text_wrapped("Keys: r reset, s swap (Light Positioning) or spotlight page, "

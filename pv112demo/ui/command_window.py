@@ -48,20 +48,23 @@ def _cell(state: AppState, cell: Cell, rects: dict[str, Rect]) -> str | None:
     scene = state.scene
     text = cell.text(scene)
     if state.editing == cell.key:
-        imgui.set_next_item_width(imgui.calc_text_size(text).x + 30 * state.ui_scale)
-        if not imgui.is_any_item_active():
+        first = state.edit_text is None
+        if first:
+            state.edit_text = text
+        imgui.set_next_item_width(imgui.calc_text_size(text).x + 40 * state.ui_scale)
+        if first:
             imgui.set_keyboard_focus_here()
-        flags = (imgui.InputTextFlags_.enter_returns_true | imgui.InputTextFlags_.auto_select_all
-                 | imgui.InputTextFlags_.chars_scientific)
-        entered, typed = imgui.input_text(f"##edit{cell.key}", text, flags)
-        if entered:
-            try:
-                state.apply(cell, float(typed))
-            except ValueError:
-                state.message = f"not a number: {typed!r}"
+        flags = imgui.InputTextFlags_.auto_select_all | imgui.InputTextFlags_.chars_scientific
+        _, state.edit_text = imgui.input_text(f"##edit{cell.key}", state.edit_text, flags)
+        # Enter (or a click elsewhere) takes the number, Esc leaves the value as it was.
+        if imgui.is_item_deactivated():
+            if not imgui.is_key_pressed(imgui.Key.escape):
+                try:
+                    state.apply(cell, float(state.edit_text))
+                except ValueError:
+                    state.message = f"not a number: {state.edit_text!r}"
             state.editing = None
-        elif imgui.is_item_deactivated():
-            state.editing = None
+            state.edit_text = None
         return cell.doc
     pos = imgui.get_cursor_screen_pos()
     size = imgui.calc_text_size(text)

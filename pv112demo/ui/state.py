@@ -47,6 +47,7 @@ class AppState:
         ui_scale: Scale of the whole interface (projectors).
         held: The cell being dragged, if any.
         editing: The key of the cell being typed into (after a double-click), if any.
+        edit_text: What has been typed into it so far.
         message: A one-line status (saved files, refused values).
         scene_path: The file the scene came from, if any (save suggests it).
         version: Bumped on every change of the scene: views re-render only when it moves.
@@ -65,6 +66,7 @@ class AppState:
     ui_scale: float = 1.0
     held: Held | None = None
     editing: str | None = None
+    edit_text: str | None = None
     message: str = ""
     scene_path: Path | None = None
     version: int = 0
@@ -93,6 +95,7 @@ class AppState:
         self.light_index = 0
         self.held = None
         self.editing = None
+        self.edit_text = None
         self.message = "reset to the start-up values"
         self.changed()
 
