@@ -85,7 +85,7 @@ def _screenshot(args: argparse.Namespace) -> int:
     if args.view == "window":
         from pv112demo.ui.app import screenshot_window
 
-        image = screenshot_window(scene, args, size=args.size or (1280, 720))
+        image = screenshot_window(args, size=args.size or (1280, 720))
     else:
         renderer = HeadlessRenderer()
         try:
@@ -135,7 +135,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _print_shader(args)
         if args.screenshot is not None:
             return _screenshot(args)
-        scene_from_args(args)  # a bad scene file is reported before any window opens
+        from pv112demo.meshes import mesh_for_model
+
+        # A bad scene or mesh file is reported in one line before any window opens.
+        scene = scene_from_args(args)
+        mesh_for_model(scene.model, scene.shading.mode)
         if args.window in (None, "glfw", "pyglet", "sdl2", "pyside2", "pyqt5", "tk") \
                 and not _has_display():
             raise UsageError(f"{PROG}: no display to open a window on (DISPLAY is not set); "

@@ -113,3 +113,11 @@ def test_no_display_says_how_to_render_headless():
     p = subprocess.run([sys.executable, str(ROOT / "app.py")], capture_output=True, text=True,
                        cwd=ROOT, env=env, timeout=60)
     assert_one_line_error(p, "no display", "--screenshot")
+
+
+def test_bad_mesh_is_reported_before_a_window_opens(tmp_path):
+    (tmp_path / "empty.obj").write_text("# nothing\n")
+    scene = tmp_path / "s.toml"
+    scene.write_text('[model]\npath = "empty.obj"\n')
+    p = run("--scene", str(scene), "--window", "headless")
+    assert_one_line_error(p, "empty.obj")

@@ -12,6 +12,7 @@ panel, Esc quit.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import logging
 import os
 import time
@@ -25,8 +26,9 @@ from pv112demo.cli import add_arguments, scene_from_args
 from pv112demo.gpu.headless import save_png
 from pv112demo.gpu.renderer import Renderer
 from pv112demo.gpu.views import RenderTarget, WorldViewRenderer, render_screen_view
+from pv112demo.materials import presets
 from pv112demo.meshes import SUPPORTED_SUFFIXES, MeshError, mesh_for_model
-from pv112demo.scene import Model, Scene, SceneError, load_scene, save_scene
+from pv112demo.scene import SHAPES, Material, Model, SceneError, load_scene, save_scene
 from pv112demo.ui.command_window import draw_command_window
 from pv112demo.ui.commands import PAGE_TITLES, command_text
 from pv112demo.ui.files import FileDialog
@@ -268,8 +270,6 @@ class TutorApp(mglw.WindowConfig):
         """The right-click menus of the views (the tutors': models, materials, toggle)."""
         st = self.state
         if name == "screen" or imgui.begin_menu("Models"):
-            from pv112demo.scene import SHAPES
-
             for shape in SHAPES:
                 if imgui.menu_item(shape, "", st.scene.model.path is None
                                    and st.scene.model.shape == shape)[0]:
@@ -281,9 +281,6 @@ class TutorApp(mglw.WindowConfig):
                 imgui.end_menu()
         if name == "world":
             if imgui.begin_menu("Materials"):
-                from pv112demo.materials import presets
-                from pv112demo.scene import Material
-
                 for preset_name, p in presets().items():
                     if imgui.menu_item(p.label, "", False)[0]:
                         st.scene.material = Material.from_preset(preset_name)
@@ -291,8 +288,6 @@ class TutorApp(mglw.WindowConfig):
                 imgui.end_menu()
             wv = st.scene.world_view
             if imgui.menu_item("toggle model", "", wv.show_model)[0]:
-                import dataclasses
-
                 st.scene.world_view = dataclasses.replace(wv, show_model=not wv.show_model)
                 st.changed()
 
@@ -525,10 +520,9 @@ def create_headless(argv: list[str], size: tuple[int, int] = (1280, 720)) -> Tut
     return mglw.create_window_config_instance(TutorApp, args=full)
 
 
-def screenshot_window(scene: Scene, args: argparse.Namespace,
+def screenshot_window(args: argparse.Namespace,
                       size: tuple[int, int] = (1280, 720)) -> np.ndarray:
-    """The whole window rendered offscreen, (H, W, 4) uint8."""
-    del scene  # the app loads the same scene from the same flags
+    """The whole window rendered offscreen from the same flags, (H, W, 4) uint8."""
     app = create_headless(_argv_for(args, []), size)
     try:
         for _ in range(SETTLE_FRAMES):
