@@ -193,7 +193,7 @@ class TutorApp(mglw.WindowConfig):
             self._window(rects[name], LABELS[name], flags | imgui.WindowFlags_.no_scrollbar
                          | imgui.WindowFlags_.no_scroll_with_mouse
                          | imgui.WindowFlags_.no_background,
-                         lambda name=name: self.draw_view(name, rects))
+                         lambda name=name: self.draw_view(name))
         title = LABELS["commands"]
         if st.demo == "material":
             title += f" - {PAGE_TITLES[st.page]} (m / s / l)"
@@ -210,16 +210,19 @@ class TutorApp(mglw.WindowConfig):
             body()
         imgui.end()
 
-    def draw_view(self, name: str, rects: dict[str, Rect]) -> None:
+    def draw_view(self, name: str) -> None:
         """One 3D view: render it at its on-screen size if needed, show it, take the mouse."""
         st = self.state
         avail = imgui.get_content_region_avail()
         size = (max(1, int(avail.x)), max(1, int(avail.y)))
         fb = imgui.get_io().display_framebuffer_scale
         pixels = (max(1, int(size[0] * fb.x)), max(1, int(size[1] * fb.y)))
-        screen_rect = rects["screen"]
-        screen_aspect = max(screen_rect.w, 1.0) / max(screen_rect.h - 30.0, 1.0)
-        self.render_view(name, pixels, screen_aspect)
+        if name == "screen":
+            self.render_view(name, pixels, pixels[0] / pixels[1])
+        else:
+            # The frustum drawn in the world view has the screen view's shape (drawn first).
+            sw, sh = self.targets["screen"].size
+            self.render_view(name, pixels, sw / sh)
         pos = imgui.get_cursor_screen_pos()
         image(self.texture_ids[name], imgui.ImVec2(*size))
         self.state.rects[f"view.{name}"] = Rect(pos.x, pos.y, size[0], size[1])
