@@ -538,14 +538,6 @@ def field_doc(cls: type, name: str) -> str:
     raise KeyError(name)
 
 
-def field_kind(cls: type, name: str) -> Any:
-    """The value kind (range) of a scene field."""
-    for f in dataclasses.fields(cls):
-        if f.name == name:
-            return f.metadata["kind"]
-    raise KeyError(name)
-
-
 # --------------------------------------------------------------------------------------------
 # Parsing
 # --------------------------------------------------------------------------------------------

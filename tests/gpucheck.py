@@ -125,10 +125,7 @@ def gouraud_vertex_colors(headless, scene: Scene, general: bool = False):
     set_lighting_uniforms(prog, scene, key)
     count = len(mesh.vertices)
     out = ctx.buffer(reserve=count * 32)
-    fmt_names = [name for name in ("in_position", "in_normal", "in_color") if name in prog]
-    fmt = " ".join(f if n in prog else f"{4 * int(f[0])}x"
-                   for f, n in zip(("3f", "3f", "4f"), ("in_position", "in_normal", "in_color")))
-    vao = ctx.vertex_array(prog, [(gm.vbo, fmt, *fmt_names)])
+    vao = ctx.vertex_array(prog, [gm.content(prog)])  # one output per vertex: no indices
     headless.target.fbo.use()  # a surfaceless context has no default framebuffer to draw in
     vao.transform(out, mode=moderngl.POINTS, vertices=count)
     data = np.frombuffer(out.read(), dtype="f4").reshape(count, 8).astype(np.float64)

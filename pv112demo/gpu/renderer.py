@@ -49,15 +49,17 @@ class GpuMesh:
         self.vertex_count = 3 * len(mesh.faces)
         self._vaos: dict[int, moderngl.VertexArray] = {}
 
+    def content(self, prog: moderngl.Program) -> tuple:
+        """The vertex buffer as ``prog`` reads it (attributes it lacks skipped as padding)."""
+        fmt = " ".join(f if name in prog else f"{4 * int(f[0])}x"
+                       for f, name in zip(VERTEX_FORMAT.split(), VERTEX_ATTRIBUTES))
+        return (self.vbo, fmt, *[name for name in VERTEX_ATTRIBUTES if name in prog])
+
     def vao(self, prog: moderngl.Program) -> moderngl.VertexArray:
-        """The vertex array binding this mesh to ``prog`` (attributes it lacks are skipped)."""
+        """The indexed vertex array binding this mesh to ``prog`` (cached per program)."""
         vao = self._vaos.get(prog.glo)
         if vao is None:
-            # Attributes the program does not read are skipped as padding bytes.
-            fmt = " ".join(f if name in prog else f"{4 * int(f[0])}x"
-                           for f, name in zip(VERTEX_FORMAT.split(), VERTEX_ATTRIBUTES))
-            names = [name for name in VERTEX_ATTRIBUTES if name in prog]
-            vao = self.ctx.vertex_array(prog, [(self.vbo, fmt, *names)], self.ibo,
+            vao = self.ctx.vertex_array(prog, [self.content(prog)], self.ibo,
                                         index_element_size=4)
             self._vaos[prog.glo] = vao
         return vao

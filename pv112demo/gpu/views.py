@@ -125,6 +125,9 @@ class WorldViewRenderer:
         self.program = ctx.program(vertex_shader=load_source("gizmo.vert"),
                                    fragment_shader=load_source("gizmo.frag"))
         self.vbo = ctx.buffer(reserve=4096)
+        # Orphaning keeps the buffer object, so one vertex array serves every draw.
+        self.vao = ctx.vertex_array(self.program,
+                                    [(self.vbo, "3f 4f", "in_position", "in_color")])
 
     def _draw(self, rows: np.ndarray, primitive: int) -> None:
         if not len(rows):
@@ -133,10 +136,7 @@ class WorldViewRenderer:
         if len(data) > self.vbo.size:
             self.vbo.orphan(max(len(data), 2 * self.vbo.size))
         self.vbo.write(data)
-        vao = self.ctx.vertex_array(self.program,
-                                    [(self.vbo, "3f 4f", "in_position", "in_color")])
-        vao.render(primitive, vertices=len(rows))
-        vao.release()
+        self.vao.render(primitive, vertices=len(rows))
 
     def render(self, renderer: Renderer, scene: Scene, target: RenderTarget,
                screen_aspect: float) -> None:
@@ -165,5 +165,6 @@ class WorldViewRenderer:
 
     def release(self) -> None:
         """Free the GL objects."""
+        self.vao.release()
         self.vbo.release()
         self.program.release()
