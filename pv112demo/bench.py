@@ -197,11 +197,12 @@ def core_cost(points: int = 200_000) -> list[dict]:
 
 def app_frame_times(frames: int) -> list[dict]:
     """The whole app window at 1280x720, per demo: dragging (views redrawn) and UI only."""
-    from pv112demo.ui.app import SETTLE_FRAMES, create_headless
+    from pv112demo.cli import headless_app
+    from pv112demo.ui.app import SETTLE_FRAMES
 
     out = []
     for demo in ("material", "position"):
-        app = create_headless(["--demo", demo], (1280, 720))
+        app = headless_app(["--demo", demo], (1280, 720))
         try:
             for _ in range(SETTLE_FRAMES):
                 app.render_frame()

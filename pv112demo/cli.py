@@ -11,11 +11,23 @@ import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+from pv112demo.meshes import MeshError, mesh_for_model
+from pv112demo.scene import Scene, SceneError, load_scene
+from pv112demo.ui.state import UI_SCALE_RANGE, AppState
+
+if TYPE_CHECKING:
+    from pv112demo.ui.app import TutorApp
 
 ASSETS = Path(__file__).resolve().parents[1] / "assets"
 DEMOS = {"material": ASSETS / "scenes" / "light_material.toml",
          "position": ASSETS / "scenes" / "light_position.toml"}
 SCREENSHOT_VIEWS = ("screen", "world", "window")
+WINDOWS = ("glfw", "headless")
+WINDOW_SIZE = (1280, 720)
+#: The largest side of a window or image (a screenshot's buffer is allocated at once).
+MAX_SIZE = 8192
 PROG = "app.py"
 
 
@@ -30,10 +42,18 @@ class OneLineParser(argparse.ArgumentParser):
         raise UsageError(f"{self.prog}: {message} (see --help)")
 
 
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """The app's own flags (moderngl-window adds --window, --size, --fullscreen, ...)."""
-    parser.description = ("PV112 lighting tutors: Light & Material and Light Positioning. "
-                          "Without --screenshot or --print-shader it opens a window.")
+def _size(text: str) -> tuple[int, int]:
+    w, sep, h = text.lower().partition("x")
+    if not sep or not w.isdigit() or not h.isdigit():
+        raise argparse.ArgumentTypeError(f"'{text}' is not WIDTHxHEIGHT, e.g. 1280x720")
+    return int(w), int(h)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The app's flags (moderngl-window's generic ones are not offered: we open the window)."""
+    parser = OneLineParser(
+        prog=PROG, description="PV112 lighting tutors: Light & Material and Light Positioning. "
+        "Without --screenshot or --print-shader it opens a window.")
     parser.add_argument("--demo", choices=sorted(DEMOS), default="material",
                         help="which tutor to start (default: material)")
     parser.add_argument("--scene", type=Path, metavar="S.toml",
@@ -42,33 +62,35 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="render headless (no display needed) to a PNG and exit")
     parser.add_argument("--view", choices=SCREENSHOT_VIEWS, default="screen",
                         help="what --screenshot renders (default: screen)")
+    parser.add_argument("--size", type=_size, metavar="WxH",
+                        help="window or image size in pixels (default: 1280x720 for the "
+                        "window, 640x480 for a view)")
     parser.add_argument("--overwrite", action="store_true",
                         help="let --screenshot replace an existing file")
     parser.add_argument("--print-shader", action="store_true",
                         help="print the shader source specialized for the scene and exit")
+    low, high = UI_SCALE_RANGE
     parser.add_argument("--ui-scale", type=float, default=None, metavar="F",
-                        help="scale the interface (e.g. 1.5 on a projector)")
-
-
-def build_parser() -> argparse.ArgumentParser:
-    """The full parser: moderngl-window's window flags plus ours."""
-    import moderngl_window as mglw
-
-    parser = OneLineParser(prog=PROG, parents=[mglw.create_parser()], add_help=False)
-    add_arguments(parser)
+                        help=f"scale the interface ({low:g}..{high:g}, e.g. 1.5 on a projector)")
+    parser.add_argument("--fullscreen", action="store_true", help="open the window fullscreen")
+    parser.add_argument("--window", choices=WINDOWS, default="glfw",
+                        help="glfw (a real window, default) or headless (offscreen, only with "
+                        "--screenshot --view window)")
     return parser
 
 
-def scene_from_args(args: argparse.Namespace):
+def scene_from_args(args: argparse.Namespace) -> Scene:
     """The scene the flags ask for (a file, else the demo's)."""
-    from pv112demo.scene import load_scene
-
     return load_scene(args.scene if args.scene is not None else DEMOS[args.demo])
 
 
-def _screenshot(args: argparse.Namespace) -> int:
+def state_from_args(args: argparse.Namespace, scene: Scene) -> AppState:
+    """The window's state for the flags and their (already loaded) scene."""
+    return AppState.create(scene, args.demo, scene_path=args.scene, ui_scale=args.ui_scale or 1.0)
+
+
+def _screenshot(args: argparse.Namespace, scene: Scene) -> int:
     from pv112demo.gpu.headless import HeadlessRenderer, save_png
-    from pv112demo.meshes import MeshError
 
     out: Path = args.screenshot
     if out.suffix.lower() != ".png":
@@ -78,18 +100,14 @@ def _screenshot(args: argparse.Namespace) -> int:
                          "(add --overwrite to replace it)")
     if not out.parent.is_dir():
         raise UsageError(f"{PROG}: --screenshot {out}: no such directory {out.parent}")
-    size = args.size or (640, 480)
-    if not (1 <= size[0] <= 8192 and 1 <= size[1] <= 8192):
-        raise UsageError(f"{PROG}: --size {size[0]}x{size[1]}: each side must be 1..8192")
-    scene = scene_from_args(args)
     if args.view == "window":
         from pv112demo.ui.app import screenshot_window
 
-        image = screenshot_window(args, size=args.size or (1280, 720))
+        image = screenshot_window(state_from_args(args, scene), size=args.size or WINDOW_SIZE)
     else:
         renderer = HeadlessRenderer()
         try:
-            image = renderer.render(scene, args.view, size)
+            image = renderer.render(scene, args.view, args.size or (640, 480))
         except MeshError as e:
             raise UsageError(str(e)) from None
     tmp = out.with_name(f".{out.name}.tmp")
@@ -98,11 +116,9 @@ def _screenshot(args: argparse.Namespace) -> int:
     return 0
 
 
-def _print_shader(args: argparse.Namespace) -> int:
+def _print_shader(scene: Scene) -> int:
     from pv112demo.gpu.programs import feature_key, program_sources
-    from pv112demo.meshes import mesh_for_model
 
-    scene = scene_from_args(args)
     mesh = mesh_for_model(scene.model, scene.shading.mode)
     key = feature_key(scene, color_material=mesh.colors is not None and scene.model.vertex_colors)
     vs, fs = program_sources(key)
@@ -120,34 +136,56 @@ def _has_display() -> bool:
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
+def parse(argv: Sequence[str]) -> argparse.Namespace:
+    """The flags, checked beyond what argparse checks.
+
+    Raises:
+        UsageError: a bad flag, in one line.
+    """
+    args = build_parser().parse_args(list(argv))
+    low, high = UI_SCALE_RANGE
+    if args.ui_scale is not None and not low <= args.ui_scale <= high:
+        raise UsageError(f"{PROG}: --ui-scale {args.ui_scale:g}: allowed {low:g}..{high:g}")
+    if args.size is not None and not (1 <= args.size[0] <= MAX_SIZE
+                                      and 1 <= args.size[1] <= MAX_SIZE):
+        raise UsageError(f"{PROG}: --size {args.size[0]}x{args.size[1]}: each side must be "
+                         f"1..{MAX_SIZE}")
+    return args
+
+
+def headless_app(argv: Sequence[str], size: tuple[int, int] = WINDOW_SIZE) -> TutorApp:
+    """The app in an offscreen (EGL) window from command-line flags (tests, the benchmark)."""
+    from pv112demo.ui.app import create_app
+
+    args = parse(argv)
+    return create_app(state_from_args(args, scene_from_args(args)), "headless", size)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
-    from pv112demo.meshes import MeshError
-    from pv112demo.scene import SceneError
-
     argv = list(sys.argv[1:] if argv is None else argv)
     try:
-        parser = build_parser()
-        args = parser.parse_args(argv)
-        if args.ui_scale is not None and not 0.5 <= args.ui_scale <= 4.0:
-            raise UsageError(f"{PROG}: --ui-scale {args.ui_scale:g}: allowed 0.5..4")
-        if args.print_shader:
-            return _print_shader(args)
-        if args.screenshot is not None:
-            return _screenshot(args)
-        from pv112demo.meshes import mesh_for_model
-
-        # A bad scene or mesh file is reported in one line before any window opens.
+        args = parse(argv)
+        # The scene is loaded once, here; a bad scene or mesh file is reported in one line
+        # before any window opens.
         scene = scene_from_args(args)
+        if args.print_shader:
+            return _print_shader(scene)
+        if args.screenshot is not None:
+            return _screenshot(args, scene)
         mesh_for_model(scene.model, scene.shading.mode)
-        if args.window in (None, "glfw", "pyglet", "sdl2", "pyside2", "pyqt5", "tk") \
-                and not _has_display():
+        if args.window == "headless":
+            raise UsageError(f"{PROG}: --window headless draws nothing to look at; use it with "
+                             "--screenshot OUT.png --view window")
+        if not _has_display():
             raise UsageError(f"{PROG}: no display to open a window on (DISPLAY is not set); "
                              "render headless instead: python app.py --screenshot out.png "
                              "[--view screen|world|window]")
-        from pv112demo.ui.app import run_window
+        from pv112demo.ui.app import create_app, run_loop
 
-        return run_window(args, argv)
+        run_loop(create_app(state_from_args(args, scene), "glfw", args.size or WINDOW_SIZE,
+                            fullscreen=args.fullscreen))
+        return 0
     except (UsageError, SceneError, MeshError) as e:
         print(str(e), file=sys.stderr)
         return 2

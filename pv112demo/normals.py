@@ -17,6 +17,9 @@ vector, never NaN.
 from __future__ import annotations
 
 import numpy as np
+from pyglm import glm
+
+from pv112demo.transforms import to_numpy
 
 #: A triangle whose |cross(e1, e2)| is below this fraction of |e1| * |e2| (sin of its angle)
 #: is degenerate: its normal would be dominated by rounding error.
@@ -174,11 +177,15 @@ def normal_matrix(model: np.ndarray) -> np.ndarray:
         raise SingularMatrixError(
             f"model matrix is singular (singular values {sv[0]:.3g} .. {sv[-1]:.3g}): "
             "it flattens the model, so normals cannot be transformed")
-    return np.linalg.inv(m).T
+    # GLM's inverseTranspose in double precision (a dmat3), as C++ OpenGL code computes it.
+    # Its cofactor formula divides by the determinant, which over/underflows for a 1e150 or
+    # 1e-150 scale; inverting M / s and dividing by s gives the same matrix without that.
+    s = sv[0]
+    return to_numpy(glm.inverseTranspose(glm.dmat3(m / s))) / s
 
 
 def transform_normals(model: np.ndarray, normals: np.ndarray) -> np.ndarray:
     """Normals mapped by the normal matrix of ``model`` and renormalized."""
-    from pv112demo.shading import normalize
+    from pv112demo.shading import safe_normalize
 
-    return normalize(np.asarray(normals, dtype=np.float64) @ normal_matrix(model).T)
+    return safe_normalize(np.asarray(normals, dtype=np.float64) @ normal_matrix(model).T)

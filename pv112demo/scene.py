@@ -28,22 +28,43 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover - exercised only on Python 3.10
     import tomli as tomllib
 
+from pv112demo.kinds import (
+    ATTENUATION_COEFFICIENT,
+    COLOR3,
+    COLOR4,
+    COORD_LIMIT,
+    POSITION,
+    UNIT,
+    VEC3,
+    Choice,
+    Flag,
+    Integers,
+    KindError,
+    NumberLists,
+    Numbers,
+    OptionalText,
+    Real,
+    Slider,
+    fmt,
+    show,
+)
 from pv112demo.materials import presets
 
 Vec3 = tuple[float, float, float]
 Vec4 = tuple[float, float, float, float]
 
 MAX_LIGHTS = 8
-#: Coordinates (positions, directions) are limited to this magnitude: far beyond any scene a
-#: lecture needs, and small enough that squared distances stay far from float64 overflow.
-COORD_LIMIT = 1.0e6
-#: Upper limit of each attenuation coefficient.
-ATTENUATION_LIMIT = 1.0e6
 
 SHADING_MODES = ("gouraud", "phong", "flat", "toon")
 SPECULAR_MODELS = ("blinn", "phong")
 LIGHT_SPACES = ("world", "eye")
-NORMAL_MODES = ("auto", "analytic", "average", "area", "angle", "file")
+#: How vertex normals are computed from the faces (:func:`pv112demo.normals.vertex_normals`).
+VERTEX_WEIGHTS = ("average", "area", "angle")
+#: ``model.normals`` of a built-in shape ("analytic": its exact normals) and of a mesh file
+#: ("file": the file's own); "auto" picks analytic, else the file's, else average.
+SHAPE_NORMAL_MODES = ("auto", "analytic", *VERTEX_WEIGHTS)
+FILE_NORMAL_MODES = ("auto", *VERTEX_WEIGHTS, "file")
+NORMAL_MODES = ("auto", "analytic", *VERTEX_WEIGHTS, "file")
 
 
 @dataclass(frozen=True)
@@ -66,6 +87,18 @@ class ShapeInfo:
     high: tuple[int, ...]
     fragment_default: tuple[int, ...] | None = None
 
+    def allowed(self, shape: str) -> str:
+        """What a tessellation of this shape may be, for messages."""
+        ranges = ", ".join(f"{p} {lo}..{hi}" for p, lo, hi in
+                           zip(self.params, self.low, self.high, strict=True))
+        return f"{len(self.params)} integers for {shape}: {ranges}"
+
+    def fits(self, tessellation: Sequence[Any]) -> bool:
+        """Whether ``tessellation`` has one integer per parameter, each in its range."""
+        return len(tessellation) == len(self.params) and all(
+            isinstance(t, int) and not isinstance(t, bool) and lo <= t <= hi
+            for t, lo, hi in zip(tessellation, self.low, self.high))
+
 
 #: The built-in shapes, with their tessellation (see :mod:`pv112demo.meshes`).
 SHAPES: dict[str, ShapeInfo] = {
@@ -85,237 +118,22 @@ class SceneError(ValueError):
     """A scene (file or in-memory) that cannot be used; the message is one line."""
 
 
-# --------------------------------------------------------------------------------------------
-# Value kinds: each parses one TOML value and says what it allows.
-# --------------------------------------------------------------------------------------------
+def _f(default: Any, kind: Any, doc: str = "",
+       slider: Slider | tuple[Slider, ...] | None = None) -> Any:
+    """A scene field with its metadata: the kind (what a file may say), doc and slider.
 
-
-def _show(value: Any) -> str:
-    """A value as TOML would write it, for messages."""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, str):
-        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(_show(v) for v in value) + "]"
-    if isinstance(value, dict):
-        return "{...}"
-    return repr(value)
-
-
-class _KindError(Exception):
-    """Raised by a kind; turned into a SceneError with file and key by the caller."""
-
-    def __init__(self, problem: str, allowed: str) -> None:
-        super().__init__(problem)
-        self.problem = problem
-        self.allowed = allowed
-
-
-def _number(x: Any, allowed: str) -> float:
-    # bool is an int in Python; `true` where a number belongs is a mistake, not 1.0.
-    if isinstance(x, bool) or not isinstance(x, (int, float)):
-        raise _KindError("not a number", allowed)
-    if isinstance(x, float) and math.isnan(x):
-        raise _KindError("NaN is not a value", allowed)
-    if isinstance(x, float) and math.isinf(x):
-        raise _KindError("infinity is not a value", allowed)
-    return float(x)
-
-
-def _fmt(x: float) -> str:
-    return f"{x:g}"
-
-
-@dataclass(frozen=True)
-class Real:
-    """A number in [low, high] (open ends optional), or one of a few extra values."""
-
-    low: float
-    high: float
-    low_open: bool = False
-    high_open: bool = False
-    extra: tuple[float, ...] = ()
-    note: str = ""
-
-    @property
-    def allowed(self) -> str:
-        """What the kind allows, for messages."""
-        lo = f"greater than {_fmt(self.low)}" if self.low_open else None
-        hi = f"less than {_fmt(self.high)}" if self.high_open else None
-        if lo or hi:
-            text = " and ".join(
-                p for p in (lo or f"at least {_fmt(self.low)}", hi or f"at most {_fmt(self.high)}")
-            )
-        else:
-            text = f"{_fmt(self.low)}..{_fmt(self.high)}"
-        if self.extra:
-            text += ", or " + ", ".join(_fmt(e) for e in self.extra)
-        return text + (f" ({self.note})" if self.note else "")
-
-    def check(self, x: float) -> bool:
-        """Whether x (finite) is allowed."""
-        if x in self.extra:
-            return True
-        lo_ok = x > self.low if self.low_open else x >= self.low
-        hi_ok = x < self.high if self.high_open else x <= self.high
-        return lo_ok and hi_ok
-
-    def parse(self, value: Any) -> float:
-        """The value, checked; raises _KindError."""
-        x = _number(value, self.allowed)
-        if not self.check(x):
-            raise _KindError("out of range", self.allowed)
-        return x
-
-
-@dataclass(frozen=True)
-class Numbers:
-    """A fixed-length list of numbers, each checked by ``element`` (or ``last`` for the last)."""
-
-    length: int
-    element: Real
-    last: Real | None = None
-    what: str = "numbers"
-
-    @property
-    def allowed(self) -> str:
-        """What the kind allows, for messages."""
-        text = f"{self.length} {self.what}, each {self.element.allowed}"
-        if self.last is not None:
-            text = f"{self.length} {self.what}: the first {self.length - 1} each " \
-                   f"{self.element.allowed}, the last {self.last.allowed}"
-        return text
-
-    def parse(self, value: Any) -> tuple[float, ...]:
-        """The value, checked; raises _KindError."""
-        if not isinstance(value, list):
-            raise _KindError("not a list", self.allowed)
-        if len(value) != self.length:
-            raise _KindError(f"has {len(value)} elements", self.allowed)
-        out = []
-        for i, v in enumerate(value):
-            kind = self.last if (self.last is not None and i == self.length - 1) else self.element
-            x = _number(v, self.allowed)
-            if not kind.check(x):
-                raise _KindError(f"element {i} ({_fmt(x)}) is out of range", self.allowed)
-            out.append(x)
-        return tuple(out)
-
-
-@dataclass(frozen=True)
-class Flag:
-    """A boolean."""
-
-    allowed: str = "true or false"
-
-    def parse(self, value: Any) -> bool:
-        """The value, checked; raises _KindError."""
-        if not isinstance(value, bool):
-            raise _KindError("not a boolean", self.allowed)
-        return value
-
-
-@dataclass(frozen=True)
-class Choice:
-    """One string of a fixed set."""
-
-    options: tuple[str, ...]
-
-    @property
-    def allowed(self) -> str:
-        """What the kind allows, for messages."""
-        return ", ".join(f'"{o}"' for o in self.options)
-
-    def parse(self, value: Any) -> str:
-        """The value, checked; raises _KindError."""
-        if not isinstance(value, str):
-            raise _KindError("not a string", self.allowed)
-        if value not in self.options:
-            close = difflib.get_close_matches(value, self.options, n=1)
-            hint = f"unknown (did you mean \"{close[0]}\"?)" if close else "unknown"
-            raise _KindError(hint, self.allowed)
-        return value
-
-
-@dataclass(frozen=True)
-class OptionalText:
-    """A string, or absent (None)."""
-
-    allowed: str = "a string"
-
-    def parse(self, value: Any) -> str:
-        """The value, checked; raises _KindError."""
-        if not isinstance(value, str) or not value:
-            raise _KindError("not a non-empty string", self.allowed)
-        return value
-
-
-@dataclass(frozen=True)
-class Integers:
-    """A list of 1..max_length integers (range checks that depend on context come later)."""
-
-    max_length: int
-
-    @property
-    def allowed(self) -> str:
-        """What the kind allows, for messages."""
-        return f"a list of 1 to {self.max_length} integers"
-
-    def parse(self, value: Any) -> tuple[int, ...]:
-        """The value, checked; raises _KindError."""
-        if not isinstance(value, list) or not 1 <= len(value) <= self.max_length:
-            raise _KindError("not a list of the right length", self.allowed)
-        for v in value:
-            if isinstance(v, bool) or not isinstance(v, int):
-                raise _KindError("holds something that is not an integer", self.allowed)
-        return tuple(value)
-
-
-@dataclass(frozen=True)
-class NumberLists:
-    """A fixed number of fixed-length number lists (the toon colours)."""
-
-    count: int
-    inner: Numbers
-
-    @property
-    def allowed(self) -> str:
-        """What the kind allows, for messages."""
-        return f"{self.count} lists of {self.inner.allowed}"
-
-    def parse(self, value: Any) -> tuple[tuple[float, ...], ...]:
-        """The value, checked; raises _KindError."""
-        if not isinstance(value, list) or len(value) != self.count:
-            raise _KindError(f"not a list of {self.count} lists", self.allowed)
-        out = []
-        for v in value:
-            try:
-                out.append(self.inner.parse(v))
-            except _KindError as p:
-                raise _KindError(p.problem, self.allowed) from None
-        return tuple(out)
-
-
-UNIT = Real(0.0, 1.0)
-#: A coefficient is 0 or at least 1e-30: below that a float32 shader would flush it to zero
-#: (denormal) while the float64 core would not, and the two pictures would disagree.
-ATTENUATION_COEFFICIENT = Real(1.0e-30, ATTENUATION_LIMIT, extra=(0.0,))
-COORD = Real(-COORD_LIMIT, COORD_LIMIT)
-COLOR3 = Numbers(3, UNIT, what="numbers (RGB)")
-COLOR4 = Numbers(4, UNIT, what="numbers (RGBA)")
-VEC3 = Numbers(3, COORD)
-POSITION = Numbers(4, COORD, last=Real(0.0, 1.0, note="0 directional, 0 < w <= 1 positional"),
-                   what="numbers (x, y, z, w)")
-
-
-def _kind(kind: Any, doc: str = "") -> dict[str, Any]:
-    return {"kind": kind, "doc": doc}
-
-
-def _f(default: Any, kind: Any, doc: str = "") -> Any:
+    ``slider`` is one :class:`Slider` for a number or for every component of a list, or one
+    per component.
+    """
     # Defaults are tuples (immutable), so sharing them between instances is safe.
-    return field(default=default, metadata=_kind(kind, doc))
+    return field(default=default, metadata={"kind": kind, "doc": doc, "slider": slider})
+
+
+#: Sliders shared by many fields.
+COLOR_SLIDER = Slider(0.0, 1.0, 0.01)
+SHININESS = Real(0.0, 128.0)
+SPOT_CUTOFF = Real(0.0, 90.0, extra=(180.0,), note="180 = not a spot")
+FLAG_SLIDER = Slider(0.0, 1.0, 1.0)
 
 
 # --------------------------------------------------------------------------------------------
@@ -327,13 +145,19 @@ def _f(default: Any, kind: Any, doc: str = "") -> Any:
 class Camera:
     """``gluLookAt(eye, center, up)`` and ``gluPerspective(fovy, aspect, near, far)``."""
 
-    eye: Vec3 = _f((0.0, 0.0, 3.0), VEC3, "gluLookAt eye: where the viewer stands")
-    center: Vec3 = _f((0.0, 0.0, 0.0), VEC3, "gluLookAt center: the point looked at")
-    up: Vec3 = _f((0.0, 1.0, 0.0), VEC3, "gluLookAt up: which way is up on screen")
+    eye: Vec3 = _f((0.0, 0.0, 3.0), VEC3, "gluLookAt eye: where the viewer stands",
+                   Slider(-10.0, 10.0, 0.01))
+    center: Vec3 = _f((0.0, 0.0, 0.0), VEC3, "gluLookAt center: the point looked at",
+                      Slider(-10.0, 10.0, 0.01))
+    up: Vec3 = _f((0.0, 1.0, 0.0), VEC3, "gluLookAt up: which way is up on screen",
+                  Slider(-2.0, 2.0, 0.01))
     fovy: float = _f(60.0, Real(0.0, 180.0, low_open=True, high_open=True),
-                     "gluPerspective fovy: vertical field of view, degrees")
-    near: float = _f(0.5, Real(0.0, COORD_LIMIT, low_open=True), "near clipping plane distance")
-    far: float = _f(8.0, Real(0.0, COORD_LIMIT, low_open=True), "far clipping plane distance")
+                     "gluPerspective fovy: vertical field of view, degrees",
+                     Slider(5.0, 170.0, 1.0, "%.1f deg"))
+    near: float = _f(0.5, Real(0.0, COORD_LIMIT, low_open=True), "near clipping plane distance",
+                     Slider(0.01, 100.0, 0.01))
+    far: float = _f(8.0, Real(0.0, COORD_LIMIT, low_open=True), "far clipping plane distance",
+                    Slider(0.01, 100.0, 0.01))
 
 
 @dataclass
@@ -341,13 +165,14 @@ class LightModel:
     """``glLightModel``: global ambient, local viewer, two-sided lighting."""
 
     ambient: Vec4 = _f((0.2, 0.2, 0.2, 1.0), COLOR4,
-                       "GL_LIGHT_MODEL_AMBIENT: light arriving from nowhere in particular")
+                       "GL_LIGHT_MODEL_AMBIENT: light arriving from nowhere in particular",
+                       COLOR_SLIDER)
     local_viewer: bool = _f(False, Flag(),
                             "GL_LIGHT_MODEL_LOCAL_VIEWER: specular uses the true direction to "
-                            "the eye (else the eye is infinitely far along +z)")
+                            "the eye (else the eye is infinitely far along +z)", FLAG_SLIDER)
     two_side: bool = _f(False, Flag(),
                         "GL_LIGHT_MODEL_TWO_SIDE: back faces use the back material and a "
-                        "flipped normal")
+                        "flipped normal", FLAG_SLIDER)
 
 
 @dataclass
@@ -359,22 +184,30 @@ class Light:
     """
 
     position: Vec4 = _f((0.0, 0.0, 1.0, 0.0), POSITION,
-                        "GL_POSITION: homogeneous; w = 0 directional, w > 0 positional")
+                        "GL_POSITION: homogeneous; w = 0 directional, w > 0 positional",
+                        # a dragged w flips 0 / 1 as in the tutors; the panel's w is continuous
+                        (*(Slider(-5.0, 5.0, 0.01),) * 3, Slider(0.0, 1.0, 1.0, "w = %.3f")))
     space: str = _f("world", Choice(LIGHT_SPACES),
                     "world: set after gluLookAt (fixed in the world); "
                     "eye: set before it (moves with the viewer)")
-    ambient: Vec4 = _f((0.0, 0.0, 0.0, 1.0), COLOR4, "GL_AMBIENT: light's ambient colour")
-    diffuse: Vec4 = _f((1.0, 1.0, 1.0, 1.0), COLOR4, "GL_DIFFUSE: light's diffuse colour")
-    specular: Vec4 = _f((1.0, 1.0, 1.0, 1.0), COLOR4, "GL_SPECULAR: light's specular colour")
-    spot_direction: Vec3 = _f((0.0, 0.0, -1.0), VEC3, "GL_SPOT_DIRECTION: axis of the cone")
+    ambient: Vec4 = _f((0.0, 0.0, 0.0, 1.0), COLOR4, "GL_AMBIENT: light's ambient colour",
+                       COLOR_SLIDER)
+    diffuse: Vec4 = _f((1.0, 1.0, 1.0, 1.0), COLOR4, "GL_DIFFUSE: light's diffuse colour",
+                       COLOR_SLIDER)
+    specular: Vec4 = _f((1.0, 1.0, 1.0, 1.0), COLOR4, "GL_SPECULAR: light's specular colour",
+                        COLOR_SLIDER)
+    spot_direction: Vec3 = _f((0.0, 0.0, -1.0), VEC3, "GL_SPOT_DIRECTION: axis of the cone",
+                              Slider(-1.0, 1.0, 0.01))
     spot_exponent: float = _f(0.0, Real(0.0, 128.0),
-                              "GL_SPOT_EXPONENT: fall-off from the cone's axis")
-    spot_cutoff: float = _f(180.0, Real(0.0, 90.0, extra=(180.0,), note="180 = not a spot"),
-                            "GL_SPOT_CUTOFF: half-angle of the cone, degrees")
+                              "GL_SPOT_EXPONENT: fall-off from the cone's axis",
+                              Slider(0.0, 128.0, 1.0, "%.1f"))
+    spot_cutoff: float = _f(180.0, SPOT_CUTOFF, "GL_SPOT_CUTOFF: half-angle of the cone, degrees",
+                            Slider(0.0, 90.0, 1.0, "cutoff %.1f deg"))
     attenuation: Vec3 = _f((1.0, 0.0, 0.0), Numbers(3, ATTENUATION_COEFFICIENT,
                                                       what="numbers (constant, linear, quadratic)"),
-                           "1 / (Kc + Kl d + Kq d^2), positional lights only")
-    enabled: bool = _f(True, Flag(), "glEnable(GL_LIGHTi)")
+                           "1 / (Kc + Kl d + Kq d^2), positional lights only",
+                           Slider(0.0, 5.0, 0.01, "%.3f"))
+    enabled: bool = _f(True, Flag(), "glEnable(GL_LIGHTi)", FLAG_SLIDER)
 
     @property
     def is_directional(self) -> bool:
@@ -396,13 +229,14 @@ def _black_light() -> dict[str, Any]:
 class Material:
     """``glMaterial`` for one side. Defaults are GL's."""
 
-    ambient: Vec4 = _f((0.2, 0.2, 0.2, 1.0), COLOR4, "GL_AMBIENT: Ka")
+    ambient: Vec4 = _f((0.2, 0.2, 0.2, 1.0), COLOR4, "GL_AMBIENT: Ka", COLOR_SLIDER)
     diffuse: Vec4 = _f((0.8, 0.8, 0.8, 1.0), COLOR4,
-                       "GL_DIFFUSE: Kd (its alpha is the lit colour's alpha)")
-    specular: Vec4 = _f((0.0, 0.0, 0.0, 1.0), COLOR4, "GL_SPECULAR: Ks")
+                       "GL_DIFFUSE: Kd (its alpha is the lit colour's alpha)", COLOR_SLIDER)
+    specular: Vec4 = _f((0.0, 0.0, 0.0, 1.0), COLOR4, "GL_SPECULAR: Ks", COLOR_SLIDER)
     emission: Vec4 = _f((0.0, 0.0, 0.0, 1.0), COLOR4,
-                        "GL_EMISSION: Ke, light the surface gives off")
-    shininess: float = _f(0.0, Real(0.0, 128.0), "GL_SHININESS: specular exponent Se")
+                        "GL_EMISSION: Ke, light the surface gives off", COLOR_SLIDER)
+    shininess: float = _f(0.0, SHININESS, "GL_SHININESS: specular exponent Se",
+                          Slider(0.0, 128.0, 1.0, "%.2f"))
 
     @classmethod
     def from_preset(cls, name: str) -> Material:
@@ -468,7 +302,8 @@ class Shading:
                        "blinn: (N.H)^s as GL; phong: (R.Eye)^s as the lecture's slide")
     background: Vec3 = _f((0.2, 0.2, 0.2), COLOR3, "screen view clear colour")
     toon_thresholds: Vec3 = _f(TOON_THRESHOLDS, Numbers(3, UNIT),
-                               "intensity = N.L above which each band starts, descending")
+                               "intensity = N.L above which each band starts, descending",
+                               COLOR_SLIDER)
     toon_colors: tuple[Vec3, ...] = _f(TOON_COLORS, NumberLists(4, COLOR3),
                                        "the four band colours, brightest first")
 
@@ -477,9 +312,12 @@ class Shading:
 class WorldView:
     """The outside camera of the world-space view (orbit about the origin)."""
 
-    distance: float = _f(6.0, Real(0.1, 1.0e4), "distance from the origin")
-    yaw: float = _f(-45.0, Real(-360.0, 360.0), "rotation about y, degrees")
-    pitch: float = _f(0.0, Real(-89.0, 89.0), "rotation about x, degrees")
+    distance: float = _f(6.0, Real(0.1, 1.0e4), "distance from the origin",
+                         Slider(0.5, 50.0, 0.01))
+    yaw: float = _f(-45.0, Real(-360.0, 360.0), "rotation about y, degrees",
+                    Slider(-180.0, 180.0, 0.4, "%.0f"))
+    pitch: float = _f(0.0, Real(-89.0, 89.0), "rotation about x, degrees",
+                      Slider(-89.0, 89.0, 0.4, "%.0f"))
     fovy: float = _f(60.0, Real(1.0, 179.0), "vertical field of view, degrees")
     show_model: bool = _f(True, Flag(), "draw the model in the world view")
 
@@ -530,12 +368,17 @@ _TOP_KEYS = ("camera", "light_model", "lights", "material", "back_material", "mo
              "world_view")
 
 
-def field_doc(cls: type, name: str) -> str:
-    """The one-line description of a scene field (for tooltips)."""
+def field_meta(cls: type, name: str) -> dict[str, Any]:
+    """A scene field's metadata: ``kind`` (what a file may say), ``doc``, ``slider``."""
     for f in dataclasses.fields(cls):
         if f.name == name:
-            return f.metadata.get("doc", "")
+            return dict(f.metadata)
     raise KeyError(name)
+
+
+def field_doc(cls: type, name: str) -> str:
+    """The one-line description of a scene field (tooltips, messages)."""
+    return field_meta(cls, name)["doc"]
 
 
 # --------------------------------------------------------------------------------------------
@@ -551,7 +394,7 @@ class _Reader:
         self.base_dir = base_dir
 
     def fail(self, key: str, value: Any, problem: str, allowed: str) -> SceneError:
-        return SceneError(f"{self.name}: {key} = {_show(value)}: {problem} (allowed: {allowed})")
+        return SceneError(f"{self.name}: {key} = {show(value)}: {problem} (allowed: {allowed})")
 
     def unknown(self, key: str, where: str, allowed: Sequence[str]) -> SceneError:
         close = difflib.get_close_matches(key, allowed, n=1)
@@ -576,7 +419,7 @@ class _Reader:
             if key in data:
                 try:
                     values[key] = f.metadata["kind"].parse(data[key])
-                except _KindError as p:
+                except KindError as p:
                     raise self.fail(f"{where}.{key}", data[key], p.problem, p.allowed) from None
         return cls(**values), {k: data[k] for k in extra if k in data}
 
@@ -587,7 +430,7 @@ class _Reader:
             names = tuple(presets())
             try:
                 Choice(names).parse(name)
-            except _KindError as p:
+            except KindError as p:
                 raise self.fail(f"{where}.preset", name, p.problem, p.allowed) from None
             defaults = dataclasses.asdict(Material.from_preset(name))
         mat, _ = self.table(Material, data, where, defaults, extra=("preset",))
@@ -637,25 +480,20 @@ class _Reader:
             raise self.fail("model.path", model.path, "given together with model.shape",
                             "either shape or path")
         if model.path is None:
-            if model.normals == "file":
+            if model.normals not in SHAPE_NORMAL_MODES:
                 raise self.fail("model.normals", model.normals,
                                 "a built-in shape has no file normals",
-                                '"auto", "analytic", "average", "area", "angle"')
+                                Choice(SHAPE_NORMAL_MODES).allowed)
             info = SHAPES[model.shape]
             tess = model.tessellation
-            if tess is not None:
-                ranges = ", ".join(f"{p} {lo}..{hi}" for p, lo, hi in
-                                   zip(info.params, info.low, info.high))
-                allowed = f"{len(info.params)} integers for {model.shape}: {ranges}"
-                if len(tess) != len(info.params) or not all(
-                        lo <= t <= hi for t, lo, hi in zip(tess, info.low, info.high)):
-                    raise self.fail("model.tessellation", list(tess), "does not fit the shape",
-                                    allowed)
+            if tess is not None and not info.fits(tess):
+                raise self.fail("model.tessellation", list(tess), "does not fit the shape",
+                                info.allowed(model.shape))
         else:
-            if model.normals == "analytic":
+            if model.normals not in FILE_NORMAL_MODES:
                 raise self.fail("model.normals", model.normals,
                                 "a mesh file has no analytic normals",
-                                '"auto", "average", "area", "angle", "file"')
+                                Choice(FILE_NORMAL_MODES).allowed)
             if model.tessellation is not None:
                 raise self.fail("model.tessellation", list(model.tessellation),
                                 "a mesh file has no tessellation", "leave it out for a file")
@@ -690,7 +528,7 @@ def camera_problem(cam: Camera) -> tuple[str, Any, str, str] | None:
         return ("camera.up", cam.up, "is parallel to the view direction",
                 "a vector not parallel to center - eye")
     if cam.far <= cam.near:
-        return "camera.far", cam.far, f"is not beyond near ({_fmt(cam.near)})", "far > near"
+        return "camera.far", cam.far, f"is not beyond near ({fmt(cam.near)})", "far > near"
     return None
 
 
@@ -870,7 +708,3 @@ def save_scene(scene: Scene, path: str | Path, overwrite: bool = False) -> Path:
         raise SceneError(f"{path}: cannot write: {e.strerror}") from None
     return path
 
-
-def default_scene() -> Scene:
-    """GL's defaults (one white GL_LIGHT0 from +z) with the tutor's camera and torus."""
-    return Scene()

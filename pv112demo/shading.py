@@ -1,9 +1,10 @@
 """The lighting equation of fixed-function OpenGL 2.1 (spec 2.14.1), exactly, in numpy.
 
 This is the reference every picture is checked against. It reads like ``shaders/lighting.glsl``:
-the same names (``N``, ``L``, ``E``, ``H``, ``n_dot_l``, ...), the same order, one short comment
-per term. Lighting is computed in world space (GL uses eye space; lighting is invariant under
-the rigid view transform, so the results are the same):
+the same functions in the same order (``safe_normalize``, ``pow_gl``, ``light_term``,
+``lighting``, ``toon``), the same names (``N``, ``L``, ``E``, ``H``, ``n_dot_l``, ``attenuation``,
+``spot``), one short comment per term. Lighting is computed in world space (GL uses eye
+space; lighting is invariant under the rigid view transform, so the results are the same):
 
     color = emission + global_ambient * Ka
           + sum over enabled lights of attenuation * spot * (ambient + diffuse + f * specular)
@@ -52,89 +53,6 @@ from pv112demo.transforms import eye_to_world
 #: Largest attenuation the core (and the shaders) produce: 1 / ATTENUATION_MIN_DENOMINATOR.
 ATTENUATION_MIN_DENOMINATOR = 1.0e-30
 ATTENUATION_MAX = 1.0 / ATTENUATION_MIN_DENOMINATOR
-
-
-@dataclass
-class LightInWorld:
-    """A light as the shaders receive it: world-space position and spot direction.
-
-    Attributes:
-        position: Homogeneous world-space position (w kept: never divided), scaled so its
-            largest component is 1.
-        spot_direction: Unit world-space spot axis (zero if the scene's is zero).
-        positional: w != 0 (decided on the exact float64 w).
-        spot_cos_cutoff: cos(cutoff), exactly 0 at 90 and 1 at 0; -1 for 180 (not a spot).
-        constant_attenuation: Whether Kl = Kq = 0 (attenuation is the constant 1/Kc).
-    """
-
-    position: np.ndarray
-    spot_direction: np.ndarray
-    positional: bool
-    spot_cos_cutoff: float
-    constant_attenuation: bool
-
-
-def spot_cos_cutoff(cutoff: float) -> float:
-    """cos(cutoff) with the two ends exact (cos 90 is 0, not 6e-17); -1 for 180 (no spot)."""
-    if cutoff == 180.0:
-        return -1.0
-    if cutoff == 90.0:
-        return 0.0
-    return math.cos(math.radians(cutoff))
-
-
-def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise dot product of (N, 3) arrays, as GLSL's ``dot``."""
-    return np.einsum("...i,...i->...", a, b)
-
-
-def normalize(v: np.ndarray) -> np.ndarray:
-    """Unit vectors along the last axis; zero vectors stay zero. Any finite length works."""
-    v = np.asarray(v)
-    m = np.max(np.abs(v), axis=-1, keepdims=True)
-    # Scaling by the largest component first keeps the squares far from over/underflow.
-    scale = np.where(m > 0, m, 1)
-    u = v / scale
-    length = np.sqrt(dot(u, u))[..., None]
-    return np.where(m > 0, u / np.where(length > 0, length, 1), 0)
-
-
-def light_in_world(light: Light, scene: Scene) -> LightInWorld:
-    """Where a light is in world space.
-
-    A light in eye space was specified before ``gluLookAt`` (identity modelview), so its
-    position and spot direction are mapped by the inverse view matrix; a world-space light was
-    specified after it and is already in world coordinates.
-    """
-    p = np.asarray(light.position, dtype=np.float64)
-    s = np.asarray(light.spot_direction, dtype=np.float64)
-    # Tiny components (w = 1e-300) may underflow to 0 on the way: that is their value.
-    with np.errstate(under="ignore"):
-        if light.space == "eye":
-            to_world = eye_to_world(scene.camera)
-            p = to_world @ p  # w is preserved: the light stays directional or positional
-            s = to_world[:3, :3] @ s
-        # A homogeneous position may be scaled by any s > 0 without changing the light;
-        # scaling its largest component to 1 keeps a float32 copy (the shaders') from
-        # flushing w to 0.
-        scale = float(np.max(np.abs(p)))
-        if scale > 0.0:
-            p = p / scale
-        s = normalize(s)
-    k0, k1, k2 = light.attenuation
-    return LightInWorld(
-        position=p,
-        spot_direction=s,
-        positional=light.position[3] != 0.0,
-        spot_cos_cutoff=spot_cos_cutoff(light.spot_cutoff),
-        constant_attenuation=(k1 == 0.0 and k2 == 0.0),
-    )
-
-
-def viewer_direction(scene: Scene) -> np.ndarray:
-    """The infinite viewer's direction in world space: eye space's +z, i.e. towards the eye."""
-    cam = scene.camera
-    return normalize(np.asarray(cam.eye, dtype=np.float64) - np.asarray(cam.center))
 
 
 @dataclass
@@ -191,6 +109,109 @@ def _per_point(front: np.ndarray, fm: Material, bm: Material, name: str,
     return np.where(front[:, None] if f.ndim else front, f, b)
 
 
+# ============================================================================================
+# The equation, in lighting.glsl's order: safe_normalize, pow_gl, light_term, lighting, toon.
+# ============================================================================================
+
+
+def safe_normalize(v: np.ndarray) -> np.ndarray:
+    """Unit vectors along the last axis; zero vectors stay zero. Any finite length works."""
+    v = np.asarray(v)
+    m = np.max(np.abs(v), axis=-1, keepdims=True)
+    # Scaling by the largest component first keeps the squares far from over/underflow.
+    scale = np.where(m > 0, m, 1)
+    u = v / scale
+    length = np.sqrt(dot(u, u))[..., None]
+    return np.where(m > 0, u / np.where(length > 0, length, 1), 0)
+
+
+def pow_gl(x: np.ndarray, s: float | np.ndarray) -> np.ndarray:
+    """x^s for x >= 0 with pow(0, 0) = 1 (spec 2.1.1), as the shaders' ``pow_gl``.
+
+    GLSL's pow is undefined at x = 0, so the shader spells this case out; numpy's power
+    already gives 0^0 = 1 and 0^s = 0, and the ``where`` keeps the two texts alike.
+    """
+    x = np.asarray(x)
+    zero_power = np.where(np.asarray(s) == 0, 1, 0).astype(x.dtype)
+    return np.where(x > 0, np.power(np.where(x > 0, x, 1), s), zero_power)
+
+
+@dataclass
+class LightTerm:
+    """One light at every point: what ``light_term`` in lighting.glsl computes, kept apart.
+
+    The light contributes ``attenuation * spot * (ambient + diffuse + specular)``.
+    """
+
+    ambient: np.ndarray      # (N, 3) Ka * Ia
+    diffuse: np.ndarray      # (N, 3) max(n.L, 0) * Kd * Id
+    specular: np.ndarray     # (N, 3) f * max(n.H, 0)^Se * Ks * Is
+    attenuation: np.ndarray  # (N,)
+    spot: np.ndarray         # (N,)
+    n_dot_l: np.ndarray      # (N,)
+    spec_dot: np.ndarray     # (N,) n.H (Blinn) or R.E (Phong)
+    spot_cos: np.ndarray     # (N,) -L.S
+
+    def contribution(self) -> np.ndarray:
+        """(N, 3) attenuation * spot * (ambient + diffuse + specular)."""
+        return (self.attenuation * self.spot)[:, None] * (self.ambient + self.diffuse
+                                                          + self.specular)
+
+
+def _light_term(light: Light, lw: LightInWorld, V: np.ndarray, N: np.ndarray, E: np.ndarray,
+                Ka: np.ndarray, Kd: np.ndarray, Ks: np.ndarray, Se: np.ndarray,
+                specular_phong: bool, dtype: type) -> LightTerm:
+    """One light's terms at points V with unit normals N (lighting.glsl's ``light_term``)."""
+    count = V.shape[0]
+    P = lw.position.astype(dtype)
+    # L: towards the light. w-scaled (P.xyz - w V) instead of P.xyz / w - V: never divides
+    # by w, and w = 0 gives the directional light's direction.
+    L_vec = P[:3] - P[3] * V
+    L = safe_normalize(L_vec)
+    n_dot_l = dot(N, L)
+
+    # ambient: Ka * Ia, no direction at all
+    ambient = Ka[:, :3] * np.asarray(light.ambient[:3], dtype=dtype)
+    # diffuse: Lambert's cosine law, max(n.L, 0) * Kd * Id
+    diffuse = np.maximum(n_dot_l, 0)[:, None] * Kd[:, :3] * np.asarray(light.diffuse[:3],
+                                                                        dtype=dtype)
+    # specular: f * max(n.H, 0)^Se * Ks * Is, f = 0 where the light is behind (n.L <= 0)
+    if specular_phong:
+        R = 2 * n_dot_l[:, None] * N - L  # L mirrored about N
+        spec_dot = dot(R, E)
+    else:
+        H = safe_normalize(L + E)  # half vector
+        spec_dot = dot(N, H)
+    f = np.where(n_dot_l > 0, dtype(1), dtype(0))
+    specular = (f * pow_gl(np.maximum(spec_dot, 0), Se))[:, None] * Ks[:, :3] * np.asarray(
+        light.specular[:3], dtype=dtype)
+
+    # attenuation: 1 / (Kc + Kl d + Kq d^2), positional lights only
+    attenuation = np.ones(count, dtype=dtype)
+    if lw.positional:
+        k = tuple(dtype(c) for c in light.attenuation)
+        if not lw.constant_attenuation:
+            with np.errstate(over="ignore", divide="ignore"):
+                # d = |P.xyz - w V| / w may overflow to inf: then attenuation is 0, its limit.
+                d = np.sqrt(dot(L_vec, L_vec)) / P[3]
+                inner = k[1] + (k[2] * d if k[2] > 0 else 0)  # Horner; no 0 * inf
+                den = k[0] + d * inner
+            attenuation = 1 / np.maximum(den, dtype(ATTENUATION_MIN_DENOMINATOR))
+        else:
+            attenuation = np.full(count, 1 / max(k[0], dtype(ATTENUATION_MIN_DENOMINATOR)),
+                                  dtype=dtype)
+
+    # spot: max(-L . S, 0)^exponent inside the cone, 0 outside, 1 for cutoff 180
+    spot = np.ones(count, dtype=dtype)
+    spot_cos = -dot(L, lw.spot_direction.astype(dtype))
+    if light.is_spot:
+        spot = np.where(spot_cos >= dtype(lw.spot_cos_cutoff),
+                        pow_gl(np.maximum(spot_cos, 0), dtype(light.spot_exponent)), 0)
+
+    return LightTerm(ambient, diffuse, specular, attenuation.astype(dtype),
+                     spot.astype(dtype), n_dot_l, spec_dot, spot_cos)
+
+
 def shade(scene: Scene, positions: np.ndarray, normals: np.ndarray,
           front_facing: np.ndarray | None = None, colors: np.ndarray | None = None,
           dtype: type = np.float64) -> Lighting:
@@ -212,23 +233,23 @@ def shade(scene: Scene, positions: np.ndarray, normals: np.ndarray,
     # Underflow to 0 is the right answer everywhere in the equation (tiny colours, x^128 of
     # small x); overflow, invalid operations and division by zero are never expected.
     with np.errstate(under="ignore"):
-        return _shade(scene, positions, normals, front_facing, colors, dtype)
+        return _lighting(scene, positions, normals, front_facing, colors, dtype)
 
 
-def _shade(scene: Scene, positions: np.ndarray, normals: np.ndarray,
-           front_facing: np.ndarray | None, colors: np.ndarray | None,
-           dtype: type) -> Lighting:
+def _lighting(scene: Scene, positions: np.ndarray, normals: np.ndarray,
+              front_facing: np.ndarray | None, colors: np.ndarray | None,
+              dtype: type) -> Lighting:
+    """The lit colour of points V with normals (any length), as lighting.glsl's ``lighting``."""
     V = np.asarray(positions, dtype=dtype).reshape(-1, 3)
     count = V.shape[0]
-    N = normalize(np.asarray(normals, dtype=dtype).reshape(-1, 3))
     front = (np.ones(count, dtype=bool) if front_facing is None
              else np.asarray(front_facing, dtype=bool).reshape(-1))
 
     lm = scene.light_model
-    two_side = lm.two_side
-    if not two_side:
+    if not lm.two_side:
         front = np.ones(count, dtype=bool)
     # Two-sided lighting lights a back face as seen from behind: the normal turns around.
+    N = safe_normalize(np.asarray(normals, dtype=dtype).reshape(-1, 3))
     N = np.where(front[:, None], N, -N)
 
     fm, bm = scene.material, scene.back_material
@@ -239,11 +260,9 @@ def _shade(scene: Scene, positions: np.ndarray, normals: np.ndarray,
     Se = _per_point(front, fm, bm, "shininess", dtype)
     if colors is not None:
         Ka = Kd = np.asarray(colors, dtype=dtype).reshape(-1, 4)
-
-    eye = np.asarray(scene.camera.eye, dtype=dtype)
     # E: direction to the viewer; the infinite viewer looks along eye space's -z everywhere.
     if lm.local_viewer:
-        E = normalize(eye - V)
+        E = safe_normalize(np.asarray(scene.camera.eye, dtype=dtype) - V)
     else:
         E = np.broadcast_to(viewer_direction(scene).astype(dtype), V.shape)
 
@@ -253,70 +272,20 @@ def _shade(scene: Scene, positions: np.ndarray, normals: np.ndarray,
     global_ambient = np.asarray(lm.ambient[:3], dtype=dtype) * Ka[:, :3]
     total = emission + global_ambient
 
+    # Disabled lights keep rows of zeros, so row i is always GL_LIGHTi.
     L_count = len(scene.lights)
-    ambient = np.zeros((L_count, count, 3), dtype=dtype)
-    diffuse = np.zeros_like(ambient)
-    specular = np.zeros_like(ambient)
-    attenuation = np.zeros((L_count, count), dtype=dtype)
-    spot = np.zeros_like(attenuation)
-    n_dot_l_all = np.zeros_like(attenuation)
-    spec_dot_all = np.zeros_like(attenuation)
-    spot_cos_all = np.zeros_like(attenuation)
-    blinn = scene.shading.specular == "blinn"
-
+    rgb = np.zeros((L_count, count, 3), dtype=dtype)
+    per_light = np.zeros((L_count, count), dtype=dtype)
+    terms = {name: rgb.copy() for name in ("ambient", "diffuse", "specular")}
+    scalars = {name: per_light.copy() for name in ("attenuation", "spot", "n_dot_l",
+                                                   "spec_dot", "spot_cos")}
+    specular_phong = scene.shading.specular == "phong"
     for i, light in scene.enabled_lights():
-        lw = light_in_world(light, scene)
-        P = lw.position.astype(dtype)
-        # L: towards the light. w-scaled (P.xyz - w V) instead of P.xyz / w - V: never
-        # divides by w, and w = 0 gives the directional light's direction.
-        L_vec = P[:3] - P[3] * V
-        L = normalize(L_vec)
-        n_dot_l = dot(N, L)
-
-        # ambient: Ka * Ia, no direction at all
-        ambient[i] = Ka[:, :3] * np.asarray(light.ambient[:3], dtype=dtype)
-        # diffuse: Lambert's cosine law, max(n.L, 0) * Kd * Id
-        diffuse[i] = np.maximum(n_dot_l, 0)[:, None] * Kd[:, :3] * np.asarray(
-            light.diffuse[:3], dtype=dtype)
-        # specular: f * max(n.H, 0)^Se * Ks * Is, f = 0 where the light is behind (n.L <= 0)
-        if blinn:
-            H = normalize(L + E)  # half vector
-            spec_dot = dot(N, H)
-        else:
-            R = 2 * n_dot_l[:, None] * N - L  # L mirrored about N
-            spec_dot = dot(R, E)
-        f = n_dot_l > 0
-        # numpy's power gives pow(0, 0) = 1 as the GL spec asks
-        spec_power = np.where(f, np.power(np.maximum(spec_dot, 0), Se), 0)
-        specular[i] = spec_power[:, None] * Ks[:, :3] * np.asarray(
-            light.specular[:3], dtype=dtype)
-
-        # attenuation: 1 / (Kc + Kl d + Kq d^2), positional lights only
-        k0, k1, k2 = (dtype(k) for k in light.attenuation)
-        if not lw.positional:
-            att = np.ones(count, dtype=dtype)
-        elif lw.constant_attenuation:
-            att = np.full(count, 1 / max(k0, dtype(ATTENUATION_MIN_DENOMINATOR)), dtype=dtype)
-        else:
-            with np.errstate(over="ignore", divide="ignore"):
-                # d = |P.xyz - w V| / w may overflow to inf: then att is 0, its limit.
-                d = np.sqrt(dot(L_vec, L_vec)) / P[3]
-                inner = k1 + (k2 * d if k2 > 0 else 0)  # Horner; no 0 * inf
-                den = k0 + d * inner
-            att = 1 / np.maximum(den, dtype(ATTENUATION_MIN_DENOMINATOR))
-
-        # spot: max(-L . S, 0)^exponent inside the cone, 0 outside, 1 for cutoff 180
-        spot_cos = -dot(L, lw.spot_direction.astype(dtype))
-        if light.spot_cutoff == 180.0:
-            sp = np.ones(count, dtype=dtype)
-        else:
-            inside = spot_cos >= dtype(lw.spot_cos_cutoff)
-            sp = np.where(inside, np.power(np.maximum(spot_cos, 0), dtype(light.spot_exponent)),
-                          0)
-
-        total = total + (att * sp)[:, None] * (ambient[i] + diffuse[i] + specular[i])
-        attenuation[i], spot[i] = att, sp
-        n_dot_l_all[i], spec_dot_all[i], spot_cos_all[i] = n_dot_l, spec_dot, spot_cos
+        term = _light_term(light, light_in_world(light, scene), V, N, E, Ka, Kd, Ks, Se,
+                           specular_phong, dtype)
+        total = total + term.contribution()
+        for name, out in (*terms.items(), *scalars.items()):
+            out[i] = getattr(term, name)
 
     color = np.empty((count, 4), dtype=dtype)
     color[:, :3] = np.clip(total, 0, 1)
@@ -324,12 +293,12 @@ def _shade(scene: Scene, positions: np.ndarray, normals: np.ndarray,
 
     toon_intensity = toon_band = None
     if scene.shading.mode == "toon":
-        toon_intensity, toon_band, rgb = toon(scene, n_dot_l_all)
-        color[:, :3] = rgb
+        toon_intensity, toon_band, color[:, :3] = toon(scene, scalars["n_dot_l"])
 
-    return Lighting(color, total, emission, global_ambient, ambient, diffuse, specular,
-                   attenuation, spot, n_dot_l_all, spec_dot_all, spot_cos_all, N, front,
-                   toon_intensity, toon_band)
+    return Lighting(color, total, emission, global_ambient, terms["ambient"], terms["diffuse"],
+                    terms["specular"], scalars["attenuation"], scalars["spot"],
+                    scalars["n_dot_l"], scalars["spec_dot"], scalars["spot_cos"], N, front,
+                    toon_intensity, toon_band)
 
 
 def toon(scene: Scene, n_dot_l: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -348,3 +317,80 @@ def toon(scene: Scene, n_dot_l: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.
     band = np.where(intensity > t0, 0, np.where(intensity > t1, 1, np.where(intensity > t2, 2, 3)))
     colors = np.asarray(scene.shading.toon_colors, dtype=n_dot_l.dtype)
     return intensity, band, colors[band]
+
+
+# ============================================================================================
+# What the shaders receive: computed once per light on the CPU (programs.py uploads these).
+# ============================================================================================
+
+
+@dataclass
+class LightInWorld:
+    """A light as the shaders receive it: world-space position and spot direction.
+
+    Attributes:
+        position: Homogeneous world-space position (w kept: never divided), scaled so its
+            largest component is 1.
+        spot_direction: Unit world-space spot axis (zero if the scene's is zero).
+        positional: w != 0 (decided on the exact float64 w).
+        spot_cos_cutoff: cos(cutoff), exactly 0 at 90 and 1 at 0; -1 for 180 (not a spot).
+        constant_attenuation: Whether Kl = Kq = 0 (attenuation is the constant 1/Kc).
+    """
+
+    position: np.ndarray
+    spot_direction: np.ndarray
+    positional: bool
+    spot_cos_cutoff: float
+    constant_attenuation: bool
+
+
+def light_in_world(light: Light, scene: Scene) -> LightInWorld:
+    """Where a light is in world space.
+
+    A light in eye space was specified before ``gluLookAt`` (identity modelview), so its
+    position and spot direction are mapped by the inverse view matrix; a world-space light was
+    specified after it and is already in world coordinates.
+    """
+    p = np.asarray(light.position, dtype=np.float64)
+    s = np.asarray(light.spot_direction, dtype=np.float64)
+    # Tiny components (w = 1e-300) may underflow to 0 on the way: that is their value.
+    with np.errstate(under="ignore"):
+        if light.space == "eye":
+            to_world = eye_to_world(scene.camera)
+            p = to_world @ p  # w is preserved: the light stays directional or positional
+            s = to_world[:3, :3] @ s
+        # A homogeneous position may be scaled by any s > 0 without changing the light;
+        # scaling its largest component to 1 keeps a float32 copy (the shaders') from
+        # flushing w to 0.
+        scale = float(np.max(np.abs(p)))
+        if scale > 0.0:
+            p = p / scale
+        s = safe_normalize(s)
+    k0, k1, k2 = light.attenuation
+    return LightInWorld(
+        position=p,
+        spot_direction=s,
+        positional=light.position[3] != 0.0,
+        spot_cos_cutoff=spot_cos_cutoff(light.spot_cutoff),
+        constant_attenuation=(k1 == 0.0 and k2 == 0.0),
+    )
+
+
+def spot_cos_cutoff(cutoff: float) -> float:
+    """cos(cutoff) with the two ends exact (cos 90 is 0, not 6e-17); -1 for 180 (no spot)."""
+    if cutoff == 180.0:
+        return -1.0
+    if cutoff == 90.0:
+        return 0.0
+    return math.cos(math.radians(cutoff))
+
+
+def viewer_direction(scene: Scene) -> np.ndarray:
+    """The infinite viewer's direction in world space: eye space's +z, i.e. towards the eye."""
+    cam = scene.camera
+    return safe_normalize(np.asarray(cam.eye, dtype=np.float64) - np.asarray(cam.center))
+
+
+def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise dot product of (N, 3) arrays, as GLSL's ``dot``."""
+    return np.einsum("...i,...i->...", a, b)

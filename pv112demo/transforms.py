@@ -2,6 +2,11 @@
 
 Matrices are row-major numpy arrays acting on column vectors (``M @ v``); upload them to GL
 transposed (``M.T``, column-major) or via ``.T.astype("f4").tobytes()``.
+
+``gluLookAt`` and ``gluPerspective`` are written out as GLU's manual gives them (they teach);
+quaternions and the orbit camera use pyglm (GLM's double-precision quaternion and matrix
+types), the same library a C++ OpenGL course uses. The tests check the GLU formulas against
+GLM's ``lookAt`` and ``perspective``.
 """
 
 from __future__ import annotations
@@ -10,6 +15,7 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
+from pyglm import glm
 
 from pv112demo.scene import Camera, Model, WorldView
 
@@ -68,34 +74,34 @@ def eye_to_world(camera: Camera) -> np.ndarray:
     return m
 
 
+def to_numpy(m: glm.dmat3 | glm.dmat4) -> np.ndarray:
+    """A GLM matrix as a row-major numpy array (GLM stores columns)."""
+    return np.array(m.to_list(), dtype=np.float64).T
+
+
+def _quat(q: Sequence[float]) -> glm.dquat:
+    w, x, y, z = (float(c) for c in q)
+    return glm.dquat(w, x, y, z)
+
+
+def _tuple(q: glm.dquat) -> tuple[float, float, float, float]:
+    return (q.w, q.x, q.y, q.z)
+
+
 def quaternion_matrix(q: Sequence[float]) -> np.ndarray:
     """3x3 rotation of a (not necessarily unit) quaternion (w, x, y, z)."""
-    w, x, y, z = np.asarray(q, dtype=np.float64) / np.linalg.norm(q)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-    ])
+    return to_numpy(glm.mat3_cast(glm.normalize(_quat(q))))
 
 
 def quaternion_multiply(a: Sequence[float], b: Sequence[float]) -> tuple[float, ...]:
     """Hamilton product a * b (apply b, then a)."""
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
-    return (
-        aw * bw - ax * bx - ay * by - az * bz,
-        aw * bx + ax * bw + ay * bz - az * by,
-        aw * by - ax * bz + ay * bw + az * bx,
-        aw * bz + ax * by - ay * bx + az * bw,
-    )
+    return _tuple(_quat(a) * _quat(b))
 
 
 def axis_angle_quaternion(axis: Sequence[float], degrees: float) -> tuple[float, ...]:
     """Unit quaternion rotating by ``degrees`` about ``axis``."""
     a = _unit(np.asarray(axis, dtype=np.float64))
-    h = math.radians(degrees) / 2.0
-    s = math.sin(h)
-    return (math.cos(h), float(a[0] * s), float(a[1] * s), float(a[2] * s))
+    return _tuple(glm.angleAxis(math.radians(degrees), glm.dvec3(*map(float, a))))
 
 
 def model_matrix(model: Model) -> np.ndarray:
@@ -107,13 +113,10 @@ def model_matrix(model: Model) -> np.ndarray:
 
 def world_view_matrix(view: WorldView) -> np.ndarray:
     """The outside camera: translate (0, 0, -distance) * rotate pitch about x * yaw about y."""
-    t = np.eye(4)
-    t[2, 3] = -view.distance
-    rx, ry = np.eye(4), np.eye(4)
-    p, y = math.radians(view.pitch), math.radians(view.yaw)
-    rx[1:3, 1:3] = [[math.cos(p), -math.sin(p)], [math.sin(p), math.cos(p)]]
-    ry[0, 0], ry[0, 2], ry[2, 0], ry[2, 2] = math.cos(y), math.sin(y), -math.sin(y), math.cos(y)
-    return t @ rx @ ry
+    m = glm.translate(glm.dmat4(1.0), glm.dvec3(0.0, 0.0, -view.distance))
+    m = glm.rotate(m, math.radians(view.pitch), glm.dvec3(1.0, 0.0, 0.0))
+    m = glm.rotate(m, math.radians(view.yaw), glm.dvec3(0.0, 1.0, 0.0))
+    return to_numpy(m)
 
 
 def gl_bytes(m: np.ndarray) -> bytes:

@@ -4,59 +4,13 @@
 // fragment). Everything is in world space; lights arrive there from the CPU (eye-space lights
 // already mapped through the inverse view matrix, positions never divided by w).
 //
-// Specialization: pv112demo/gpu/programs.py chooses these #defines from the scene:
-//   NUM_LIGHTS n                       enabled lights, in scene order
-//   LIGHT_POSITIONAL bool[](b0, ...)   false: directional (w = 0), true: positional
-//   LIGHT_SPOT bool[](b0, ...)         a cone (cutoff != 180; directional lights too)
-//   LIGHT_ATTENUATED bool[](b0, ...)   distance attenuation (positional, Kl or Kq > 0)
-//   LIGHT_SPECULAR bool[](b0, ...)     specular term (light and material specular not black)
-//   TWO_SIDE, LOCAL_VIEWER, EMISSION, SPECULAR_PHONG, COLOR_MATERIAL: true or false
-// With GENERAL defined instead, all of these are uniforms: one program for every scene.
+// Functions, in the order of shading.py: safe_normalize, pow_gl, light_term, lighting, toon.
+// What each light and material is made of at compile time (NUM_LIGHTS, POSITIONAL(i), ...)
+// comes from features.glsl.
 
-#define MAX_LIGHTS 8
+#include "features.glsl"
 
-const float ATTENUATION_MIN_DENOMINATOR = 1e-30;
-
-#ifdef GENERAL
-#define NUM_LIGHTS MAX_LIGHTS
-uniform int light_count;
-uniform bool light_positional[MAX_LIGHTS];
-uniform bool light_spot[MAX_LIGHTS];
-uniform bool light_attenuated[MAX_LIGHTS];
-uniform bool light_specular[MAX_LIGHTS];
-uniform bool two_side;
-uniform bool local_viewer;
-uniform bool emission_on;
-uniform bool specular_phong;
-uniform bool color_material;
-#define LIGHT_COUNT light_count
-#define POSITIONAL(i) light_positional[i]
-#define SPOT(i) light_spot[i]
-#define ATTENUATED(i) light_attenuated[i]
-#define SPECULAR_ON(i) light_specular[i]
-#define TWO_SIDE_ON two_side
-#define LOCAL_VIEWER_ON local_viewer
-#define EMISSION_ON emission_on
-#define SPECULAR_PHONG_ON specular_phong
-#define COLOR_MATERIAL_ON color_material
-#else
-#if NUM_LIGHTS > 0
-const bool light_positional[NUM_LIGHTS] = LIGHT_POSITIONAL;
-const bool light_spot[NUM_LIGHTS] = LIGHT_SPOT;
-const bool light_attenuated[NUM_LIGHTS] = LIGHT_ATTENUATED;
-const bool light_specular[NUM_LIGHTS] = LIGHT_SPECULAR;
-#endif
-#define LIGHT_COUNT NUM_LIGHTS
-#define POSITIONAL(i) light_positional[i]
-#define SPOT(i) light_spot[i]
-#define ATTENUATED(i) light_attenuated[i]
-#define SPECULAR_ON(i) light_specular[i]
-#define TWO_SIDE_ON TWO_SIDE
-#define LOCAL_VIEWER_ON LOCAL_VIEWER
-#define EMISSION_ON EMISSION
-#define SPECULAR_PHONG_ON SPECULAR_PHONG
-#define COLOR_MATERIAL_ON COLOR_MATERIAL
-#endif
+const float ATTENUATION_MIN_DENOMINATOR = 1e-30;  // shading.ATTENUATION_MIN_DENOMINATOR
 
 struct Light {
     vec4 position;        // world space, homogeneous (w kept, rescaled so max |component| = 1)
@@ -95,7 +49,8 @@ vec3 safe_normalize(vec3 v) {
 }
 
 // x^s for x >= 0 with pow(0, 0) = 1 (spec 2.1.1); GLSL's pow is undefined at x = 0.
-float spec_pow(float x, float s) {
+// (Not "gl_pow": GLSL reserves the gl_ prefix.)
+float pow_gl(float x, float s) {
     return x > 0.0 ? pow(x, s) : (s == 0.0 ? 1.0 : 0.0);
 }
 
@@ -125,7 +80,7 @@ vec3 light_term(int i, vec3 V, vec3 N, vec3 E, vec3 Ka, vec3 Kd, vec3 Ks, float 
             spec_dot = dot(N, H);
         }
         float f = n_dot_l > 0.0 ? 1.0 : 0.0;
-        specular = f * spec_pow(max(spec_dot, 0.0), Se) * Ks * lights[i].specular;
+        specular = f * pow_gl(max(spec_dot, 0.0), Se) * Ks * lights[i].specular;
     }
 
     // attenuation: 1 / (Kc + Kl d + Kq d^2), positional lights only
@@ -148,7 +103,7 @@ vec3 light_term(int i, vec3 V, vec3 N, vec3 E, vec3 Ka, vec3 Kd, vec3 Ks, float 
     if (SPOT(i)) {
         float spot_cos = -dot(L, lights[i].spot_direction);
         spot = spot_cos >= lights[i].spot_cos_cutoff
-            ? spec_pow(max(spot_cos, 0.0), lights[i].spot_exponent) : 0.0;
+            ? pow_gl(max(spot_cos, 0.0), lights[i].spot_exponent) : 0.0;
     }
 
     return attenuation * spot * (ambient + diffuse + specular);

@@ -2,7 +2,7 @@
 // here (front and back colour, as fixed-function GL does with two-sided lighting); the
 // per-fragment modes (phong, flat, toon) and the G-buffer pass the world position and normal
 // on. Defines: SHADING_GOURAUD | SHADING_PHONG | SHADING_FLAT | SHADING_TOON | SHADING_CONSTANT
-// | GBUFFER, plus lighting.glsl's.
+// | GBUFFER, plus features.glsl's.
 
 in vec3 in_position;
 in vec3 in_normal;

@@ -12,8 +12,9 @@ import numpy as np
 import pytest
 from test_screenshots import compare_with_reference
 
+from pv112demo.cli import headless_app
 from pv112demo.scene import load_scene
-from pv112demo.ui.app import SETTLE_FRAMES, create_headless
+from pv112demo.ui.app import SETTLE_FRAMES
 
 pytestmark = pytest.mark.gl
 ROOT = Path(__file__).resolve().parents[1]
@@ -25,7 +26,7 @@ def app_factory():
     made = []
 
     def make(*argv: str, size=SIZE):
-        app = create_headless(list(argv), size)
+        app = headless_app(list(argv), size)
         made.append(app)
         for _ in range(SETTLE_FRAMES):
             app.render_frame()
@@ -67,7 +68,7 @@ def press(app, key) -> None:
 
 
 def screen_pixels(app) -> np.ndarray:
-    return app.targets["screen"].read().astype(int)
+    return app.views.targets["screen"].read().astype(int)
 
 
 def center(rect):
@@ -78,7 +79,7 @@ def test_drag_a_command_window_number(app_factory):
     app = app_factory("--demo", "material")
     st = app.state
     before = screen_pixels(app)
-    x, y = center(st.rects["material.diffuse.r"])
+    x, y = center(st.rects["material.diffuse[0]"])
     drag(app, x, y, x, y - 25)  # 25 pixels up: +0.01 each
     assert st.scene.material.diffuse[0] == pytest.approx(0.43 + 0.25)
     assert st.held is None
@@ -106,7 +107,7 @@ def test_drag_a_material_slider(app_factory):
 def test_pages_and_swap_keys(app_factory):
     app = app_factory("--demo", "material")
     press(app, app.keys.S)
-    assert app.state.page == "spot" and "light0.spot_cutoff" in app.state.rects
+    assert app.state.page == "spot" and "lights[0].spot_cutoff" in app.state.rects
     press(app, app.keys.L)
     assert app.state.page == "lmodel"
     pos = app_factory("--demo", "position")
@@ -150,26 +151,28 @@ def test_idle_window_draws_no_frames(app_factory):
 def test_views_are_rendered_only_when_the_scene_changes(app_factory, monkeypatch):
     app = app_factory("--demo", "material")
     calls = []
-    import pv112demo.ui.app as app_module
+    import pv112demo.ui.view_cache as cache_module
 
-    real = app_module.render_screen_view
-    monkeypatch.setattr(app_module, "render_screen_view",
+    real = cache_module.render_screen_view
+    monkeypatch.setattr(cache_module, "render_screen_view",
                         lambda *a, **k: (calls.append(1), real(*a, **k)))
+    renders = dict(app.views.renders)
     app.on_mouse_position_event(300, 300, 1, 1)  # hover: ImGui redraws, the view does not
     app.render_frame()
     app.render_frame()
-    assert calls == []
+    assert calls == [] and app.views.renders == renders
     app.state.rotate_model(5, 0)
     app.render_frame()
     assert calls == [1]
+    assert app.views.renders == {"screen": renders["screen"] + 1, "world": renders["world"] + 1}
 
 
 def test_views_render_at_their_on_screen_size(app_factory):
     app = app_factory("--demo", "material", size=(1000, 700))
     r = app.state.rects["view.screen"]
-    assert app.targets["screen"].size == (int(r.w), int(r.h))
+    assert app.views.targets["screen"].size == (int(r.w), int(r.h))
     big = app_factory("--demo", "material", size=(1600, 1000))
-    assert big.targets["screen"].size[0] > app.targets["screen"].size[0]
+    assert big.views.targets["screen"].size[0] > app.views.targets["screen"].size[0]
 
 
 @pytest.mark.parametrize("demo", ["material", "position"])
@@ -216,29 +219,29 @@ def test_save_load_and_screenshots(app_factory, tmp_path):
     app = app_factory("--demo", "material")
     app.state.rotate_model(30, 10)
     scene = app.state.scene.copy()
-    assert app.save(tmp_path / "mine.txt") == "the file name must end in .toml"
-    assert app.save(tmp_path / "mine.toml") is None
+    assert app.files.save(tmp_path / "mine.txt") == "the file name must end in .toml"
+    assert app.files.save(tmp_path / "mine.toml") is None
     assert load_scene(tmp_path / "mine.toml") == scene
     app.state.reset()
-    assert app.load(tmp_path / "mine.toml") is None
+    assert app.files.load(tmp_path / "mine.toml") is None
     assert app.state.scene == scene
     bad = tmp_path / "bad.toml"
     bad.write_text("[camera]\nfovy = 500\n")
-    assert "camera.fovy = 500" in app.load(bad)
+    assert "camera.fovy = 500" in app.files.load(bad)
     assert app.state.scene == scene  # a bad file changes nothing
-    assert app.screenshot("screen", tmp_path / "s.png") is None
-    assert app.screenshot("window", tmp_path / "w.png") is None
+    assert app.files.screenshot("screen", tmp_path / "s.png") is None
+    assert app.files.screenshot("window", tmp_path / "w.png") is None
     app.render_frame()
     from PIL import Image
 
-    assert Image.open(tmp_path / "s.png").size == app.targets["screen"].size
+    assert Image.open(tmp_path / "s.png").size == app.views.targets["screen"].size
     assert Image.open(tmp_path / "w.png").size == SIZE
 
 
 def test_open_a_mesh_file(app_factory, tmp_path):
     app = app_factory("--demo", "position")
-    assert "no.obj" in app.open_mesh(tmp_path / "no.obj")
-    assert app.open_mesh(ROOT / "assets/models/flat_cube.obj") is None
+    assert "no.obj" in app.files.open_mesh(tmp_path / "no.obj")
+    assert app.files.open_mesh(ROOT / "assets/models/flat_cube.obj") is None
     app.render_frame()
     assert app.state.scene.model.path.endswith("flat_cube.obj")
 
@@ -247,7 +250,7 @@ def test_double_click_a_number_to_type_it(app_factory):
     app = app_factory("--demo", "material")
     st = app.state
     press(app, app.keys.S)  # the spotlight page
-    x, y = center(st.rects["light0.spot_cutoff"])
+    x, y = center(st.rects["lights[0].spot_cutoff"])
     app.on_mouse_position_event(x, y, 0, 0)
     app.render_frame()
     for _ in range(2):  # a double-click
@@ -255,7 +258,7 @@ def test_double_click_a_number_to_type_it(app_factory):
         app.render_frame()
         app.on_mouse_release_event(x, y, 1)
         app.render_frame()
-    assert st.editing == "light0.spot_cutoff"
+    assert st.editing == "lights[0].spot_cutoff"
     app.render_frame()
     for ch in "42":
         app.on_unicode_char_entered(ch)

@@ -141,24 +141,24 @@ def test_comments_say_what_plain_gl_would_not(material_scene):
 def test_cells_read_and_write_the_scene(material_scene):
     s = material_scene
     c = cells(s, "material", "spot")
-    assert c["light0.spot_cutoff"].get(s) == 180.0
-    c["light0.spot_direction.y"].set(s, 0.25)
+    assert c["lights[0].spot_cutoff"].get(s) == 180.0
+    c["lights[0].spot_direction[1]"].set(s, 0.25)
     assert s.lights[0].spot_direction == (1.0, 0.25, -1.0)
-    c["light0.attenuation.Kq"].set(s, 0.5)
+    c["lights[0].attenuation[2]"].set(s, 0.5)
     assert s.lights[0].attenuation == (1.0, 0.0, 0.5)
 
 
 def test_drag_semantics():
     s = load_scene("assets/scenes/light_material.toml")
     c = cells(s, "material", "spot")
-    cutoff = c["light0.spot_cutoff"]
+    cutoff = c["lights[0].spot_cutoff"]
     assert cutoff.drag_value(180.0, -1) == 90.0      # one pixel down from "off"
     assert cutoff.drag_value(80.0, 11) == 180.0      # past 90: off
     assert cutoff.drag_value(10.0, -50) == 0.0       # clamped
-    kd = cells(s, "material", "material")["material.diffuse.r"]
+    kd = cells(s, "material", "material")["material.diffuse[0]"]
     assert kd.drag_value(0.43, 30) == 0.73           # 0.01 per pixel, snapped
     assert kd.drag_value(0.43, 100) == 1.0
-    w = cells(s, "material", "material")["light0.position.w"]
+    w = cells(s, "material", "material")["lights[0].position[3]"]
     assert w.drag_value(1.0, -1) == 0.0 and w.drag_value(0.537, 1) == 1.0
 
 

@@ -15,7 +15,7 @@ from pv112demo.scene import Camera, Light, LightModel, Material, Scene, Shading
 from pv112demo.shading import (
     ATTENUATION_MAX,
     light_in_world,
-    normalize,
+    safe_normalize,
     shade,
     spot_cos_cutoff,
 )
@@ -350,7 +350,7 @@ def test_far_from_the_origin():
 
 def test_normalize_keeps_zero_and_handles_extremes():
     v = np.array([[0.0, 0.0, 0.0], [1e-320, 0.0, 0.0], [1e308, 1e308, 0.0], [3.0, 4.0, 0.0]])
-    u = normalize(v)
+    u = safe_normalize(v)
     assert (u[0] == 0).all()
     assert u[1] == pytest.approx([1.0, 0.0, 0.0])
     assert u[2] == pytest.approx([math.sqrt(0.5)] * 2 + [0.0])

@@ -24,7 +24,7 @@ def position():
 def test_reset_restores_the_start_up_scene(material):
     start = material.scene.copy()
     c = cells(material.scene, "material", "material")
-    material.apply(c["material.diffuse.g"], 0.9)
+    material.apply(c["material.diffuse[1]"], 0.9)
     material.set_page("spot")
     material.rotate_model(40, 10)
     assert material.scene != start
@@ -68,10 +68,10 @@ def test_orbit_and_zoom(material):
 
 def test_apply_clamps_and_refuses_a_camera_that_cannot_be(position):
     c = cells(position.scene, "position")
-    assert position.apply(c["light0.position.x"], 99.0)
+    assert position.apply(c["lights[0].position[0]"], 99.0)
     assert position.scene.lights[0].position[0] == 5.0  # the tutor's range
     # moving center onto the eye would make gluLookAt undefined
-    assert position.apply(c["camera.center.z"], 2.0) is False
+    assert position.apply(c["camera.center[2]"], 2.0) is False
     assert position.scene.camera.center == (0.0, 0.0, 0.0)
     assert "camera.center" in position.message
 

@@ -2,7 +2,7 @@
 
 * :func:`render_screen_view`: what the eye sees (``gluLookAt`` + ``gluPerspective`` of the
   scene's camera, the scene's background);
-* :func:`render_world_view`: the scene from outside (the world view's orbit camera, black
+* :class:`WorldViewRenderer`: the scene from outside (the world view's orbit camera, black
   background): the model lit exactly as the eye sees it, plus the gizmos of
   :mod:`pv112demo.gpu.gizmos`.
 

@@ -6,9 +6,12 @@ yellow at the bottom, as the tutors. The font shrinks so the longest line always
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from imgui_bundle import imgui
 
-from pv112demo.ui.commands import Cell, Line, command_lines, line_text
+from pv112demo.ui import keys
+from pv112demo.ui.commands import PAGE_TITLES, PAGES, Cell, Line, command_lines, line_text
 from pv112demo.ui.layout import Rect
 from pv112demo.ui.state import AppState, Held
 
@@ -126,3 +129,22 @@ def draw_command_window(state: AppState, rects: dict[str, Rect],
         imgui.set_cursor_screen_pos(imgui.ImVec2(imgui.get_cursor_screen_pos().x, bottom))
     imgui.text_colored(imgui.ImVec4(*YELLOW), state.describe(description))
     imgui.pop_font()
+
+
+def command_window_menu(state: AppState, run: Callable[[str], None]) -> None:
+    """The command window's right-click menu: pages or swap, copy the code, reset, quit."""
+    if not imgui.begin_popup_context_window("menu_commands"):
+        return
+    if state.demo == "material":
+        for page in PAGES:
+            action = f"page_{page}"
+            if imgui.menu_item(PAGE_TITLES[page], keys.label(action, state.demo),
+                               state.page == page)[0]:
+                run(action)
+    elif imgui.menu_item("swap gluLookAt / glLightfv", keys.label("swap", state.demo),
+                         False)[0]:
+        run("swap")
+    for action, title in (("copy_code", "copy the code"), ("reset", "reset"), ("quit", "quit")):
+        if imgui.menu_item(title, keys.label(action, state.demo), False)[0]:
+            run(action)
+    imgui.end_popup()

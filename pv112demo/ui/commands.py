@@ -1,6 +1,6 @@
 """The command manipulation window: the GL calls as text, every number a cell you drag.
 
-The lines are those of the original tutors (``TUTORS.md``): for Light Positioning the light
+The lines are those of the original tutors (Nate Robins, 1997): for Light Positioning the light
 position and ``gluLookAt``, in the order that decides the light's space; for Light & Material
 the light block and one page (material, spotlight & attenuation, light model). A cell reads
 and writes the scene directly, so the text always equals the state: it is the code that would
@@ -16,27 +16,27 @@ Dragging (as the tutors): press on a number and move the mouse vertically; each 
 
 from __future__ import annotations
 
-import dataclasses
-from collections.abc import Callable
 from dataclasses import dataclass
 
-from pv112demo.scene import Camera, Light, LightModel, Material, Scene, field_doc
+from pv112demo import fields
+from pv112demo.scene import Scene
 
 PAGES = ("material", "spot", "lmodel")
-PAGE_KEYS = {"m": "material", "s": "spot", "l": "lmodel"}
 PAGE_TITLES = {"material": "Material", "spot": "Spotlight & attenuation",
                "lmodel": "Light model"}
 DEFAULT_DESCRIPTION = "Click on the arguments and move the mouse to modify values."
+#: Light Positioning's numbers move ten times faster per pixel than Light & Material's (the
+#: tutors' feel: a light or the eye crosses the scene in a short drag).
+POSITION_DEMO_COARSE = 10.0
 
 
 @dataclass(frozen=True)
 class Cell:
-    """A number in the text, bound to one scalar of the scene.
+    """A number in the text, bound to one scalar of the scene by its field path.
 
     Attributes:
-        key: Stable id (tests and the UI find a cell by it), e.g. "light0.position.x".
-        get: Reads the value from the scene.
-        set: Writes a value into the scene (already clamped and snapped).
+        key: The field path it reads and writes, e.g. "lights[0].position[3]" (tests and the
+            UI find a cell by it).
         low: Smallest value a drag reaches.
         high: Largest value a drag reaches.
         step: Change per pixel of vertical drag.
@@ -47,14 +47,20 @@ class Cell:
     """
 
     key: str
-    get: Callable[[Scene], float]
-    set: Callable[[Scene, float], None]
     low: float
     high: float
     step: float
     doc: str
     special: float | None = None
     kind: str = "float"
+
+    def get(self, scene: Scene) -> float:
+        """The value in the scene, as a number (a flag is 0.0 or 1.0)."""
+        return float(fields.get(scene, self.key))
+
+    def set(self, scene: Scene, value: float) -> None:
+        """Write a value (already clamped and snapped) into the scene."""
+        fields.assign(scene, self.key, value >= 0.5 if self.kind == "flag" else value)
 
     def clamp(self, value: float) -> float:
         """The value a drag or a typed number becomes: in range, snapped to the step."""
@@ -78,6 +84,24 @@ class Cell:
         return format_value(self.get(scene), self.kind)
 
 
+def cell(path: str, label: str = "", kind: str = "float", coarse: float = 1.0,
+         doc: str | None = None) -> Cell:
+    """The cell of a field path, its range and step read from the scene field's slider.
+
+    Args:
+        path: The field path.
+        label: The name the text gives the value ("light_Kd r"), in front of the field's doc.
+        kind: How the number is shown (see :class:`Cell`).
+        coarse: Multiplies the step (Light Positioning's faster drags).
+        doc: The description instead of the field's own.
+    """
+    fi = fields.info(path)
+    s = fi.slider
+    text = doc if doc is not None else fi.doc
+    return Cell(path, s.low, s.high, s.step * coarse, f"{label}: {text}" if label else text,
+                fi.special, kind)
+
+
 def format_value(value: float, kind: str = "float") -> str:
     """Two decimals when exact (the tutors' look), otherwise every significant digit.
 
@@ -90,79 +114,6 @@ def format_value(value: float, kind: str = "float") -> str:
     if round(value, 2) == value:
         return f"{value:.2f}"
     return f"{value:.6g}"
-
-
-# --- scene accessors --------------------------------------------------------------------------
-
-
-def _light_component(i: int, name: str, k: int) -> tuple[Callable, Callable]:
-    def get(scene: Scene) -> float:
-        return float(getattr(scene.lights[i], name)[k])
-
-    def set_(scene: Scene, value: float) -> None:
-        light = scene.lights[i]
-        v = list(getattr(light, name))
-        v[k] = value
-        scene.lights[i] = dataclasses.replace(light, **{name: tuple(v)})
-
-    return get, set_
-
-
-def _light_scalar(i: int, name: str) -> tuple[Callable, Callable]:
-    def get(scene: Scene) -> float:
-        return float(getattr(scene.lights[i], name))
-
-    def set_(scene: Scene, value: float) -> None:
-        scene.lights[i] = dataclasses.replace(scene.lights[i], **{name: value})
-
-    return get, set_
-
-
-def _material_component(side: str, name: str, k: int | None) -> tuple[Callable, Callable]:
-    def get(scene: Scene) -> float:
-        v = getattr(getattr(scene, side), name)
-        return float(v if k is None else v[k])
-
-    def set_(scene: Scene, value: float) -> None:
-        m = getattr(scene, side)
-        if k is None:
-            new = value
-        else:
-            new = list(getattr(m, name))
-            new[k] = value
-            new = tuple(new)
-        setattr(scene, side, dataclasses.replace(m, **{name: new}))
-
-    return get, set_
-
-
-def _camera_component(name: str, k: int) -> tuple[Callable, Callable]:
-    def get(scene: Scene) -> float:
-        return float(getattr(scene.camera, name)[k])
-
-    def set_(scene: Scene, value: float) -> None:
-        v = list(getattr(scene.camera, name))
-        v[k] = value
-        scene.camera = dataclasses.replace(scene.camera, **{name: tuple(v)})
-
-    return get, set_
-
-
-def _model_component(name: str, k: int | None) -> tuple[Callable, Callable]:
-    def get(scene: Scene) -> float:
-        v = getattr(scene.light_model, name)
-        return float(v if k is None else v[k])
-
-    def set_(scene: Scene, value: float) -> None:
-        if k is None:
-            new = bool(value >= 0.5)
-        else:
-            new = list(getattr(scene.light_model, name))
-            new[k] = value
-            new = tuple(new)
-        scene.light_model = dataclasses.replace(scene.light_model, **{name: new})
-
-    return get, set_
 
 
 # --- lines ----------------------------------------------------------------------------------
@@ -191,42 +142,28 @@ def _vector(prefix: str, cells: list[Cell], scene: Scene) -> list[Token]:
     return tokens
 
 
-def _light_vector(i: int, name: str, what: str, low: float, high: float, step: float,
-                  w_flag: bool = False) -> list[Cell]:
-    doc = field_doc(Light, name)
-    labels = XYZW if name in ("position", "spot_direction") else RGBA
-    cells = []
-    count = 3 if name == "spot_direction" else 4
-    for k in range(count):
-        get, set_ = _light_component(i, name, k)
-        if w_flag and k == 3:
-            cells.append(Cell(f"light{i}.{name}.w", get, set_, 0.0, 1.0, 1.0,
-                              "w: 0 = directional (a direction, at infinity), 1 = positional "
-                              "(a point); the panel has a continuous slider", kind="float"))
-        else:
-            cells.append(Cell(f"light{i}.{name}.{labels[k]}", get, set_, low, high, step,
-                              f"{what} {labels[k]}: {doc}"))
-    return cells
+def _cells(path: str, label: str, count: int, coarse: float = 1.0) -> list[Cell]:
+    """One cell per component of a vector field ("lights[0].diffuse" -> r, g, b, a)."""
+    names = XYZW if count == 3 or "position" in path or "direction" in path else RGBA
+    return [cell(f"{path}[{k}]", f"{label} {names[k]}", coarse=coarse) for k in range(count)]
 
 
-def _material_cells(side: str, name: str, label: str) -> list[Cell]:
-    doc = field_doc(Material, name)
-    out = []
-    for k in range(4):
-        get, set_ = _material_component(side, name, k)
-        out.append(Cell(f"{side}.{name}.{RGBA[k]}", get, set_, 0.0, 1.0, 0.01,
-                        f"{label} {RGBA[k]}: {doc}"))
+def _position_cells(i: int, label: str, coarse: float = 1.0) -> list[Cell]:
+    """x, y, z and w of GL_LIGHTi's position; a dragged w flips between 0 and 1."""
+    out = _cells(f"lights[{i}].position", label, 3, coarse)
+    out.append(cell(f"lights[{i}].position[3]", doc="w: 0 = directional (a direction, at "
+                    "infinity), 1 = positional (a point); the panel has a continuous slider"))
     return out
 
 
 def light_block(scene: Scene, i: int) -> list[Line]:
     """Light & Material's top block for GL_LIGHTi."""
     lights = f"GL_LIGHT{i}"
-    pos = _light_vector(i, "position", "light_pos", -5.0, 5.0, 0.01, w_flag=True)
+    pos = _position_cells(i, "light_pos")
     lines = [Line(_vector("GLfloat light_pos[] =", pos, scene))]
     for name, label in (("ambient", "light_Ka"), ("diffuse", "light_Kd"),
                         ("specular", "light_Ks")):
-        cells = _light_vector(i, name, label, 0.0, 1.0, 0.01)
+        cells = _cells(f"lights[{i}].{name}", label, 4)
         lines.append(Line(_vector(f"GLfloat {label}[]  =", cells, scene)))
     lines += [Line([f"glLightfv({lights}, GL_POSITION, light_pos);"], "small"),
               Line([f"glLightfv({lights}, GL_AMBIENT, light_Ka);"], "small"),
@@ -244,11 +181,9 @@ def material_page(scene: Scene) -> list[Line]:
     for side, face, prefix in sides:
         for name, label in (("ambient", "Ka"), ("diffuse", "Kd"), ("specular", "Ks"),
                             ("emission", "Ke")):
-            cells = _material_cells(side, name, f"{prefix}_{label}")
+            cells = _cells(f"{side}.{name}", f"{prefix}_{label}", 4)
             lines.append(Line(_vector(f"GLfloat {prefix}_{label}[] =", cells, scene)))
-        get, set_ = _material_component(side, "shininess", None)
-        se = Cell(f"{side}.shininess", get, set_, 0.0, 128.0, 1.0,
-                  f"{prefix}_Se: {field_doc(Material, 'shininess')}", kind="whole")
+        se = cell(f"{side}.shininess", f"{prefix}_Se", kind="whole")
         lines.append(Line([f"GLfloat {prefix}_Se = ", se, " ;"]))
         for gl_name, label in (("GL_AMBIENT", "Ka"), ("GL_DIFFUSE", "Kd"),
                                ("GL_SPECULAR", "Ks"), ("GL_EMISSION", "Ke"),
@@ -262,24 +197,19 @@ def spot_page(scene: Scene, i: int) -> list[Line]:
     """The ``s`` page: spot direction, exponent, cutoff and the attenuation coefficients."""
     lights = f"GL_LIGHT{i}"
     light = scene.lights[i]
-    direction = _light_vector(i, "spot_direction", "spot_direction", -1.0, 1.0, 0.01)
-    ge, se = _light_scalar(i, "spot_exponent")
-    gc, sc = _light_scalar(i, "spot_cutoff")
+    direction = _cells(f"lights[{i}].spot_direction", "spot_direction", 3)
     integral = light.spot_exponent == int(light.spot_exponent) and \
         light.spot_cutoff == int(light.spot_cutoff)
     kind, gl_type, call = ("int", "GLint", "glLighti") if integral else \
         ("float", "GLfloat", "glLightf")
-    exponent = Cell(f"light{i}.spot_exponent", ge, se, 0.0, 128.0, 1.0,
-                    f"spot_exponent: {field_doc(Light, 'spot_exponent')}", kind=kind)
-    cutoff = Cell(f"light{i}.spot_cutoff", gc, sc, 0.0, 90.0, 1.0,
-                  "spot_cutoff: half-angle of the cone in degrees, 0..90; drag past 90 for "
-                  "180 = not a spot", special=180.0, kind=kind)
-    k_cells = []
-    for k, label in enumerate(("Kc", "Kl", "Kq")):
-        get, set_ = _light_component(i, "attenuation", k)
-        k_cells.append(Cell(f"light{i}.attenuation.{label}", get, set_, 0.0, 5.0, 0.01,
-                            f"{label}: attenuation = 1 / (Kc + Kl d + Kq d^2), d the distance "
-                            "to the light (positional lights only)"))
+    exponent = cell(f"lights[{i}].spot_exponent", "spot_exponent", kind=kind)
+    cutoff = cell(f"lights[{i}].spot_cutoff", kind=kind,
+                  doc="spot_cutoff: half-angle of the cone in degrees, 0..90; drag past 90 for "
+                  "180 = not a spot")
+    k_cells = [cell(f"lights[{i}].attenuation[{k}]", kind="float",
+                    doc=f"{label}: attenuation = 1 / (Kc + Kl d + Kq d^2), d the distance "
+                    "to the light (positional lights only)")
+               for k, label in enumerate(("Kc", "Kl", "Kq"))]
     return [
         Line(_vector("GLfloat spot_direction[] =", direction, scene)),
         Line([f"{gl_type} spot_exponent = ", exponent, " ,    spot_cutoff = ", cutoff, " ;"]),
@@ -296,18 +226,9 @@ def spot_page(scene: Scene, i: int) -> list[Line]:
 
 def lmodel_page(scene: Scene) -> list[Line]:
     """The ``l`` page: global ambient, local viewer, two-sided lighting."""
-    ka = []
-    for k in range(4):
-        get, set_ = _model_component("ambient", k)
-        ka.append(Cell(f"light_model.ambient.{RGBA[k]}", get, set_, 0.0, 1.0, 0.01,
-                       f"lmodel_Ka {RGBA[k]}: {field_doc(LightModel, 'ambient')}"))
-    gl, sl = _model_component("local_viewer", None)
-    gt, st = _model_component("two_side", None)
-    local = Cell("light_model.local_viewer", gl, sl, 0.0, 1.0, 1.0,
-                 f"GL_LIGHT_MODEL_LOCAL_VIEWER: {field_doc(LightModel, 'local_viewer')}",
-                 kind="flag")
-    two = Cell("light_model.two_side", gt, st, 0.0, 1.0, 1.0,
-               f"GL_LIGHT_MODEL_TWO_SIDE: {field_doc(LightModel, 'two_side')}", kind="flag")
+    ka = _cells("light_model.ambient", "lmodel_Ka", 4)
+    local = cell("light_model.local_viewer", kind="flag")
+    two = cell("light_model.two_side", kind="flag")
     return [
         Line(_vector("GLfloat lmodel_Ka[] =", ka, scene)),
         Line(["glLightModelfv(GL_LIGHT_MODEL_AMBIENT, lmodel_Ka);"], "small"),
@@ -316,20 +237,12 @@ def lmodel_page(scene: Scene) -> list[Line]:
     ]
 
 
-def _camera_cells(name: str, low: float, high: float) -> list[Cell]:
-    out = []
-    for k in range(3):
-        get, set_ = _camera_component(name, k)
-        out.append(Cell(f"camera.{name}.{XYZW[k]}", get, set_, low, high, 0.1,
-                        f"{name} {XYZW[k]}: {field_doc(Camera, name)}"))
-    return out
-
-
 def position_lines(scene: Scene, i: int) -> list[Line]:
     """Light Positioning: the light position and gluLookAt, in the order that sets its space."""
-    pos = _light_vector(i, "position", "pos", -5.0, 5.0, 0.1, w_flag=True)
-    eye, center = _camera_cells("eye", -5.0, 5.0), _camera_cells("center", -5.0, 5.0)
-    up = _camera_cells("up", -2.0, 2.0)
+    coarse = POSITION_DEMO_COARSE
+    pos = _position_cells(i, "pos", coarse)
+    eye, center, up = (_cells(f"camera.{name}", name, 3, coarse)
+                       for name in ("eye", "center", "up"))
     declare = Line(_vector("GLfloat pos[4] =", pos, scene))
     look = [
         Line(["        gluLookAt( ", eye[0], " , ", eye[1], " , ", eye[2], " ,   <- eye"]),

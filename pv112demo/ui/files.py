@@ -1,102 +1,136 @@
-"""A small ImGui file dialog: a path to type, the matching files beside it, OK / Cancel.
+"""What the window does with files: open a mesh, save and load scenes, save screenshots.
 
-Native dialogs need a desktop's helper programs (zenity, kdialog) that a lab machine or a
-headless test may not have; this one needs nothing. Saving over an existing file asks first.
+Every action goes through the one :class:`~pv112demo.ui.dialog.FileDialog` and reports in
+the status line; a callback returns an error message (shown in the dialog) or None.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
 from imgui_bundle import imgui
 
+from pv112demo.gpu.headless import save_png
+from pv112demo.meshes import SUPPORTED_SUFFIXES, MeshError, mesh_for_model
+from pv112demo.scene import Model, SceneError, load_scene, save_scene
+from pv112demo.ui.dialog import FileDialog
+from pv112demo.ui.state import AppState
 
-@dataclass
-class _Request:
-    title: str
-    path: str
-    suffixes: tuple[str, ...]
-    on_ok: Callable[[Path], str | None]
-    saving: bool
-    opened: bool = False
-    confirm: bool = False
-    error: str = ""
+SCREENSHOTS = (("screen view", "screen"), ("world view", "world"), ("whole window", "window"))
 
 
-class FileDialog:
-    """One modal dialog at a time; ``on_ok`` returns an error message or None."""
+def next_free(folder: Path, stem: str, suffix: str) -> Path:
+    """``stem-001.suffix``, ``stem-002.suffix``, ...: the first name not taken in ``folder``."""
+    for n in range(1, 10000):
+        p = folder / f"{stem}-{n:03d}{suffix}"
+        if not p.exists():
+            return p
+    return folder / f"{stem}{suffix}"
 
-    def __init__(self) -> None:
-        self.request: _Request | None = None
 
-    def ask(self, title: str, path: Path | str, suffixes: tuple[str, ...],
-            on_ok: Callable[[Path], str | None], saving: bool = False) -> None:
-        """Open the dialog (it shows on the next frame)."""
-        self.request = _Request(title, str(path), suffixes, on_ok, saving)
+class FileActions:
+    """The file actions of the window, asked for through one dialog.
 
-    @property
-    def is_open(self) -> bool:
-        """Whether a dialog is showing."""
-        return self.request is not None
+    Args:
+        state: The app state (its scene is saved, replaced by a loaded one, given a mesh).
+        read_view: The pixels of a view as last rendered ("screen" or "world").
+        shoot_window: Asks for the whole window to be saved after the next frame.
+    """
 
-    @staticmethod
-    def candidates(path_text: str, suffixes: tuple[str, ...]) -> list[Path]:
-        """Files with the right suffix in the folder the typed path points into."""
-        p = Path(path_text).expanduser()
-        folder = p if p.is_dir() else p.parent
+    def __init__(self, state: AppState, read_view: Callable[[str], np.ndarray],
+                 shoot_window: Callable[[Path], None]) -> None:
+        self.state = state
+        self.dialog = FileDialog()
+        self.read_view = read_view
+        self.shoot_window = shoot_window
+
+    def ask_mesh(self) -> None:
+        """The "open file..." dialog for a mesh."""
+        start = Path.cwd() / "assets" / "models"
+        self.dialog.ask("Open a mesh file", start if start.is_dir() else Path.cwd(),
+                        SUPPORTED_SUFFIXES, self.open_mesh)
+
+    def open_mesh(self, path: Path) -> str | None:
+        """Use a mesh file as the model; returns an error message or None."""
+        model = Model(path=str(path.resolve()), normals="auto")
         try:
-            entries = sorted(folder.iterdir())
-        except OSError:
-            return []
-        return [e for e in entries if e.is_file() and e.suffix.lower() in suffixes][:200]
+            mesh_for_model(model)
+        except MeshError as e:
+            return str(e)
+        self.state.scene.model = model
+        self.state.changed()
+        self.state.message = f"model: {path}"
+        return None
 
-    def draw(self) -> None:
-        """Draw the dialog if one is asked for."""
-        r = self.request
-        if r is None:
-            return
-        if not r.opened:
-            imgui.open_popup(r.title)
-            r.opened = True
-        imgui.set_next_window_size(imgui.ImVec2(560, 0), imgui.Cond_.appearing)
-        visible, _ = imgui.begin_popup_modal(r.title, None,
-                                             imgui.WindowFlags_.always_auto_resize)
-        if not visible:
-            return
-        imgui.set_next_item_width(520)
-        changed, r.path = imgui.input_text("##path", r.path)
-        if changed:
-            r.confirm = False
-            r.error = ""
-        imgui.text_disabled("files here (" + " ".join(r.suffixes) + "):")
-        if imgui.begin_child("files", imgui.ImVec2(520, 160), imgui.ChildFlags_.borders):
-            for f in self.candidates(r.path, r.suffixes):
-                if imgui.selectable(f.name, str(f) == r.path)[0]:
-                    r.path = str(f)
-                    r.confirm = False
-        imgui.end_child()
-        if r.error:
-            imgui.text_colored(imgui.ImVec4(1, 0.4, 0.4, 1), r.error)
-        target = Path(r.path).expanduser()
-        if r.confirm:
-            imgui.text_colored(imgui.ImVec4(1, 0.8, 0.3, 1),
-                               f"{target.name} exists. Replace it?")
-        label = "Replace" if r.confirm else "OK"
-        if imgui.button(label, imgui.ImVec2(120, 0)):
-            if r.saving and target.exists() and not r.confirm:
-                r.confirm = True
-            else:
-                error = r.on_ok(target)
-                if error:
-                    r.error = error
-                    r.confirm = False
-                else:
-                    self.request = None
-                    imgui.close_current_popup()
+    def ask_save(self) -> None:
+        """The "Save scene..." dialog."""
+        st = self.state
+        default = st.scene_path or next_free(Path.cwd(), "scene", ".toml")
+        self.dialog.ask("Save the scene", default, (".toml",), self.save, saving=True)
+
+    def ask_load(self) -> None:
+        """The "Load scene..." dialog."""
+        st = self.state
+        folder = st.scene_path.parent if st.scene_path else Path.cwd()
+        self.dialog.ask("Load a scene", folder, (".toml",), self.load)
+
+    def ask_screenshot(self, label: str, what: str) -> None:
+        """The dialog for a screenshot of a view or of the whole window."""
+        self.dialog.ask(f"Save a screenshot of the {label}",
+                        next_free(Path.cwd(), f"pv112demo-{what}", ".png"), (".png",),
+                        lambda p: self.screenshot(what, p), saving=True)
+
+    def save(self, path: Path) -> str | None:
+        """Save the scene (the dialog has already asked before replacing a file)."""
+        if path.suffix.lower() != ".toml":
+            return "the file name must end in .toml"
+        try:
+            save_scene(self.state.scene, path, overwrite=True)
+        except SceneError as e:
+            return str(e)
+        self.state.scene_path = path
+        self.state.message = f"saved {path}"
+        return None
+
+    def load(self, path: Path) -> str | None:
+        """Load a scene file (its errors are shown, nothing changes)."""
+        try:
+            scene = load_scene(path)
+            mesh_for_model(scene.model)
+        except (SceneError, MeshError) as e:
+            return str(e)
+        st = self.state
+        st.scene, st.initial, st.scene_path = scene.copy(), scene.copy(), path
+        st.light_index = 0
+        st.message = f"loaded {path}"
+        st.changed()
+        return None
+
+    def screenshot(self, what: str, path: Path) -> str | None:
+        """Save a view (as rendered) or the whole window (after the next frame) as PNG."""
+        if path.suffix.lower() != ".png":
+            return "the file name must end in .png"
+        if not path.parent.is_dir():
+            return f"no such folder: {path.parent}"
+        if what == "window":
+            self.shoot_window(path)
+            return None
+        save_png(self.read_view(what), path)
+        self.state.message = f"saved {path}"
+        return None
+
+    def buttons(self) -> None:
+        """The File tab's buttons: save / load a scene, screenshots."""
+        if imgui.button("Save scene..."):
+            self.ask_save()
         imgui.same_line()
-        if imgui.button("Cancel", imgui.ImVec2(120, 0)) or imgui.is_key_pressed(imgui.Key.escape):
-            self.request = None
-            imgui.close_current_popup()
-        imgui.end_popup()
+        if imgui.button("Load scene..."):
+            self.ask_load()
+        imgui.separator_text("screenshot (PNG)")
+        for label, what in SCREENSHOTS:
+            if imgui.button(label):
+                self.ask_screenshot(label, what)
+            imgui.same_line()
+        imgui.new_line()

@@ -211,6 +211,14 @@ class ImguiInput:
         """
         self.update_display()
 
+    def _mouse_event(self, name: str, *args: float) -> bool:
+        """Send one mouse event to ImGui's io (none without a context); whether it wants it."""
+        io = self._io()
+        if io is None:
+            return False
+        getattr(io, name)(*args)
+        return io.want_capture_mouse
+
     def on_mouse_position_event(self, x: int, y: int, dx: int, dy: int) -> bool:
         """Forward ``WindowConfig.on_mouse_position_event``.
 
@@ -223,24 +231,10 @@ class ImguiInput:
         Returns:
             Whether ImGui wants the mouse.
         """
-        io = self._io()
-        if io is None:
-            return False
-        io.add_mouse_pos_event(float(x), float(y))
-        return io.want_capture_mouse
+        return self._mouse_event("add_mouse_pos_event", float(x), float(y))
 
     def on_mouse_drag_event(self, x: int, y: int, dx: int, dy: int) -> bool:
-        """Forward ``WindowConfig.on_mouse_drag_event`` (a move with a button held).
-
-        Args:
-            x: Cursor x in window coordinates.
-            y: Cursor y in window coordinates (top-left origin).
-            dx: Movement since the last event (unused).
-            dy: Movement since the last event (unused).
-
-        Returns:
-            Whether ImGui wants the mouse.
-        """
+        """Forward ``WindowConfig.on_mouse_drag_event``: to ImGui, any move (see above)."""
         return self.on_mouse_position_event(x, y, dx, dy)
 
     def _mouse_button(self, x: int, y: int, button: int, down: bool) -> bool:
@@ -293,11 +287,8 @@ class ImguiInput:
         Returns:
             Whether ImGui wants the mouse.
         """
-        io = self._io()
-        if io is None:
-            return False
-        io.add_mouse_wheel_event(float(x_offset), float(y_offset))
-        return io.want_capture_mouse
+        return self._mouse_event("add_mouse_wheel_event", float(x_offset),
+                                 float(y_offset))
 
     def on_key_event(self, key: Any, action: Any, modifiers: Any) -> bool:
         """Forward ``WindowConfig.on_key_event``.

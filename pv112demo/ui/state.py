@@ -13,7 +13,9 @@ from pathlib import Path
 
 import numpy as np
 
-from pv112demo.scene import MAX_LIGHTS, Light, Scene, camera_problem
+from pv112demo import fields
+from pv112demo.materials import presets
+from pv112demo.scene import MAX_LIGHTS, Light, Material, Scene, camera_problem
 from pv112demo.transforms import axis_angle_quaternion, quaternion_multiply
 from pv112demo.ui.commands import DEFAULT_DESCRIPTION, PAGES, Cell
 
@@ -23,6 +25,8 @@ ROTATE_DEGREES_PER_PIXEL = 0.5
 ORBIT_DEGREES_PER_PIXEL = 0.4
 #: Factor of world-view distance per wheel notch.
 ZOOM_PER_NOTCH = 0.9
+#: The smallest and largest scale of the whole interface (``--ui-scale``, the panel).
+UI_SCALE_RANGE = (0.5, 4.0)
 
 
 @dataclass
@@ -170,6 +174,26 @@ class AppState:
         self.changed()
         return True
 
+    def toggle_panel(self) -> None:
+        """``p``: hide or show the panel."""
+        self.show_panel = not self.show_panel
+
+    def toggle_world_model(self) -> None:
+        """The world view's "toggle model": draw the model there or only the gizmos."""
+        wv = self.scene.world_view
+        self.scene.world_view = dataclasses.replace(wv, show_model=not wv.show_model)
+        self.changed()
+
+    @staticmethod
+    def material_presets() -> list[tuple[str, str]]:
+        """(name, label) of every preset of the lecture's material table."""
+        return [(name, p.label) for name, p in presets().items()]
+
+    def set_material(self, preset: str) -> None:
+        """The tutor's materials menu: the front material from a preset."""
+        self.scene.material = Material.from_preset(preset)
+        self.changed()
+
     def describe(self, text: str | None) -> str:
         """The description line: the held cell's meaning, else the tutor's hint."""
         return text or DEFAULT_DESCRIPTION
@@ -202,13 +226,15 @@ class AppState:
         """World-view drag: orbit the outside camera."""
         wv = self.scene.world_view
         yaw = (wv.yaw + dx * ORBIT_DEGREES_PER_PIXEL + 360.0) % 720.0 - 360.0
-        pitch = min(89.0, max(-89.0, wv.pitch + dy * ORBIT_DEGREES_PER_PIXEL))
+        limit = fields.info("world_view.pitch").real
+        pitch = min(limit.high, max(limit.low, wv.pitch + dy * ORBIT_DEGREES_PER_PIXEL))
         self.scene.world_view = dataclasses.replace(wv, yaw=yaw, pitch=pitch)
         self.changed()
 
     def zoom(self, notches: float) -> None:
         """World-view wheel: move the outside camera closer (positive) or away."""
         wv = self.scene.world_view
-        distance = min(1.0e4, max(0.5, wv.distance * ZOOM_PER_NOTCH ** notches))
+        fi = fields.info("world_view.distance")
+        distance = min(fi.real.high, max(fi.slider.low, wv.distance * ZOOM_PER_NOTCH ** notches))
         self.scene.world_view = dataclasses.replace(wv, distance=distance)
         self.changed()

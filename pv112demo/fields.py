@@ -1,0 +1,219 @@
+"""Field paths: one name for every value of a scene, such as ``"lights[0].position[3]"``.
+
+The command window's cells, the panel, lessons' steps, the compare layout and the probe name
+the values they read and write by path. A path is attribute names and indices, exactly as the
+value is reached in Python (``scene.lights[0].position[3]``); the same names as the scene
+file's keys (``[[lights]]`` ``position = [x, y, z, w]``).
+
+:func:`info` says what a path allows: the kind and slider of the scene field it ends in (the
+field's metadata, the one home of each range), narrowed to the component it indexes.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+import typing
+from dataclasses import dataclass
+from functools import cache
+from typing import Any
+
+from pv112demo.kinds import KindError, Numbers, Real, Slider, show
+from pv112demo.scene import Scene, SceneError, tomllib
+
+Step = str | int
+
+_TOKEN = re.compile(r"\.?([A-Za-z_][A-Za-z0-9_]*)|\[(\d+)\]")
+
+
+class FieldPathError(ValueError):
+    """A path that names no value of a scene; the message is one line."""
+
+
+@cache
+def parse(path: str) -> tuple[Step, ...]:
+    """The steps of a path: names (attributes) and integers (indices).
+
+    Raises:
+        FieldPathError: the text is not a path, e.g. ``"lights[x]"`` or ``".camera"``.
+    """
+    steps: list[Step] = []
+    pos = 0
+    while pos < len(path):
+        m = _TOKEN.match(path, pos)
+        if m is None or (pos == 0 and path.startswith(".")) or (pos > 0 and m.group(1)
+                                                                 and path[pos] != "."):
+            raise FieldPathError(f"'{path}' is not a field path (e.g. lights[0].position[3])")
+        steps.append(m.group(1) if m.group(1) else int(m.group(2)))
+        pos = m.end()
+    if not steps or not isinstance(steps[0], str):
+        raise FieldPathError(f"'{path}' is not a field path (e.g. lights[0].position[3])")
+    return tuple(steps)
+
+
+def get(scene: Scene, path: str) -> Any:
+    """The value at ``path``.
+
+    Raises:
+        FieldPathError: no such value (an unknown name, an index out of range).
+    """
+    obj: Any = scene
+    for step in parse(path):
+        obj = _step(obj, step, path)
+    return obj
+
+
+def _step(obj: Any, step: Step, path: str) -> Any:
+    try:
+        if isinstance(step, int):
+            if not isinstance(obj, (list, tuple)):
+                raise TypeError
+            return obj[step]
+        if not dataclasses.is_dataclass(obj) or step not in _field_names(type(obj)):
+            raise AttributeError
+        return getattr(obj, step)
+    except (IndexError, TypeError, AttributeError):
+        raise FieldPathError(f"{path}: no such value in the scene") from None
+
+
+@cache
+def _field_names(cls: type) -> frozenset[str]:
+    return frozenset(f.name for f in dataclasses.fields(cls))
+
+
+def assign(scene: Scene, path: str, value: Any) -> None:
+    """Set the value at ``path`` in ``scene``.
+
+    Everything below the scene (``scene.lights``, ``scene.lights[0]``, its ``position``) is
+    replaced by an updated copy rather than changed in place, so that a copy taken before
+    (an undo step, what ``r`` resets to) never sees the change. No range is checked here:
+    :func:`pv112demo.scene.validate_scene` does that for the whole scene.
+
+    Raises:
+        FieldPathError: no such value.
+    """
+    _assign(scene, parse(path), value, path)
+
+
+def _assign(obj: Any, steps: tuple[Step, ...], value: Any, path: str) -> Any:
+    """``obj`` with the value at ``steps`` replaced; the scene itself is changed in place."""
+    head, rest = steps[0], steps[1:]
+    new = value if not rest else _assign(_step(obj, head, path), rest, value, path)
+    if isinstance(obj, Scene) and isinstance(head, str):
+        setattr(obj, head, new)
+        return obj
+    if isinstance(head, int):
+        _step(obj, head, path)  # checks the index
+        items = list(obj)
+        items[head] = new
+        return items if isinstance(obj, list) else tuple(items)
+    _step(obj, head, path)
+    return dataclasses.replace(obj, **{head: new})
+
+
+@dataclass(frozen=True)
+class FieldInfo:
+    """What a path names, from the scene field's metadata.
+
+    Attributes:
+        path: The path.
+        table: The dataclass holding the field (``Light``, ``Material``, ...).
+        name: The field's name.
+        index: The component index for a path into a list (``position[3]``: 3), else None.
+        kind: The whole field's kind (what a file may say for it).
+        doc: The field's one-line description.
+        slider: How the UI edits this value (of the component, for a list), or None.
+        real: The range of a single number (the component's, for a list), or None.
+    """
+
+    path: str
+    table: type
+    name: str
+    index: int | None
+    kind: Any
+    doc: str
+    slider: Slider | None
+    real: Real | None
+
+    @property
+    def allowed(self) -> str:
+        """What the value may be, in words (the scene file's messages use the same)."""
+        return self.real.allowed if self.real is not None else self.kind.allowed
+
+    @property
+    def special(self) -> float | None:
+        """A value beyond the slider's top that a drag snaps to (cutoff 180), or None."""
+        if self.real is None or self.slider is None:
+            return None
+        above = [e for e in self.real.extra if e > self.slider.high]
+        return above[0] if above else None
+
+
+@cache
+def info(path: str) -> FieldInfo:
+    """What ``path`` names and allows (cached: paths are few).
+
+    Raises:
+        FieldPathError: the path names no field of a scene.
+    """
+    steps = parse(path)
+    cls: Any = Scene
+    field_ = None
+    owner: type = Scene
+    index: int | None = None
+    for n, step in enumerate(steps):
+        origin = typing.get_origin(cls)
+        if isinstance(step, int):
+            if origin is list:
+                cls = typing.get_args(cls)[0]
+                continue
+            if field_ is not None and n == len(steps) - 1 and origin is tuple:
+                index = step
+                continue
+            raise FieldPathError(f"{path}: [{step}] indexes nothing that has elements")
+        if not (isinstance(cls, type) and dataclasses.is_dataclass(cls)) \
+                or step not in _field_names(cls):
+            raise FieldPathError(f"{path}: no value named '{step}' there")
+        owner = cls
+        field_ = next(f for f in dataclasses.fields(cls) if f.name == step)
+        cls = _hints(cls)[step]
+    if field_ is None or "kind" not in field_.metadata:
+        raise FieldPathError(f"{path}: names a table, not a value")
+    meta = field_.metadata
+    kind, slider = meta["kind"], meta["slider"]
+    if isinstance(slider, tuple):
+        slider = slider[index] if index is not None else None
+    real = None
+    if isinstance(kind, Real):
+        real = kind
+    elif isinstance(kind, Numbers) and index is not None:
+        if index >= kind.length:
+            raise FieldPathError(f"{path}: {owner.__name__}.{field_.name} has {kind.length} "
+                                 "elements")
+        real = kind.last if kind.last is not None and index == kind.length - 1 else kind.element
+    return FieldInfo(path, owner, field_.name, index, kind, meta["doc"], slider, real)
+
+
+@cache
+def _hints(cls: type) -> dict[str, Any]:
+    return typing.get_type_hints(cls)
+
+
+def parse_value(path: str, text: str) -> Any:
+    """A value for ``path`` written as in a scene file (``8``, ``"model"``, ``[1, 0, 0]``).
+
+    Raises:
+        SceneError: the text is not a value, or not one the field allows.
+    """
+    try:
+        raw = tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        # A bare word is a string: model.normal_matrix=model reads as "model".
+        raw = text
+    fi = info(path)
+    try:
+        if fi.real is not None and fi.index is not None:
+            return fi.real.parse(raw)
+        return fi.kind.parse(raw)
+    except KindError as p:
+        raise SceneError(f"{path} = {show(raw)}: {p.problem} (allowed: {p.allowed})") from None

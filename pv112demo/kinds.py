@@ -1,0 +1,268 @@
+"""Value kinds: how each scene value is parsed from TOML, what it allows, how the UI edits it.
+
+A scene field carries its kind in its metadata (see :func:`pv112demo.scene.field_meta`): the
+kind parses the TOML value and says, in words, what is allowed; the field's :class:`Slider`
+says what range a slider or a dragged number covers and its step per pixel. Validation, error
+messages, panel sliders and command-window cells all read these two, so a range is written
+once.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from dataclasses import dataclass
+from typing import Any
+
+#: Coordinates (positions, directions) are limited to this magnitude: far beyond any scene a
+#: lecture needs, and small enough that squared distances stay far from float64 overflow.
+COORD_LIMIT = 1.0e6
+#: Upper limit of each attenuation coefficient.
+ATTENUATION_LIMIT = 1.0e6
+
+
+
+def show(value: Any) -> str:
+    """A value as TOML would write it, for messages."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(show(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{...}"
+    return repr(value)
+
+
+class KindError(Exception):
+    """Raised by a kind; the caller turns it into a one-line error naming file and key."""
+
+    def __init__(self, problem: str, allowed: str) -> None:
+        super().__init__(problem)
+        self.problem = problem
+        self.allowed = allowed
+
+
+def _number(x: Any, allowed: str) -> float:
+    # bool is an int in Python; `true` where a number belongs is a mistake, not 1.0.
+    if isinstance(x, bool) or not isinstance(x, (int, float)):
+        raise KindError("not a number", allowed)
+    if isinstance(x, float) and math.isnan(x):
+        raise KindError("NaN is not a value", allowed)
+    if isinstance(x, float) and math.isinf(x):
+        raise KindError("infinity is not a value", allowed)
+    return float(x)
+
+
+def fmt(x: float) -> str:
+    """A number as messages show it."""
+    return f"{x:g}"
+
+
+@dataclass(frozen=True)
+class Real:
+    """A number in [low, high] (open ends optional), or one of a few extra values."""
+
+    low: float
+    high: float
+    low_open: bool = False
+    high_open: bool = False
+    extra: tuple[float, ...] = ()
+    note: str = ""
+
+    @property
+    def allowed(self) -> str:
+        """What the kind allows, for messages."""
+        lo = f"greater than {fmt(self.low)}" if self.low_open else None
+        hi = f"less than {fmt(self.high)}" if self.high_open else None
+        if lo or hi:
+            text = " and ".join(
+                p for p in (lo or f"at least {fmt(self.low)}", hi or f"at most {fmt(self.high)}")
+            )
+        else:
+            text = f"{fmt(self.low)}..{fmt(self.high)}"
+        if self.extra:
+            text += ", or " + ", ".join(fmt(e) for e in self.extra)
+        return text + (f" ({self.note})" if self.note else "")
+
+    def check(self, x: float) -> bool:
+        """Whether x (finite) is allowed."""
+        if x in self.extra:
+            return True
+        lo_ok = x > self.low if self.low_open else x >= self.low
+        hi_ok = x < self.high if self.high_open else x <= self.high
+        return lo_ok and hi_ok
+
+    def parse(self, value: Any) -> float:
+        """The value, checked; raises KindError."""
+        x = _number(value, self.allowed)
+        if not self.check(x):
+            raise KindError("out of range", self.allowed)
+        return x
+
+
+@dataclass(frozen=True)
+class Numbers:
+    """A fixed-length list of numbers, each checked by ``element`` (or ``last`` for the last)."""
+
+    length: int
+    element: Real
+    last: Real | None = None
+    what: str = "numbers"
+
+    @property
+    def allowed(self) -> str:
+        """What the kind allows, for messages."""
+        text = f"{self.length} {self.what}, each {self.element.allowed}"
+        if self.last is not None:
+            text = f"{self.length} {self.what}: the first {self.length - 1} each " \
+                   f"{self.element.allowed}, the last {self.last.allowed}"
+        return text
+
+    def parse(self, value: Any) -> tuple[float, ...]:
+        """The value, checked; raises KindError."""
+        if not isinstance(value, list):
+            raise KindError("not a list", self.allowed)
+        if len(value) != self.length:
+            raise KindError(f"has {len(value)} elements", self.allowed)
+        out = []
+        for i, v in enumerate(value):
+            kind = self.last if (self.last is not None and i == self.length - 1) else self.element
+            x = _number(v, self.allowed)
+            if not kind.check(x):
+                raise KindError(f"element {i} ({fmt(x)}) is out of range", self.allowed)
+            out.append(x)
+        return tuple(out)
+
+
+@dataclass(frozen=True)
+class Flag:
+    """A boolean."""
+
+    allowed: str = "true or false"
+
+    def parse(self, value: Any) -> bool:
+        """The value, checked; raises KindError."""
+        if not isinstance(value, bool):
+            raise KindError("not a boolean", self.allowed)
+        return value
+
+
+@dataclass(frozen=True)
+class Choice:
+    """One string of a fixed set."""
+
+    options: tuple[str, ...]
+
+    @property
+    def allowed(self) -> str:
+        """What the kind allows, for messages."""
+        return ", ".join(f'"{o}"' for o in self.options)
+
+    def parse(self, value: Any) -> str:
+        """The value, checked; raises KindError."""
+        if not isinstance(value, str):
+            raise KindError("not a string", self.allowed)
+        if value not in self.options:
+            close = difflib.get_close_matches(value, self.options, n=1)
+            hint = f"unknown (did you mean \"{close[0]}\"?)" if close else "unknown"
+            raise KindError(hint, self.allowed)
+        return value
+
+
+@dataclass(frozen=True)
+class OptionalText:
+    """A string, or absent (None)."""
+
+    allowed: str = "a string"
+
+    def parse(self, value: Any) -> str:
+        """The value, checked; raises KindError."""
+        if not isinstance(value, str) or not value:
+            raise KindError("not a non-empty string", self.allowed)
+        return value
+
+
+@dataclass(frozen=True)
+class Integers:
+    """A list of 1..max_length integers (range checks that depend on context come later)."""
+
+    max_length: int
+
+    @property
+    def allowed(self) -> str:
+        """What the kind allows, for messages."""
+        return f"a list of 1 to {self.max_length} integers"
+
+    def parse(self, value: Any) -> tuple[int, ...]:
+        """The value, checked; raises KindError."""
+        if not isinstance(value, list) or not 1 <= len(value) <= self.max_length:
+            raise KindError("not a list of the right length", self.allowed)
+        for v in value:
+            if isinstance(v, bool) or not isinstance(v, int):
+                raise KindError("holds something that is not an integer", self.allowed)
+        return tuple(value)
+
+
+@dataclass(frozen=True)
+class NumberLists:
+    """A fixed number of fixed-length number lists (the toon colours)."""
+
+    count: int
+    inner: Numbers
+
+    @property
+    def allowed(self) -> str:
+        """What the kind allows, for messages."""
+        return f"{self.count} lists of {self.inner.allowed}"
+
+    def parse(self, value: Any) -> tuple[tuple[float, ...], ...]:
+        """The value, checked; raises KindError."""
+        if not isinstance(value, list) or len(value) != self.count:
+            raise KindError(f"not a list of {self.count} lists", self.allowed)
+        out = []
+        for v in value:
+            try:
+                out.append(self.inner.parse(v))
+            except KindError as p:
+                raise KindError(p.problem, self.allowed) from None
+        return tuple(out)
+
+
+UNIT = Real(0.0, 1.0)
+#: A coefficient is 0 or at least 1e-30: below that a float32 shader would flush it to zero
+#: (denormal) while the float64 core would not, and the two pictures would disagree.
+ATTENUATION_COEFFICIENT = Real(1.0e-30, ATTENUATION_LIMIT, extra=(0.0,))
+COORD = Real(-COORD_LIMIT, COORD_LIMIT)
+COLOR3 = Numbers(3, UNIT, what="numbers (RGB)")
+COLOR4 = Numbers(4, UNIT, what="numbers (RGBA)")
+VEC3 = Numbers(3, COORD)
+POSITION = Numbers(4, COORD, last=Real(0.0, 1.0, note="0 directional, 0 < w <= 1 positional"),
+                   what="numbers (x, y, z, w)")
+
+
+
+@dataclass(frozen=True)
+class Slider:
+    """How the UI edits a number: the range a slider or a dragged number covers, the step.
+
+    The range may be narrower than what a file may say (a light 1e6 units away loads, but a
+    drag covers -5..5); ``step`` is the change per pixel of a drag (the tutors' feel).
+
+    Attributes:
+        low: Smallest value a slider or drag reaches.
+        high: Largest value a slider or drag reaches.
+        step: Change per pixel of drag.
+        format: printf-style format of a panel slider.
+    """
+
+    low: float
+    high: float
+    step: float
+    format: str = "%.2f"
+
+
+def slider_of(kind: Any, step: float, format: str = "%.2f") -> Slider:
+    """A slider covering all of a :class:`Real` kind's range."""
+    return Slider(kind.low, kind.high, step, format)

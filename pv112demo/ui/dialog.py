@@ -1,0 +1,102 @@
+"""A small ImGui file dialog: a path to type, the matching files beside it, OK / Cancel.
+
+Native dialogs need a desktop's helper programs (zenity, kdialog) that a lab machine or a
+headless test may not have; this one needs nothing. Saving over an existing file asks first.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from imgui_bundle import imgui
+
+
+@dataclass
+class _Request:
+    title: str
+    path: str
+    suffixes: tuple[str, ...]
+    on_ok: Callable[[Path], str | None]
+    saving: bool
+    opened: bool = False
+    confirm: bool = False
+    error: str = ""
+
+
+class FileDialog:
+    """One modal dialog at a time; ``on_ok`` returns an error message or None."""
+
+    def __init__(self) -> None:
+        self.request: _Request | None = None
+
+    def ask(self, title: str, path: Path | str, suffixes: tuple[str, ...],
+            on_ok: Callable[[Path], str | None], saving: bool = False) -> None:
+        """Open the dialog (it shows on the next frame)."""
+        self.request = _Request(title, str(path), suffixes, on_ok, saving)
+
+    @property
+    def is_open(self) -> bool:
+        """Whether a dialog is showing."""
+        return self.request is not None
+
+    @staticmethod
+    def candidates(path_text: str, suffixes: tuple[str, ...]) -> list[Path]:
+        """Files with the right suffix in the folder the typed path points into."""
+        p = Path(path_text).expanduser()
+        folder = p if p.is_dir() else p.parent
+        try:
+            entries = sorted(folder.iterdir())
+        except OSError:
+            return []
+        return [e for e in entries if e.is_file() and e.suffix.lower() in suffixes][:200]
+
+    def draw(self) -> None:
+        """Draw the dialog if one is asked for."""
+        r = self.request
+        if r is None:
+            return
+        if not r.opened:
+            imgui.open_popup(r.title)
+            r.opened = True
+        imgui.set_next_window_size(imgui.ImVec2(560, 0), imgui.Cond_.appearing)
+        visible, _ = imgui.begin_popup_modal(r.title, None,
+                                             imgui.WindowFlags_.always_auto_resize)
+        if not visible:
+            return
+        imgui.set_next_item_width(520)
+        changed, r.path = imgui.input_text("##path", r.path)
+        if changed:
+            r.confirm = False
+            r.error = ""
+        imgui.text_disabled("files here (" + " ".join(r.suffixes) + "):")
+        if imgui.begin_child("files", imgui.ImVec2(520, 160), imgui.ChildFlags_.borders):
+            for f in self.candidates(r.path, r.suffixes):
+                if imgui.selectable(f.name, str(f) == r.path)[0]:
+                    r.path = str(f)
+                    r.confirm = False
+        imgui.end_child()
+        if r.error:
+            imgui.text_colored(imgui.ImVec4(1, 0.4, 0.4, 1), r.error)
+        target = Path(r.path).expanduser()
+        if r.confirm:
+            imgui.text_colored(imgui.ImVec4(1, 0.8, 0.3, 1),
+                               f"{target.name} exists. Replace it?")
+        label = "Replace" if r.confirm else "OK"
+        if imgui.button(label, imgui.ImVec2(120, 0)):
+            if r.saving and target.exists() and not r.confirm:
+                r.confirm = True
+            else:
+                error = r.on_ok(target)
+                if error:
+                    r.error = error
+                    r.confirm = False
+                else:
+                    self.request = None
+                    imgui.close_current_popup()
+        imgui.same_line()
+        if imgui.button("Cancel", imgui.ImVec2(120, 0)) or imgui.is_key_pressed(imgui.Key.escape):
+            self.request = None
+            imgui.close_current_popup()
+        imgui.end_popup()

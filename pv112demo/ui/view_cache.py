@@ -1,0 +1,80 @@
+"""The two 3D views as textures, re-rendered only when what they show has changed.
+
+A view is drawn offscreen at its on-screen size into a :class:`RenderTarget` whose texture
+ImGui shows. It is re-rendered when the scene's version, its size or (world view) the
+screen view's shape changes; every other frame (a hovered button, a tooltip) reuses it.
+"""
+
+from __future__ import annotations
+
+import moderngl
+
+from pv112demo.gpu.renderer import Renderer
+from pv112demo.gpu.views import RenderTarget, WorldViewRenderer, render_screen_view
+from pv112demo.meshes import MeshError
+from pv112demo.scene import Model
+from pv112demo.ui.imgui_renderer import ImguiRenderer
+from pv112demo.ui.state import AppState
+
+VIEWS = ("screen", "world")
+
+
+class ViewCache:
+    """Owns the renderers and the two views' targets; renders a view only when needed.
+
+    Attributes:
+        renderer: The model renderer (programs and meshes), shared by both views.
+        targets: The render target of each view.
+        texture_ids: Each target's texture as ImGui knows it.
+        renders: How many times each view was rendered (tests: nothing re-renders idly).
+    """
+
+    def __init__(self, ctx: moderngl.Context, gui: ImguiRenderer) -> None:
+        self.ctx = ctx
+        self.gui = gui
+        self.renderer = Renderer(ctx)
+        self.world_renderer = WorldViewRenderer(ctx)
+        self.targets = {name: RenderTarget(ctx, (64, 64)) for name in VIEWS}
+        self.texture_ids: dict[str, int] = {}
+        self.renders = dict.fromkeys(VIEWS, 0)
+        self._drawn: dict[str, tuple] = {}
+
+    def texture(self, name: str, state: AppState, pixels: tuple[int, int],
+                screen_aspect: float) -> int:
+        """The view's texture id for ImGui, rendered first if the scene, size or shape moved.
+
+        A model that cannot be built (an edited mesh file gone bad) is replaced by the torus
+        and the reason goes to the status line.
+        """
+        target = self.targets[name]
+        key = (state.version, pixels, round(screen_aspect, 4))
+        if target.resize(pixels) or name not in self.texture_ids:
+            if name in self.texture_ids:
+                self.gui.remove_texture(self.texture_ids[name])
+            self.texture_ids[name] = self.gui.register_texture(target.texture)
+        elif self._drawn.get(name) == key:
+            return self.texture_ids[name]
+        try:
+            if name == "screen":
+                render_screen_view(self.renderer, state.scene, target)
+            else:
+                self.world_renderer.render(self.renderer, state.scene, target, screen_aspect)
+        except MeshError as e:
+            state.message = str(e)
+            state.scene.model = Model()
+            state.changed()
+        self.renders[name] += 1
+        self._drawn[name] = key
+        return self.texture_ids[name]
+
+    def screen_aspect(self) -> float:
+        """The screen view's width / height as last rendered (the world view's frustum)."""
+        w, h = self.targets["screen"].size
+        return w / h
+
+    def release(self) -> None:
+        """Free the targets and renderers."""
+        for t in self.targets.values():
+            t.release()
+        self.world_renderer.release()
+        self.renderer.release()
