@@ -106,6 +106,9 @@ def test_drag_a_material_slider(app_factory):
 
 def test_pages_and_swap_keys(app_factory):
     app = app_factory("--demo", "material")
+    from pv112demo.ui import keys
+
+    assert {s.action for s in keys.SHORTCUTS} <= set(app.actions)  # every key does something
     press(app, app.keys.S)
     assert app.state.page == "spot" and "lights[0].spot_cutoff" in app.state.rects
     press(app, app.keys.L)
