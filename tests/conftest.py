@@ -1,12 +1,24 @@
-"""Shared test set-up: strict floating point, hypothesis profiles, the stress budget."""
+"""Shared test set-up: strict floating point, hypothesis profiles, the stress budget.
+
+Under ``CI=true`` a GL, oracle or real-window test that skips fails the run instead
+(:func:`pytest_runtest_makereport`): those tests carry the accuracy claims, and on the CI
+machine (Mesa llvmpipe, Xvfb, xdotool) every one of them can run.
+"""
 
 from __future__ import annotations
 
 import os
+import sys
 
-import numpy as np
-import pytest
-from hypothesis import HealthCheck, settings
+# PyOpenGL picks its platform once, on first import; the fixed-function oracle (tests/ffgl.py)
+# drives an EGL context, which PyOpenGL 3.1.x sees only with its "egl" platform. Set before
+# any test module (or anything it imports) can import OpenGL; ffgl probes that it worked.
+if "OpenGL" not in sys.modules:
+    os.environ["PYOPENGL_PLATFORM"] = "egl"
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from hypothesis import HealthCheck, settings  # noqa: E402
 
 # Every overflow, invalid operation or division by zero in the code under test is a bug.
 np.seterr(all="raise")
@@ -75,3 +87,57 @@ def pytest_terminal_summary(terminalreporter: pytest.TerminalReporter) -> None:
     if module is not None and module.CASES:
         parts = ", ".join(f"{n} {what}" for what, n in module.CASES.items())
         terminalreporter.write_line(f"stress suite: {parts}")
+
+
+# --------------------------------------------------------------------------------------------
+# Under CI, GL tests may not skip
+# --------------------------------------------------------------------------------------------
+
+#: Markers of the tests that need OpenGL (EGL) or a real window (Xvfb, xdotool).
+GL_MARKERS = ("gl", "xvfb")
+#: Fixtures that make an OpenGL context (conftest's and test_imgui_renderer's) or give the
+#: fixed-function oracle (test_oracle's ``gl``): a test using one is a GL test, marked or not.
+GL_FIXTURES = frozenset({"gl_context", "ctx", "headless", "gl", "headless_window"})
+
+
+def in_ci() -> bool:
+    """True where the environment variable CI says so (``true``, ``1``, ``yes``)."""
+    return os.environ.get("CI", "").strip().lower() in {"1", "true", "yes", "on"}
+
+
+def is_gl_test(item: pytest.Item) -> bool:
+    """Whether a test needs OpenGL or a real window (by marker or by fixture)."""
+    if any(item.get_closest_marker(name) is not None for name in GL_MARKERS):
+        return True
+    return not GL_FIXTURES.isdisjoint(getattr(item, "fixturenames", ()))
+
+
+def _skip_reason(report: pytest.BaseReport) -> str:
+    longrepr = report.longrepr
+    if isinstance(longrepr, tuple) and len(longrepr) == 3:
+        return str(longrepr[2]).removeprefix("Skipped: ")
+    return str(longrepr)
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo):
+    """Under CI=true, turn the skip of a GL, oracle or real-window test into a failure."""
+    outcome = yield
+    report = outcome.get_result()
+    if report.skipped and not hasattr(report, "wasxfail") and in_ci() and is_gl_test(item):
+        report.outcome = "failed"
+        report.longrepr = (
+            f"CI=true: GL, oracle and real-window tests may not skip, and this one did "
+            f"({report.when}): {_skip_reason(report)}. Install what README's 'Set up and "
+            f"run' names (.ci/run does), or run without CI=true to allow the skip.")
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_make_collect_report(collector: pytest.Collector):
+    """Under CI=true, a test module skipped as a whole fails: its tests would go uncounted."""
+    outcome = yield
+    report = outcome.get_result()
+    if report.skipped and in_ci() and isinstance(collector, pytest.Module):
+        report.outcome = "failed"
+        report.longrepr = (f"CI=true: the whole module was skipped at import: "
+                           f"{_skip_reason(report)}")

@@ -18,8 +18,13 @@ without a profile bit (so: compatibility), created once per process on first use
 makes it current and afterwards restores whatever EGL context was current before (a moderngl
 context, say), so it can share a process with moderngl's own EGL contexts.
 
-``PYOPENGL_PLATFORM`` must be ``egl`` before PyOpenGL is first imported; importing this module
-sets it when PyOpenGL has not been imported yet. When no context can be made,
+PyOpenGL must see that context as current (its GL wrappers keep per-context data): PyOpenGL
+3.1.x does only with its ``egl`` platform, chosen by ``PYOPENGL_PLATFORM=egl`` before PyOpenGL
+is first imported (importing this module sets it when PyOpenGL has not been imported yet;
+``tests/conftest.py`` sets it before any test module is imported); PyOpenGL 4.x's Linux platform
+(whatever the variable says) looks for an EGL and a GLX context at run time. Which platform
+class PyOpenGL chose is never checked: the first use makes the context, checks that PyOpenGL
+sees it, and lights one vertex through feedback with a known result. When any of that fails,
 :func:`unavailable_reason` says why and the entry points raise :class:`FFGLUnavailableError`.
 """
 
@@ -72,13 +77,6 @@ class _Context:
     """One EGL compatibility context with an FBO; use only inside :meth:`current`."""
 
     def __init__(self) -> None:
-        from OpenGL import platform as gl_platform
-
-        name = type(gl_platform.PLATFORM).__name__
-        if name != "EGLPlatform":
-            raise FFGLUnavailableError(
-                f"PyOpenGL was imported with the {name} platform before ffgl; "
-                "set PYOPENGL_PLATFORM=egl before the first 'import OpenGL'")
         from OpenGL import EGL, GL
 
         self.EGL, self.GL = EGL, GL
@@ -120,6 +118,46 @@ class _Context:
                 if not int(profile) & GL.GL_CONTEXT_COMPATIBILITY_PROFILE_BIT:
                     raise FFGLUnavailableError(f"not a compatibility context: {self.version}")
             self.framebuffer(1, 1)
+            self._probe()
+
+    def _probe(self) -> None:
+        """Check, on the current context, that PyOpenGL can drive it as the oracle does.
+
+        Capabilities, not names: PyOpenGL's platform must report this EGL context as current
+        (a GLX-only platform reports none, and then every client-array call fails), and a lit
+        vertex read back through feedback must have the colour GL's defaults give it.
+        """
+        from OpenGL import platform as gl_platform
+        from OpenGL.raw.GL.VERSION.GL_1_0 import glFeedbackBuffer, glRenderMode
+
+        GL = self.GL
+        if not gl_platform.PLATFORM.GetCurrentContext():
+            raise FFGLUnavailableError(
+                f"PyOpenGL's {type(gl_platform.PLATFORM).__name__} does not see the current "
+                "EGL context: PyOpenGL was imported before ffgl without PYOPENGL_PLATFORM=egl "
+                "(set it before the first 'import OpenGL', as tests/conftest.py does)")
+        # A fresh context holds GL's default lighting state (spec 2.14): light 0 white and
+        # directional along +z, material ambient 0.2 / diffuse 0.8 / specular 0, scene ambient
+        # 0.2. A normal along +z is lit 0.2 * 0.2 + 0.8 * 1 = 0.84, alpha the diffuse's 1.
+        GL.glViewport(0, 0, _FEEDBACK_VIEWPORT, _FEEDBACK_VIEWPORT)
+        GL.glEnable(GL.GL_LIGHTING)
+        GL.glEnable(GL.GL_LIGHT0)
+        try:
+            colour = _feedback_batch(
+                GL, glFeedbackBuffer, glRenderMode, np.zeros((1, 3)), np.array([[0.0, 0.0, 1.0]]),
+                np.ones(1, dtype=bool), None, np.array([0.01, 0.0, 0.0]),
+                np.array([0.0, 0.01, 0.0]))[0]
+        except RuntimeError as e:
+            raise FFGLUnavailableError(f"feedback does not work: {e}") from e
+        finally:
+            _disable_client_arrays(GL)
+            GL.glDisable(GL.GL_LIGHT0)
+            GL.glDisable(GL.GL_LIGHTING)
+        expected = np.array([0.84, 0.84, 0.84, 1.0])
+        if not np.allclose(colour, expected, atol=1e-5):
+            raise FFGLUnavailableError(
+                f"GL's default lighting gave {colour.tolist()} for a vertex facing light 0, "
+                f"not {expected.tolist()}: not a working fixed-function pipeline")
 
     def _display(self) -> Any:
         EGL = self.EGL
