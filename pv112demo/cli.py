@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from pv112demo.compare import Compare, parse_compare
 from pv112demo.meshes import MeshError, mesh_for_model
 from pv112demo.scene import Scene, SceneError, load_scene
 from pv112demo.ui.state import UI_SCALE_RANGE, AppState
@@ -23,7 +24,7 @@ if TYPE_CHECKING:
 ASSETS = Path(__file__).resolve().parents[1] / "assets"
 DEMOS = {"material": ASSETS / "scenes" / "light_material.toml",
          "position": ASSETS / "scenes" / "light_position.toml"}
-SCREENSHOT_VIEWS = ("screen", "world", "window")
+SCREENSHOT_VIEWS = ("screen", "world", "window", "compare")
 WINDOWS = ("glfw", "headless")
 WINDOW_SIZE = (1280, 720)
 #: The largest side of a window or image (a screenshot's buffer is allocated at once).
@@ -49,6 +50,13 @@ def _size(text: str) -> tuple[int, int]:
     return int(w), int(h)
 
 
+def _compare(text: str) -> Compare:
+    try:
+        return parse_compare(text)
+    except SceneError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The app's flags (moderngl-window's generic ones are not offered: we open the window)."""
     parser = OneLineParser(
@@ -61,7 +69,11 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--screenshot", type=Path, metavar="OUT.png",
                         help="render headless (no display needed) to a PNG and exit")
     parser.add_argument("--view", choices=SCREENSHOT_VIEWS, default="screen",
-                        help="what --screenshot renders (default: screen)")
+                        help="what --screenshot renders (default: screen; compare: one screen "
+                        "view per --compare value, side by side)")
+    parser.add_argument("--compare", metavar="PATH=V1,V2", type=_compare,
+                        help="compare one field's values side by side, e.g. "
+                        "material.shininess=8,64,128 (the window opens in the compare layout)")
     parser.add_argument("--size", type=_size, metavar="WxH",
                         help="window or image size in pixels (default: 1280x720 for the "
                         "window, 640x480 for a view)")
@@ -86,7 +98,11 @@ def scene_from_args(args: argparse.Namespace) -> Scene:
 
 def state_from_args(args: argparse.Namespace, scene: Scene) -> AppState:
     """The window's state for the flags and their (already loaded) scene."""
-    return AppState.create(scene, args.demo, scene_path=args.scene, ui_scale=args.ui_scale or 1.0)
+    state = AppState.create(scene, args.demo, scene_path=args.scene,
+                            ui_scale=args.ui_scale or 1.0)
+    if args.compare is not None:
+        state.set_compare(args.compare)
+    return state
 
 
 def _screenshot(args: argparse.Namespace, scene: Scene) -> int:
@@ -100,14 +116,21 @@ def _screenshot(args: argparse.Namespace, scene: Scene) -> int:
                          "(add --overwrite to replace it)")
     if not out.parent.is_dir():
         raise UsageError(f"{PROG}: --screenshot {out}: no such directory {out.parent}")
+    if args.view == "compare" and args.compare is None:
+        raise UsageError(f"{PROG}: --view compare needs --compare PATH=V1,V2,... "
+                         "(e.g. --compare material.shininess=8,64,128)")
     if args.view == "window":
         from pv112demo.ui.app import screenshot_window
 
         image = screenshot_window(state_from_args(args, scene), size=args.size or WINDOW_SIZE)
     else:
         renderer = HeadlessRenderer()
+        size = args.size or (640, 480)
         try:
-            image = renderer.render(scene, args.view, args.size or (640, 480))
+            if args.view == "compare":
+                image = renderer.render_compare(args.compare.variants(scene), size)
+            else:
+                image = renderer.render(scene, args.view, size)
         except MeshError as e:
             raise UsageError(str(e)) from None
     tmp = out.with_name(f".{out.name}.tmp")

@@ -269,3 +269,18 @@ def test_double_click_a_number_to_type_it(app_factory):
     press(app, app.keys.ENTER)
     assert st.scene.lights[0].spot_cutoff == 42.0 and st.editing is None
     assert "spot_cutoff = 42 ;" in app.code()
+
+
+def test_compare_layout_shows_one_live_view_per_value(app_factory):
+    app = app_factory("--demo", "material", "--compare", "material.shininess=8,64,128")
+    st = app.state
+    assert st.layout == "compare" and [f"view{k}" in app.views.targets for k in range(3)]
+    images = [app.views.targets[f"view{k}"].read().astype(int) for k in range(3)]
+    assert np.abs(images[0] - images[2]).max() > 30
+    st.rotate_model(20, 0)  # one drag moves every panel: they are derived from one scene
+    app.render_frame()
+    after = [app.views.targets[f"view{k}"].read().astype(int) for k in range(3)]
+    assert all(np.abs(a - b).max() > 20 for a, b in zip(images, after))
+    st.set_compare(None)
+    app.render_frame()
+    assert st.layout == "tutor" and set(app.views.targets) == {"screen", "world"}

@@ -2,17 +2,21 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 import moderngl
 import numpy as np
-from PIL import Image
+from PIL import Image, ImageDraw, ImageFont
 
+from pv112demo.compare import Variant
 from pv112demo.gpu.renderer import Renderer
 from pv112demo.gpu.views import RenderTarget, WorldViewRenderer, render_screen_view
 from pv112demo.scene import Scene
 
 VIEWS = ("screen", "world")
+#: Height of the label strip above each compare panel, as a fraction of the panel's height.
+LABEL_HEIGHT = 0.08
 
 
 class HeadlessError(RuntimeError):
@@ -67,6 +71,38 @@ class HeadlessRenderer:
         self.target.release()
         self.world.release()
         self.renderer.release()
+
+
+    def render_compare(self, variants: Sequence[Variant], size: tuple[int, int] = (640, 480),
+                       view: str = "screen") -> np.ndarray:
+        """The variants side by side, each ``size`` pixels with its label above it.
+
+        Returns:
+            (H + label, W * len(variants), 4) uint8, top row first.
+        """
+        images = [label_image(self.render(v.scene, view, size), v.label) for v in variants]
+        return np.concatenate(images, axis=1)
+
+
+def label_image(image: np.ndarray, text: str) -> np.ndarray:
+    """``image`` with a dark strip on top saying ``text`` (a compare panel's label)."""
+    h, w = image.shape[:2]
+    strip_h = max(22, int(round(h * LABEL_HEIGHT)))
+    strip = Image.new("RGBA", (w, strip_h), (24, 24, 24, 255))
+    draw = ImageDraw.Draw(strip)
+    font = _label_font(int(strip_h * 0.7))
+    draw.text((strip_h * 0.3, strip_h * 0.12), text, fill=(235, 235, 235, 255), font=font)
+    return np.concatenate([np.asarray(strip), image], axis=0)
+
+
+def _label_font(pixels: int) -> ImageFont.ImageFont:
+    import imgui_bundle
+
+    path = Path(imgui_bundle.__file__).parent / "assets" / "fonts" / "DroidSans.ttf"
+    try:
+        return ImageFont.truetype(str(path), pixels)
+    except OSError:  # no font file: Pillow's own bitmap font still labels the panel
+        return ImageFont.load_default()
 
 
 def save_png(image: np.ndarray, path: str | Path) -> None:

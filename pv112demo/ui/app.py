@@ -24,13 +24,14 @@ import numpy as np
 from imgui_bundle import imgui
 
 from pv112demo.gpu.headless import save_png
+from pv112demo.scene import Scene
 from pv112demo.ui import keys
 from pv112demo.ui.command_window import command_window_menu, draw_command_window
 from pv112demo.ui.commands import PAGE_TITLES, command_text
 from pv112demo.ui.files import FileActions
 from pv112demo.ui.imgui_input import ImguiInput
 from pv112demo.ui.imgui_renderer import ImguiRenderer, image
-from pv112demo.ui.layout import Rect, layout
+from pv112demo.ui.layout import Rect, compare_layout, layout
 from pv112demo.ui.menus import models_menu_items
 from pv112demo.ui.panels import draw_panel
 from pv112demo.ui.state import AppState
@@ -190,14 +191,24 @@ class TutorApp(mglw.WindowConfig):
         """Lay out and draw every window of the frame."""
         st = self.state
         w, h = self.wnd.size
-        rects = layout(st.demo, w, h, st.ui_scale, st.show_panel)
         flags = (imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize
                  | imgui.WindowFlags_.no_collapse | imgui.WindowFlags_.no_saved_settings)
-        for name in ("screen", "world"):
-            # The image covers the window: no background to blend under it (pixels cost).
-            _window(rects[name], LABELS[name], flags | imgui.WindowFlags_.no_scrollbar
-                    | imgui.WindowFlags_.no_scroll_with_mouse | imgui.WindowFlags_.no_background,
-                    lambda name=name: self.draw_view(name))
+        # The image covers the window: no background to blend under it (pixels cost).
+        view_flags = (flags | imgui.WindowFlags_.no_scrollbar
+                      | imgui.WindowFlags_.no_scroll_with_mouse | imgui.WindowFlags_.no_background)
+        variants = st.variants() if st.layout == "compare" else []
+        if variants:
+            rects = compare_layout(len(variants), w, h, st.ui_scale, st.show_panel)
+            for k, variant in enumerate(variants):
+                _window(rects[f"view{k}"], f"{variant.label}###view{k}", view_flags,
+                        lambda k=k, v=variant: self.draw_view(f"view{k}", v.scene, "screen"))
+        else:
+            rects = layout(st.demo, w, h, st.ui_scale, st.show_panel)
+            for name in ("screen", "world"):
+                _window(rects[name], LABELS[name], view_flags,
+                        lambda name=name: self.draw_view(name))
+        # The tutor views' targets stay (coming back is instant); others go with their panels.
+        self.views.forget(keep=("screen", "world", *(f"view{k}" for k in range(len(variants)))))
         title = LABELS["commands"]
         if st.demo == "material":
             pages = "/".join(keys.label(f"page_{p}", st.demo) for p in PAGE_TITLES)
@@ -207,16 +218,20 @@ class TutorApp(mglw.WindowConfig):
             _window(rects["panel"], LABELS["panel"] + "###panel", flags, self.draw_panel)
         self.files.dialog.draw()
 
-    def draw_view(self, name: str) -> None:
-        """One 3D view: render it at its on-screen size if needed, show it, take the mouse."""
+    def draw_view(self, name: str, scene: Scene | None = None, kind: str | None = None) -> None:
+        """One 3D view: render it at its on-screen size if needed, show it, take the mouse.
+
+        ``scene`` and ``kind`` draw a compare panel (a variant of the scene, a screen view).
+        """
         st = self.state
+        kind = kind or name
         avail = imgui.get_content_region_avail()
         size = (max(1, int(avail.x)), max(1, int(avail.y)))
         fb = imgui.get_io().display_framebuffer_scale
         pixels = (max(1, int(size[0] * fb.x)), max(1, int(size[1] * fb.y)))
         # The frustum drawn in the world view has the screen view's shape (drawn first).
-        aspect = pixels[0] / pixels[1] if name == "screen" else self.views.screen_aspect()
-        texture = self.views.texture(name, st, pixels, aspect)
+        aspect = pixels[0] / pixels[1] if kind == "screen" else self.views.screen_aspect()
+        texture = self.views.texture(name, st, pixels, aspect, scene, kind)
         self.wnd.use()
         pos = imgui.get_cursor_screen_pos()
         image(texture, imgui.ImVec2(*size))
@@ -227,17 +242,17 @@ class TutorApp(mglw.WindowConfig):
                                | imgui.ButtonFlags_.mouse_button_right)
         io = imgui.get_io()
         if imgui.is_item_active() and imgui.is_mouse_dragging(0, 0.0):
-            if name == "screen":
+            if kind == "screen":
                 st.rotate_model(io.mouse_delta.x, io.mouse_delta.y)
             else:
                 st.orbit(io.mouse_delta.x, io.mouse_delta.y)
-        if name == "world" and imgui.is_item_hovered() and io.mouse_wheel != 0.0:
+        if kind == "world" and imgui.is_item_hovered() and io.mouse_wheel != 0.0:
             st.zoom(io.mouse_wheel)
         if imgui.is_item_hovered() and not imgui.is_item_active():
-            imgui.set_tooltip("drag: rotate the model; right-click: models" if name == "screen"
+            imgui.set_tooltip("drag: rotate the model; right-click: models" if kind == "screen"
                               else "drag: orbit, wheel: zoom; right-click: menu")
         if imgui.begin_popup_context_item(f"menu_{name}"):
-            self.view_menu(name)
+            self.view_menu(kind)
             imgui.end_popup()
 
     def view_menu(self, name: str) -> None:
@@ -245,6 +260,9 @@ class TutorApp(mglw.WindowConfig):
         st = self.state
         if name == "screen":
             models_menu_items(st, self.files.ask_mesh)
+            if st.layout == "compare" and imgui.menu_item("back to the tutor's views", "",
+                                                          False)[0]:
+                st.set_compare(None)
             return
         if imgui.begin_menu("Models"):
             models_menu_items(st, self.files.ask_mesh)

@@ -14,8 +14,9 @@ from pathlib import Path
 import numpy as np
 
 from pv112demo import fields
+from pv112demo.compare import Compare, Variant
 from pv112demo.materials import presets
-from pv112demo.scene import MAX_LIGHTS, Light, Material, Scene, camera_problem
+from pv112demo.scene import MAX_LIGHTS, Light, Material, Scene, SceneError, camera_problem
 from pv112demo.transforms import axis_angle_quaternion, quaternion_multiply
 from pv112demo.ui.commands import DEFAULT_DESCRIPTION, PAGES, Cell
 
@@ -60,6 +61,9 @@ class AppState:
         select_tab: A panel tab to bring to the front on the next frame (keys m / s / l).
         rects: Where each cell, view and named widget was drawn in the last frame (window
             coordinates): what a mouse must hit, for tests and for the world-view overlay.
+        layout: "tutor" (the tutors' views and command window) or "compare" (one screen
+            view per value of ``compare``, side by side).
+        compare: What the compare layout compares, or None.
     """
 
     scene: Scene
@@ -78,6 +82,9 @@ class AppState:
     material_side: str = "material"
     select_tab: str | None = None
     rects: dict = field(default_factory=dict)
+    layout: str = "tutor"
+    compare: Compare | None = None
+    _variants: tuple[int, list[Variant]] | None = field(default=None, repr=False, compare=False)
 
     @classmethod
     def create(cls, scene: Scene, demo: str, scene_path: Path | None = None,
@@ -173,6 +180,30 @@ class AppState:
             return False
         self.changed()
         return True
+
+    def set_compare(self, compare: Compare | None) -> None:
+        """Show one screen view per value of ``compare`` (None: back to the tutor's views)."""
+        self.compare = compare
+        self.layout = "tutor" if compare is None else "compare"
+        self._variants = None
+        self.changed()
+
+    def variants(self) -> list[Variant]:
+        """The compare layout's panels for the current scene (made once per scene version).
+
+        A value that does not fit the scene as it is now (a slider moved it elsewhere) is
+        said in the status line, and the layout goes back to the tutor's views.
+        """
+        if self.compare is None:
+            return []
+        if self._variants is None or self._variants[0] != self.version:
+            try:
+                self._variants = (self.version, self.compare.variants(self.scene))
+            except SceneError as e:
+                self.message = str(e)
+                self.set_compare(None)
+                return []
+        return self._variants[1]
 
     def toggle_panel(self) -> None:
         """``p``: hide or show the panel."""

@@ -12,7 +12,7 @@ import moderngl
 from pv112demo.gpu.renderer import Renderer
 from pv112demo.gpu.views import RenderTarget, WorldViewRenderer, render_screen_view
 from pv112demo.meshes import MeshError
-from pv112demo.scene import Model
+from pv112demo.scene import Model, Scene
 from pv112demo.ui.imgui_renderer import ImguiRenderer
 from pv112demo.ui.state import AppState
 
@@ -40,13 +40,27 @@ class ViewCache:
         self._drawn: dict[str, tuple] = {}
 
     def texture(self, name: str, state: AppState, pixels: tuple[int, int],
-                screen_aspect: float) -> int:
-        """The view's texture id for ImGui, rendered first if the scene, size or shape moved.
+                screen_aspect: float, scene: Scene | None = None,
+                kind: str | None = None) -> int:
+        """A view's texture id for ImGui, rendered first if the scene, size or shape moved.
+
+        Args:
+            name: The view's name ("screen", "world", or any other: one target each).
+            state: The app state (its version says whether the scene changed).
+            pixels: The view's size in pixels.
+            screen_aspect: The screen view's width / height (the world view's frustum).
+            scene: The scene to draw, if not ``state.scene`` (a compare panel's variant,
+                which is derived from it, so ``state.version`` still tells its changes).
+            kind: "screen" or "world"; by default the name's.
 
         A model that cannot be built (an edited mesh file gone bad) is replaced by the torus
         and the reason goes to the status line.
         """
-        target = self.targets[name]
+        kind = kind or name
+        target = self.targets.get(name)
+        if target is None:
+            target = self.targets[name] = RenderTarget(self.ctx, pixels)
+            self.renders[name] = 0
         key = (state.version, pixels, round(screen_aspect, 4))
         if target.resize(pixels) or name not in self.texture_ids:
             if name in self.texture_ids:
@@ -54,11 +68,12 @@ class ViewCache:
             self.texture_ids[name] = self.gui.register_texture(target.texture)
         elif self._drawn.get(name) == key:
             return self.texture_ids[name]
+        scene = scene if scene is not None else state.scene
         try:
-            if name == "screen":
-                render_screen_view(self.renderer, state.scene, target)
+            if kind == "screen":
+                render_screen_view(self.renderer, scene, target)
             else:
-                self.world_renderer.render(self.renderer, state.scene, target, screen_aspect)
+                self.world_renderer.render(self.renderer, scene, target, screen_aspect)
         except MeshError as e:
             state.message = str(e)
             state.scene.model = Model()
@@ -66,6 +81,15 @@ class ViewCache:
         self.renders[name] += 1
         self._drawn[name] = key
         return self.texture_ids[name]
+
+    def forget(self, keep: tuple[str, ...] = VIEWS) -> None:
+        """Free the targets of views no longer shown (a layout with fewer panels)."""
+        for name in [n for n in self.targets if n not in keep]:
+            if name in self.texture_ids:
+                self.gui.remove_texture(self.texture_ids.pop(name))
+            self.targets.pop(name).release()
+            self._drawn.pop(name, None)
+            self.renders.pop(name, None)
 
     def screen_aspect(self) -> float:
         """The screen view's width / height as last rendered (the world view's frustum)."""

@@ -1,0 +1,125 @@
+"""Compare: the same scene once per value of one field, side by side (``--compare``, layouts).
+
+``material.shininess=8,64,128`` is slide 11's strip; ``model.normal_matrix=inverse_transpose,
+model`` the normal matrix right against wrong. A :class:`Compare` names a field path and its
+values (each parsed and checked as a scene file would, by :func:`pv112demo.fields.parse_value`)
+and makes one validated copy of the scene per value. The copies are derived from the current
+scene every time it changes, so every panel stays live while the sliders move.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from pv112demo import fields
+from pv112demo.kinds import show
+from pv112demo.scene import Scene, SceneError, validate_scene
+
+#: More panels than this would each be too small to read.
+MAX_VALUES = 8
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One panel of a comparison: its label and its scene."""
+
+    label: str
+    scene: Scene
+
+
+@dataclass(frozen=True)
+class Compare:
+    """One field path and the values it takes, one panel each.
+
+    Attributes:
+        path: The field path (``"material.shininess"``).
+        values: The values, already checked against the field's kind.
+        labels: What each panel is called; by default ``"shininess = 8"``.
+    """
+
+    path: str
+    values: tuple[Any, ...]
+    labels: tuple[str, ...] | None = None
+
+    def __post_init__(self) -> None:
+        if not 1 <= len(self.values) <= MAX_VALUES:
+            raise SceneError(f"compare {self.path}: {len(self.values)} values "
+                             f"(allowed: 1 to {MAX_VALUES})")
+        if self.labels is not None and len(self.labels) != len(self.values):
+            raise SceneError(f"compare {self.path}: {len(self.labels)} labels for "
+                             f"{len(self.values)} values")
+
+    def label(self, k: int) -> str:
+        """The label of panel k."""
+        if self.labels is not None:
+            return self.labels[k]
+        name = self.path.rsplit(".", 1)[-1]
+        return f"{name} = {_plain(self.values[k])}"
+
+    def variants(self, scene: Scene) -> list[Variant]:
+        """The scene once per value (copies; ``scene`` is not changed).
+
+        Raises:
+            SceneError: a value that makes this scene invalid (e.g. a tessellation that does
+                not fit its shape), naming the path and the value.
+        """
+        out = []
+        for k, value in enumerate(self.values):
+            copy = scene.copy()
+            fields.assign(copy, self.path, value)
+            try:
+                copy = validate_scene(copy, f"compare {self.path} = {_plain(value)}")
+            except SceneError as e:
+                raise SceneError(str(e)) from None
+            out.append(Variant(self.label(k), copy))
+        return out
+
+
+def _plain(value: Any) -> str:
+    """A value as a label shows it: 8 not 8.0, model not "model"."""
+    if isinstance(value, float) and value == int(value) and abs(value) < 1e15:
+        return str(int(value))
+    if isinstance(value, str):
+        return value
+    return show(list(value) if isinstance(value, tuple) else value)
+
+
+def split_values(text: str) -> list[str]:
+    """``8,64,128`` -> ["8", "64", "128"]; commas inside [...] or quotes do not split."""
+    parts, depth, quote, start = [], 0, "", 0
+    for i, c in enumerate(text):
+        if quote:
+            quote = "" if c == quote else quote
+        elif c in "\"'":
+            quote = c
+        elif c == "[":
+            depth += 1
+        elif c == "]":
+            depth -= 1
+        elif c == "," and depth == 0:
+            parts.append(text[start:i])
+            start = i + 1
+    parts.append(text[start:])
+    return [p.strip() for p in parts]
+
+
+def parse_compare(text: str, labels: Sequence[str] | None = None) -> Compare:
+    """A comparison from ``PATH=V1,V2,...`` (values written as in a scene file).
+
+    Raises:
+        SceneError: not ``PATH=VALUES``, an unknown path or a value the field does not allow;
+            one line naming the path and the value.
+    """
+    path, sep, values = text.partition("=")
+    path = path.strip()
+    if not sep or not path or not values.strip():
+        raise SceneError(f"compare '{text}': expected PATH=V1,V2,... "
+                         "(e.g. material.shininess=8,64,128)")
+    try:
+        fields.info(path)
+    except fields.FieldPathError as e:
+        raise SceneError(f"compare: {e}") from None
+    parsed = tuple(fields.parse_value(path, v) for v in split_values(values))
+    return Compare(path, parsed, tuple(labels) if labels is not None else None)
