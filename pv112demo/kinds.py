@@ -172,6 +172,38 @@ class Choice:
 
 
 @dataclass(frozen=True)
+class Subset:
+    """Any subset of a fixed set of strings, given as a list; kept in the set's own order.
+
+    The order of the set, not of the file, is what is stored, so two files naming the same
+    subset load to equal scenes (and the shader cache sees one key).
+    """
+
+    options: tuple[str, ...]
+
+    @property
+    def allowed(self) -> str:
+        """What the kind allows, for messages."""
+        return "a list of any of " + ", ".join(f'"{o}"' for o in self.options) + \
+            ", each at most once"
+
+    def parse(self, value: Any) -> tuple[str, ...]:
+        """The value, checked; raises KindError."""
+        if not isinstance(value, (list, tuple)):
+            raise KindError("not a list", self.allowed)
+        for v in value:
+            if not isinstance(v, str):
+                raise KindError(f"holds {show(v)}, not a string", self.allowed)
+            try:
+                Choice(self.options).parse(v)  # an unknown name: with a "did you mean"
+            except KindError as p:
+                raise KindError(f"{show(v)} is {p.problem}", self.allowed) from None
+        if len(set(value)) != len(value):
+            raise KindError("names a term twice", self.allowed)
+        return tuple(o for o in self.options if o in value)
+
+
+@dataclass(frozen=True)
 class OptionalText:
     """A string, or absent (None)."""
 

@@ -45,6 +45,7 @@ from pv112demo.kinds import (
     OptionalText,
     Real,
     Slider,
+    Subset,
     fmt,
     show,
 )
@@ -56,6 +57,10 @@ Vec4 = tuple[float, float, float, float]
 MAX_LIGHTS = 8
 
 SHADING_MODES = ("gouraud", "phong", "flat", "toon")
+#: The terms of the lighting equation (slide 6 and 14), in the equation's order:
+#: emission + global_ambient * Ka + sum of attenuation * spot * (ambient + diffuse + specular).
+#: ``[shading] terms`` keeps any subset (keys 1..5 toggle them in the window).
+TERMS = ("emission", "global_ambient", "ambient", "diffuse", "specular")
 SPECULAR_MODELS = ("blinn", "phong")
 LIGHT_SPACES = ("world", "eye")
 #: How vertex normals are computed from the faces (:func:`pv112demo.normals.vertex_normals`).
@@ -306,6 +311,9 @@ class Shading:
                                COLOR_SLIDER)
     toon_colors: tuple[Vec3, ...] = _f(TOON_COLORS, NumberLists(4, COLOR3),
                                        "the four band colours, brightest first")
+    terms: tuple[str, ...] = _f(TERMS, Subset(TERMS),
+                                "the terms of the equation drawn (slide 6: each alone or summed); "
+                                "toon's bands replace the whole equation and ignore them")
 
 
 @dataclass

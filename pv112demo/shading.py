@@ -61,7 +61,8 @@ class Lighting:
 
     Per-light arrays have one row per light of ``scene.lights`` (disabled lights are zero).
     The terms are before attenuation and spot: a light contributes
-    ``attenuation * spot * (ambient + diffuse + specular)``.
+    ``attenuation * spot * (ambient + diffuse + specular)``. A term that ``[shading] terms``
+    leaves out is zero (and not in ``unclamped``).
 
     Attributes:
         color: (N, 4) final RGBA, clamped to [0, 1].
@@ -76,8 +77,13 @@ class Lighting:
         n_dot_l: (L, N) cosine between the normal and the direction to the light.
         spec_dot: (L, N) n.H (Blinn) or R.E (Phong), before clamping.
         spot_cos: (L, N) cosine between the spot axis and the light-to-point direction.
+        L: (L, N, 3) unit vectors towards each light.
+        H: (L, N, 3) Blinn's half vectors normalize(L + E) (kept in Phong mode too).
+        R: (L, N, 3) Phong's reflected vectors 2 (n.L) N - L (kept in Blinn mode too).
+        distance: (L, N) distance d from each light; inf for a directional light.
         normal: (N, 3) the unit normal used (flipped on back faces with two-sided lighting).
         front: (N,) whether the front material was used.
+        E: (N, 3) unit vectors towards the viewer.
         toon_intensity: (N,) n.L of the first enabled light (toon mode), else None.
         toon_band: (N,) index of the toon colour used (0 brightest), else None.
     """
@@ -94,8 +100,13 @@ class Lighting:
     n_dot_l: np.ndarray
     spec_dot: np.ndarray
     spot_cos: np.ndarray
+    L: np.ndarray
+    H: np.ndarray
+    R: np.ndarray
+    distance: np.ndarray
     normal: np.ndarray
     front: np.ndarray
+    E: np.ndarray
     toon_intensity: np.ndarray | None = None
     toon_band: np.ndarray | None = None
 
@@ -136,11 +147,48 @@ def pow_gl(x: np.ndarray, s: float | np.ndarray) -> np.ndarray:
     return np.where(x > 0, np.power(np.where(x > 0, x, 1), s), zero_power)
 
 
+def attenuation_factor(k: tuple[float, float, float], d: np.ndarray,
+                       attenuated: bool) -> np.ndarray:
+    """1 / (Kc + Kl d + Kq d^2) at distances d >= 0 (inf included), as lighting.glsl's.
+
+    ``attenuated`` is whether Kl or Kq is non-zero; without them the factor is the constant
+    1 / Kc (and d is not looked at: no 0 * inf). The denominator is floored at
+    ``ATTENUATION_MIN_DENOMINATOR``, so the factor is finite for Kc = Kl = Kq = 0 too.
+    """
+    d = np.asarray(d)
+    dtype = d.dtype.type if d.dtype.kind == "f" else np.float64
+    k0, k1, k2 = (dtype(c) for c in k)
+    floor = dtype(ATTENUATION_MIN_DENOMINATOR)
+    if not attenuated:
+        return np.full(d.shape, 1 / max(k0, floor), dtype=dtype)
+    with np.errstate(over="ignore"):
+        inner = k1 + (k2 * d if k2 > 0 else 0)  # Horner; no 0 * inf
+        den = k0 + d * inner
+    return (1 / np.maximum(den, floor)).astype(dtype)
+
+
+def spot_factor(spot_cos: np.ndarray, cos_cutoff: float, exponent: float) -> np.ndarray:
+    """max(spot_cos, 0)^exponent inside the cone (spot_cos >= cos(cutoff)), 0 outside."""
+    spot_cos = np.asarray(spot_cos)
+    dtype = spot_cos.dtype.type
+    return np.where(spot_cos >= dtype(cos_cutoff),
+                    pow_gl(np.maximum(spot_cos, 0), dtype(exponent)), 0).astype(dtype)
+
+
+def specular_factor(n_dot_l: np.ndarray, spec_dot: np.ndarray,
+                    Se: float | np.ndarray) -> np.ndarray:
+    """The specular factor f * max(spec_dot, 0)^Se; f = 0 where the light is behind (n.L <= 0)."""
+    f = np.where(np.asarray(n_dot_l) > 0, 1, 0).astype(np.asarray(spec_dot).dtype)
+    return f * pow_gl(np.maximum(spec_dot, 0), Se)
+
+
 @dataclass
 class LightTerm:
     """One light at every point: what ``light_term`` in lighting.glsl computes, kept apart.
 
-    The light contributes ``attenuation * spot * (ambient + diffuse + specular)``.
+    The light contributes ``attenuation * spot * (ambient + diffuse + specular)``. A term that
+    ``[shading] terms`` leaves out is zero here (the shaders do not compute it at all); the
+    vectors and factors are kept whatever the terms, for the explanation of a probed point.
     """
 
     ambient: np.ndarray      # (N, 3) Ka * Ia
@@ -151,6 +199,10 @@ class LightTerm:
     n_dot_l: np.ndarray      # (N,)
     spec_dot: np.ndarray     # (N,) n.H (Blinn) or R.E (Phong)
     spot_cos: np.ndarray     # (N,) -L.S
+    L: np.ndarray            # (N, 3) unit vector towards the light
+    H: np.ndarray            # (N, 3) Blinn's half vector normalize(L + E)
+    R: np.ndarray            # (N, 3) Phong's L mirrored about N
+    distance: np.ndarray     # (N,) d from the light to the point; inf for a directional light
 
     def contribution(self) -> np.ndarray:
         """(N, 3) attenuation * spot * (ambient + diffuse + specular)."""
@@ -160,7 +212,7 @@ class LightTerm:
 
 def _light_term(light: Light, lw: LightInWorld, V: np.ndarray, N: np.ndarray, E: np.ndarray,
                 Ka: np.ndarray, Kd: np.ndarray, Ks: np.ndarray, Se: np.ndarray,
-                specular_phong: bool, dtype: type) -> LightTerm:
+                specular_phong: bool, terms: frozenset[str], dtype: type) -> LightTerm:
     """One light's terms at points V with unit normals N (lighting.glsl's ``light_term``)."""
     count = V.shape[0]
     P = lw.position.astype(dtype)
@@ -169,47 +221,41 @@ def _light_term(light: Light, lw: LightInWorld, V: np.ndarray, N: np.ndarray, E:
     L_vec = P[:3] - P[3] * V
     L = safe_normalize(L_vec)
     n_dot_l = dot(N, L)
+    zero = np.zeros((count, 3), dtype=dtype)
 
     # ambient: Ka * Ia, no direction at all
-    ambient = Ka[:, :3] * np.asarray(light.ambient[:3], dtype=dtype)
+    ambient = Ka[:, :3] * np.asarray(light.ambient[:3], dtype=dtype) if "ambient" in terms \
+        else zero
     # diffuse: Lambert's cosine law, max(n.L, 0) * Kd * Id
-    diffuse = np.maximum(n_dot_l, 0)[:, None] * Kd[:, :3] * np.asarray(light.diffuse[:3],
-                                                                        dtype=dtype)
-    # specular: f * max(n.H, 0)^Se * Ks * Is, f = 0 where the light is behind (n.L <= 0)
-    if specular_phong:
-        R = 2 * n_dot_l[:, None] * N - L  # L mirrored about N
-        spec_dot = dot(R, E)
-    else:
-        H = safe_normalize(L + E)  # half vector
-        spec_dot = dot(N, H)
-    f = np.where(n_dot_l > 0, dtype(1), dtype(0))
-    specular = (f * pow_gl(np.maximum(spec_dot, 0), Se))[:, None] * Ks[:, :3] * np.asarray(
-        light.specular[:3], dtype=dtype)
+    diffuse = (np.maximum(n_dot_l, 0)[:, None] * Kd[:, :3]
+               * np.asarray(light.diffuse[:3], dtype=dtype)) if "diffuse" in terms else zero
+    # specular: f * max(n.H, 0)^Se * Ks * Is, f = 0 where the light is behind (n.L <= 0).
+    # Both vectors are kept for the explanation; the equation uses the one of the model.
+    R = 2 * n_dot_l[:, None] * N - L  # L mirrored about N
+    H = safe_normalize(L + E)  # half vector
+    spec_dot = dot(R, E) if specular_phong else dot(N, H)
+    specular = (specular_factor(n_dot_l, spec_dot, Se)[:, None] * Ks[:, :3]
+                * np.asarray(light.specular[:3], dtype=dtype)) if "specular" in terms else zero
 
     # attenuation: 1 / (Kc + Kl d + Kq d^2), positional lights only
+    distance = np.full(count, np.inf, dtype=dtype)
     attenuation = np.ones(count, dtype=dtype)
     if lw.positional:
-        k = tuple(dtype(c) for c in light.attenuation)
-        if not lw.constant_attenuation:
-            with np.errstate(over="ignore", divide="ignore"):
-                # d = |P.xyz - w V| / w may overflow to inf: then attenuation is 0, its limit.
-                d = np.sqrt(dot(L_vec, L_vec)) / P[3]
-                inner = k[1] + (k[2] * d if k[2] > 0 else 0)  # Horner; no 0 * inf
-                den = k[0] + d * inner
-            attenuation = 1 / np.maximum(den, dtype(ATTENUATION_MIN_DENOMINATOR))
-        else:
-            attenuation = np.full(count, 1 / max(k[0], dtype(ATTENUATION_MIN_DENOMINATOR)),
-                                  dtype=dtype)
+        with np.errstate(over="ignore", divide="ignore"):
+            # d = |P.xyz - w V| / w may overflow to inf: then attenuation is 0, its limit.
+            distance = np.sqrt(dot(L_vec, L_vec)) / P[3]
+        attenuation = attenuation_factor(light.attenuation, distance,
+                                         not lw.constant_attenuation)
 
     # spot: max(-L . S, 0)^exponent inside the cone, 0 outside, 1 for cutoff 180
     spot = np.ones(count, dtype=dtype)
     spot_cos = -dot(L, lw.spot_direction.astype(dtype))
     if light.is_spot:
-        spot = np.where(spot_cos >= dtype(lw.spot_cos_cutoff),
-                        pow_gl(np.maximum(spot_cos, 0), dtype(light.spot_exponent)), 0)
+        spot = spot_factor(spot_cos, lw.spot_cos_cutoff, light.spot_exponent)
 
     return LightTerm(ambient, diffuse, specular, attenuation.astype(dtype),
-                     spot.astype(dtype), n_dot_l, spec_dot, spot_cos)
+                     spot.astype(dtype), n_dot_l, spec_dot, spot_cos, L, H, R,
+                     distance.astype(dtype))
 
 
 def shade(scene: Scene, positions: np.ndarray, normals: np.ndarray,
@@ -234,6 +280,11 @@ def shade(scene: Scene, positions: np.ndarray, normals: np.ndarray,
     # small x); overflow, invalid operations and division by zero are never expected.
     with np.errstate(under="ignore"):
         return _lighting(scene, positions, normals, front_facing, colors, dtype)
+
+
+#: What ``Lighting`` keeps of every light, one row per light (``LightTerm``'s fields).
+_PER_LIGHT_RGB = ("ambient", "diffuse", "specular", "L", "H", "R")
+_PER_LIGHT_SCALAR = ("attenuation", "spot", "n_dot_l", "spec_dot", "spot_cos", "distance")
 
 
 def _lighting(scene: Scene, positions: np.ndarray, normals: np.ndarray,
@@ -266,25 +317,25 @@ def _lighting(scene: Scene, positions: np.ndarray, normals: np.ndarray,
     else:
         E = np.broadcast_to(viewer_direction(scene).astype(dtype), V.shape)
 
+    terms = frozenset(scene.shading.terms)
     # emission: light the surface gives off itself
-    emission = Ke[:, :3]
+    emission = Ke[:, :3] if "emission" in terms else np.zeros((count, 3), dtype=dtype)
     # global ambient: the light model's ambient, reflected by Ka
     global_ambient = np.asarray(lm.ambient[:3], dtype=dtype) * Ka[:, :3]
+    if "global_ambient" not in terms:
+        global_ambient = np.zeros_like(global_ambient)
     total = emission + global_ambient
 
     # Disabled lights keep rows of zeros, so row i is always GL_LIGHTi.
     L_count = len(scene.lights)
-    rgb = np.zeros((L_count, count, 3), dtype=dtype)
-    per_light = np.zeros((L_count, count), dtype=dtype)
-    terms = {name: rgb.copy() for name in ("ambient", "diffuse", "specular")}
-    scalars = {name: per_light.copy() for name in ("attenuation", "spot", "n_dot_l",
-                                                   "spec_dot", "spot_cos")}
+    per_light = {name: np.zeros((L_count, count, 3), dtype=dtype) for name in _PER_LIGHT_RGB}
+    per_light |= {name: np.zeros((L_count, count), dtype=dtype) for name in _PER_LIGHT_SCALAR}
     specular_phong = scene.shading.specular == "phong"
     for i, light in scene.enabled_lights():
         term = _light_term(light, light_in_world(light, scene), V, N, E, Ka, Kd, Ks, Se,
-                           specular_phong, dtype)
+                           specular_phong, terms, dtype)
         total = total + term.contribution()
-        for name, out in (*terms.items(), *scalars.items()):
+        for name, out in per_light.items():
             out[i] = getattr(term, name)
 
     color = np.empty((count, 4), dtype=dtype)
@@ -293,12 +344,10 @@ def _lighting(scene: Scene, positions: np.ndarray, normals: np.ndarray,
 
     toon_intensity = toon_band = None
     if scene.shading.mode == "toon":
-        toon_intensity, toon_band, color[:, :3] = toon(scene, scalars["n_dot_l"])
+        toon_intensity, toon_band, color[:, :3] = toon(scene, per_light["n_dot_l"])
 
-    return Lighting(color, total, emission, global_ambient, terms["ambient"], terms["diffuse"],
-                    terms["specular"], scalars["attenuation"], scalars["spot"],
-                    scalars["n_dot_l"], scalars["spec_dot"], scalars["spot_cos"], N, front,
-                    toon_intensity, toon_band)
+    return Lighting(color, total, emission, global_ambient, normal=N, front=front, E=E,
+                    toon_intensity=toon_intensity, toon_band=toon_band, **per_light)
 
 
 def toon(scene: Scene, n_dot_l: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

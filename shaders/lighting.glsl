@@ -4,7 +4,10 @@
 // fragment). Everything is in world space; lights arrive there from the CPU (eye-space lights
 // already mapped through the inverse view matrix, positions never divided by w).
 //
-// Functions, in the order of shading.py: safe_normalize, pow_gl, light_term, lighting, toon.
+// Functions, in the order of shading.py: safe_normalize, pow_gl, attenuation_factor,
+// spot_factor, specular_factor, light_term, lighting, toon. Which terms of the equation are
+// drawn ([shading] terms) is compiled in: GLOBAL_AMBIENT_ON, AMBIENT_ON, DIFFUSE_ON, and
+// EMISSION_ON / SPECULAR_ON(i), which also say whether the material has any.
 // What each light and material is made of at compile time (NUM_LIGHTS, POSITIONAL(i), ...)
 // comes from features.glsl.
 
@@ -54,6 +57,25 @@ float pow_gl(float x, float s) {
     return x > 0.0 ? pow(x, s) : (s == 0.0 ? 1.0 : 0.0);
 }
 
+// 1 / (Kc + Kl d + Kq d^2); without Kl and Kq the constant 1 / Kc (d unused: no 0 * inf).
+float attenuation_factor(vec3 k, float d, bool attenuated) {
+    if (!attenuated) return 1.0 / max(k.x, ATTENUATION_MIN_DENOMINATOR);
+    float inner = k.y + (k.z > 0.0 ? k.z * d : 0.0);  // Horner; no 0 * inf
+    float den = k.x + d * inner;
+    return 1.0 / max(den, ATTENUATION_MIN_DENOMINATOR);
+}
+
+// max(spot_cos, 0)^exponent inside the cone (spot_cos >= cos(cutoff)), 0 outside.
+float spot_factor(float spot_cos, float cos_cutoff, float exponent) {
+    return spot_cos >= cos_cutoff ? pow_gl(max(spot_cos, 0.0), exponent) : 0.0;
+}
+
+// f * max(spec_dot, 0)^Se: f = 0 where the light is behind the surface (n.L <= 0).
+float specular_factor(float n_dot_l, float spec_dot, float Se) {
+    float f = n_dot_l > 0.0 ? 1.0 : 0.0;
+    return f * pow_gl(max(spec_dot, 0.0), Se);
+}
+
 // One light's attenuation * spot * (ambient + diffuse + specular).
 vec3 light_term(int i, vec3 V, vec3 N, vec3 E, vec3 Ka, vec3 Kd, vec3 Ks, float Se) {
 #if NUM_LIGHTS > 0
@@ -65,9 +87,9 @@ vec3 light_term(int i, vec3 V, vec3 N, vec3 E, vec3 Ka, vec3 Kd, vec3 Ks, float 
     float n_dot_l = dot(N, L);
 
     // ambient: Ka * Ia, no direction at all
-    vec3 ambient = Ka * lights[i].ambient;
+    vec3 ambient = AMBIENT_ON ? Ka * lights[i].ambient : vec3(0.0);
     // diffuse: Lambert's cosine law, max(n.L, 0) * Kd * Id
-    vec3 diffuse = max(n_dot_l, 0.0) * Kd * lights[i].diffuse;
+    vec3 diffuse = DIFFUSE_ON ? max(n_dot_l, 0.0) * Kd * lights[i].diffuse : vec3(0.0);
     // specular: f * max(n.H, 0)^Se * Ks * Is, f = 0 where the light is behind (n.L <= 0)
     vec3 specular = vec3(0.0);
     if (SPECULAR_ON(i)) {
@@ -79,31 +101,22 @@ vec3 light_term(int i, vec3 V, vec3 N, vec3 E, vec3 Ka, vec3 Kd, vec3 Ks, float 
             vec3 H = safe_normalize(L + E);  // half vector
             spec_dot = dot(N, H);
         }
-        float f = n_dot_l > 0.0 ? 1.0 : 0.0;
-        specular = f * pow_gl(max(spec_dot, 0.0), Se) * Ks * lights[i].specular;
+        specular = specular_factor(n_dot_l, spec_dot, Se) * Ks * lights[i].specular;
     }
 
     // attenuation: 1 / (Kc + Kl d + Kq d^2), positional lights only
     float attenuation = 1.0;
     if (POSITIONAL(i)) {
-        vec3 k = lights[i].attenuation;
-        if (ATTENUATED(i)) {
-            // d = |P.xyz - w V| / w may be inf (tiny w): then attenuation is 0, its limit.
-            float d = length(L_vec) / P.w;
-            float inner = k.y + (k.z > 0.0 ? k.z * d : 0.0);  // Horner; no 0 * inf
-            float den = k.x + d * inner;
-            attenuation = 1.0 / max(den, ATTENUATION_MIN_DENOMINATOR);
-        } else {
-            attenuation = 1.0 / max(k.x, ATTENUATION_MIN_DENOMINATOR);
-        }
+        // d = |P.xyz - w V| / w may be inf (tiny w): then attenuation is 0, its limit.
+        float d = ATTENUATED(i) ? length(L_vec) / P.w : 0.0;
+        attenuation = attenuation_factor(lights[i].attenuation, d, ATTENUATED(i));
     }
 
     // spot: max(-L . S, 0)^exponent inside the cone, 0 outside, 1 for cutoff 180
     float spot = 1.0;
     if (SPOT(i)) {
         float spot_cos = -dot(L, lights[i].spot_direction);
-        spot = spot_cos >= lights[i].spot_cos_cutoff
-            ? pow_gl(max(spot_cos, 0.0), lights[i].spot_exponent) : 0.0;
+        spot = spot_factor(spot_cos, lights[i].spot_cos_cutoff, lights[i].spot_exponent);
     }
 
     return attenuation * spot * (ambient + diffuse + specular);
@@ -133,7 +146,7 @@ vec4 lighting(vec3 V, vec3 N_in, bool front_facing, vec4 vertex_color) {
     // emission: light the surface gives off itself
     vec3 emission = EMISSION_ON ? Ke : vec3(0.0);
     // global ambient: the light model's ambient, reflected by Ka
-    vec3 global = global_ambient * Ka.rgb;
+    vec3 global = GLOBAL_AMBIENT_ON ? global_ambient * Ka.rgb : vec3(0.0);
     vec3 total = emission + global;
     for (int i = 0; i < LIGHT_COUNT; ++i) {
         total += light_term(i, V, N, E, Ka.rgb, Kd.rgb, Ks, Se);

@@ -2,7 +2,8 @@
 
 A scene is reduced to a small :class:`FeatureKey` (shading mode, and per enabled light its
 kind, whether it attenuates with distance and whether it has a specular term; two-sided,
-local viewer, emission, specular model, colour material). The key becomes a few ``#define``
+local viewer, emission, specular model, colour material; which terms of the equation
+``[shading] terms`` draws). The key becomes a few ``#define``
 lines in front of ``shaders/surface.vert`` and ``shaders/surface.frag``; everything else (the
 numbers a slider moves) is a uniform. Each key compiles once: dragging a slider that keeps the
 key compiles nothing. The *general* program has every feature compiled in and decided by
@@ -19,7 +20,7 @@ from pathlib import Path
 import moderngl
 import numpy as np
 
-from pv112demo.scene import Material, Scene
+from pv112demo.scene import TERMS, Material, Scene
 from pv112demo.shading import light_in_world, viewer_direction
 
 SHADER_DIR = Path(__file__).resolve().parents[2] / "shaders"
@@ -58,6 +59,9 @@ class FeatureKey:
     emission: bool = False
     specular_phong: bool = False
     color_material: bool = False
+    global_ambient: bool = True                 # the terms drawn ([shading] terms); emission
+    ambient: bool = True                        # and specular are in `emission` and in each
+    diffuse: bool = True                        # light's `specular`
     general: bool = False
 
     def describe(self) -> str:
@@ -73,6 +77,11 @@ class FeatureKey:
                                        ("emission", self.emission),
                                        ("phong specular", self.specular_phong),
                                        ("colour material", self.color_material)) if on]
+        off = [name for name, on in (("global ambient", self.global_ambient),
+                                     ("ambient", self.ambient), ("diffuse", self.diffuse))
+               if not on]
+        if off:
+            flags.append("without " + ", ".join(off))
         return "; ".join(parts + flags)
 
 
@@ -101,7 +110,8 @@ def feature_key(scene: Scene, mode: str | None = None, general: bool = False,
     if general:
         return FeatureKey(mode=mode, general=True)
     mats = _materials(scene)
-    material_specular = any(not _black(m.specular) for m in mats)
+    terms = set(scene.shading.terms)
+    material_specular = any(not _black(m.specular) for m in mats) and "specular" in terms
     lights = []
     for _, light in scene.enabled_lights():
         attenuated = (not light.is_directional) and (light.attenuation[1] > 0.0
@@ -110,16 +120,24 @@ def feature_key(scene: Scene, mode: str | None = None, general: bool = False,
         lights.append(LightFeatures(not light.is_directional, light.is_spot, attenuated,
                                     specular))
     if mode == "toon":
-        # Toon uses only the first light's direction: the rest would be dead code.
+        # Toon uses only the first light's direction: the rest would be dead code. Its bands
+        # replace the whole equation, so the terms do not apply.
         lights = [LightFeatures(lights[0].positional, False, False, False)] if lights else []
+        terms = set(TERMS)
+    elif not terms & {"ambient", "diffuse", "specular"}:
+        lights = []  # no term of any light is drawn: the loop over lights is dead code
     return FeatureKey(
         mode=mode,
         lights=tuple(lights),
         two_side=scene.light_model.two_side,
         local_viewer=scene.light_model.local_viewer and mode != "toon",
-        emission=any(not _black(m.emission) for m in mats) and mode != "toon",
+        emission=(any(not _black(m.emission) for m in mats) and "emission" in terms
+                  and mode != "toon"),
         specular_phong=scene.shading.specular == "phong" and mode != "toon",
         color_material=color_material,
+        global_ambient="global_ambient" in terms,
+        ambient="ambient" in terms,
+        diffuse="diffuse" in terms,
     )
 
 
@@ -152,6 +170,10 @@ def defines(key: FeatureKey) -> str:
         f"#define COLOR_MATERIAL {_glsl_bool(key.color_material)}",
         f"#define COLOR_ATTRIBUTE {1 if key.color_material else 0}",
     ]
+    # Terms are drawn unless left out (features.glsl defaults them to true): the usual key
+    # stays a few lines.
+    lines += [f"#define {name.upper()} false" for name in ("global_ambient", "ambient",
+                                                           "diffuse") if not getattr(key, name)]
     return "\n".join(lines) + "\n"
 
 
@@ -251,7 +273,7 @@ def set_lighting_uniforms(prog: moderngl.Program, scene: Scene, key: FeatureKey)
     if key.general:
         # The general program decides at run time what a specialized one has compiled in.
         specific = feature_key(scene, mode=key.mode, color_material=key.color_material)
-        _set(prog, "light_count", len(enabled))
+        _set(prog, "light_count", len(specific.lights))
         for attr in ("positional", "spot", "attenuated", "specular"):
             flags = [getattr(f, attr) for f in specific.lights]
             _set(prog, f"light_{attr}", tuple(flags + [False] * (8 - len(flags))))
@@ -260,3 +282,5 @@ def set_lighting_uniforms(prog: moderngl.Program, scene: Scene, key: FeatureKey)
         _set(prog, "emission_on", specific.emission)
         _set(prog, "specular_phong", specific.specular_phong)
         _set(prog, "color_material", key.color_material)
+        for name in ("global_ambient", "ambient", "diffuse"):
+            _set(prog, f"{name}_on", getattr(specific, name))
