@@ -7,13 +7,16 @@ wrong, exit status 2, and no traceback.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from pv112demo.compare import Compare, parse_compare
+from pv112demo import fields
+from pv112demo.compare import COMPONENTS, Compare, parse_compare
+from pv112demo.kinds import KindError
 from pv112demo.meshes import MeshError, mesh_for_model
 from pv112demo.scene import Scene, SceneError, load_scene
 from pv112demo.ui.state import UI_SCALE_RANGE, AppState
@@ -24,7 +27,9 @@ if TYPE_CHECKING:
 ASSETS = Path(__file__).resolve().parents[1] / "assets"
 DEMOS = {"material": ASSETS / "scenes" / "light_material.toml",
          "position": ASSETS / "scenes" / "light_position.toml"}
-SCREENSHOT_VIEWS = ("screen", "world", "window", "compare")
+SCREENSHOT_VIEWS = ("screen", "world", "window", "compare", "components")
+#: The size of a view image when --size is not given (--probe reads the same view).
+VIEW_SIZE = (640, 480)
 WINDOWS = ("glfw", "headless")
 WINDOW_SIZE = (1280, 720)
 #: The largest side of a window or image (a screenshot's buffer is allocated at once).
@@ -57,6 +62,23 @@ def _compare(text: str) -> Compare:
         raise argparse.ArgumentTypeError(str(e)) from None
 
 
+def _pixel(text: str) -> tuple[int, int]:
+    x, sep, y = text.partition(",")
+    if not sep or not x.strip().isdigit() or not y.strip().isdigit():
+        raise argparse.ArgumentTypeError(f"'{text}' is not X,Y (a column and a row from the top "
+                                         "left, e.g. 320,240)")
+    return int(x), int(y)
+
+
+def _terms(text: str) -> tuple[str, ...]:
+    names = [t.strip() for t in text.split(",")] if text.strip() else []
+    try:
+        return fields.info("shading.terms").kind.parse(names)
+    except KindError as e:
+        raise argparse.ArgumentTypeError(f"'{text}': {e.problem} (allowed: {e.allowed})") \
+            from None
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The app's flags (moderngl-window's generic ones are not offered: we open the window)."""
     parser = OneLineParser(
@@ -70,10 +92,21 @@ def build_parser() -> argparse.ArgumentParser:
                         help="render headless (no display needed) to a PNG and exit")
     parser.add_argument("--view", choices=SCREENSHOT_VIEWS, default="screen",
                         help="what --screenshot renders (default: screen; compare: one screen "
-                        "view per --compare value, side by side)")
+                        "view per --compare value, side by side; components: ambient, "
+                        "diffuse, specular and their sum, side by side)")
     parser.add_argument("--compare", metavar="PATH=V1,V2", type=_compare,
                         help="compare one field's values side by side, e.g. "
                         "material.shininess=8,64,128 (the window opens in the compare layout)")
+    parser.add_argument("--probe", type=_pixel, metavar="X,Y",
+                        help="explain the screen-view pixel at column X, row Y (origin top "
+                        "left, as in the PNG of --screenshot --view screen --size WxH): print "
+                        "the lighting equation there and exit; with --screenshot --view window "
+                        "the window is shot in probe mode on that pixel of its screen view")
+    parser.add_argument("--json", action="store_true",
+                        help="with --probe: print the explanation as one JSON object")
+    parser.add_argument("--terms", type=_terms, metavar="T1,T2",
+                        help="draw only these terms of the equation, overriding the scene's "
+                        "[shading] terms: emission, global_ambient, ambient, diffuse, specular")
     parser.add_argument("--size", type=_size, metavar="WxH",
                         help="window or image size in pixels (default: 1280x720 for the "
                         "window, 640x480 for a view)")
@@ -92,16 +125,23 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def scene_from_args(args: argparse.Namespace) -> Scene:
-    """The scene the flags ask for (a file, else the demo's)."""
-    return load_scene(args.scene if args.scene is not None else DEMOS[args.demo])
+    """The scene the flags ask for (a file, else the demo's; ``--terms`` applied)."""
+    scene = load_scene(args.scene if args.scene is not None else DEMOS[args.demo])
+    if args.terms is not None:
+        fields.assign(scene, "shading.terms", args.terms)
+    return scene
 
 
 def state_from_args(args: argparse.Namespace, scene: Scene) -> AppState:
     """The window's state for the flags and their (already loaded) scene."""
     state = AppState.create(scene, args.demo, scene_path=args.scene,
                             ui_scale=args.ui_scale or 1.0)
+    if args.view == "components" and args.compare is None:
+        state.set_compare(COMPONENTS)
     if args.compare is not None:
         state.set_compare(args.compare)
+    if args.probe is not None:
+        state.probe_at(args.probe)
     return state
 
 
@@ -125,10 +165,11 @@ def _screenshot(args: argparse.Namespace, scene: Scene) -> int:
         image = screenshot_window(state_from_args(args, scene), size=args.size or WINDOW_SIZE)
     else:
         renderer = HeadlessRenderer()
-        size = args.size or (640, 480)
+        size = args.size or VIEW_SIZE
         try:
-            if args.view == "compare":
-                image = renderer.render_compare(args.compare.variants(scene), size)
+            if args.view in ("compare", "components"):
+                compare = args.compare if args.view == "compare" else COMPONENTS
+                image = renderer.render_compare(compare.variants(scene), size)
             else:
                 image = renderer.render(scene, args.view, size)
         except MeshError as e:
@@ -136,6 +177,27 @@ def _screenshot(args: argparse.Namespace, scene: Scene) -> int:
     tmp = out.with_name(f".{out.name}.tmp")
     save_png(image, tmp)
     os.replace(tmp, out)
+    return 0
+
+
+def _probe(args: argparse.Namespace, scene: Scene) -> int:
+    """Print the explanation of one screen-view pixel (``--probe X,Y [--json]``)."""
+    from pv112demo.explain import text, to_json
+    from pv112demo.gpu.headless import HeadlessRenderer
+
+    w, h = size = args.size or VIEW_SIZE
+    x, y = args.probe
+    if not (x < w and y < h):
+        raise UsageError(f"{PROG}: --probe {x},{y}: outside the {w}x{h} screen view (columns "
+                         f"0..{w - 1}, rows 0..{h - 1}; --size sets it)")
+    renderer = HeadlessRenderer()
+    try:
+        (ex,) = renderer.explain(scene, size, [args.probe])
+    except (MeshError, ValueError) as e:
+        raise UsageError(f"{PROG}: --probe {x},{y}: {e}") from None
+    finally:
+        renderer.release()
+    print(json.dumps(to_json(ex)) if args.json else text(ex))
     return 0
 
 
@@ -173,6 +235,12 @@ def parse(argv: Sequence[str]) -> argparse.Namespace:
                                       and 1 <= args.size[1] <= MAX_SIZE):
         raise UsageError(f"{PROG}: --size {args.size[0]}x{args.size[1]}: each side must be "
                          f"1..{MAX_SIZE}")
+    if args.json and args.probe is None:
+        raise UsageError(f"{PROG}: --json goes with --probe X,Y (it prints the probe's "
+                         "explanation as JSON)")
+    if args.view == "components" and args.compare is not None:
+        raise UsageError(f"{PROG}: --view components is a comparison of its own; leave out "
+                         "--compare (or use --view compare)")
     return args
 
 
@@ -194,6 +262,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         scene = scene_from_args(args)
         if args.print_shader:
             return _print_shader(scene)
+        if args.probe is not None and (args.screenshot is None or args.view != "window"):
+            _probe(args, scene)
+            if args.screenshot is None:
+                return 0
         if args.screenshot is not None:
             return _screenshot(args, scene)
         mesh_for_model(scene.model, scene.shading.mode)

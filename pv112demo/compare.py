@@ -1,10 +1,12 @@
 """Compare: the same scene once per value of one field, side by side (``--compare``, layouts).
 
 ``material.shininess=8,64,128`` is slide 11's strip; ``model.normal_matrix=inverse_transpose,
-model`` the normal matrix right against wrong. A :class:`Compare` names a field path and its
-values (each parsed and checked as a scene file would, by :func:`pv112demo.fields.parse_value`)
-and makes one validated copy of the scene per value. The copies are derived from the current
-scene every time it changes, so every panel stays live while the sliders move.
+model`` the normal matrix right against wrong; :data:`COMPONENTS` is slide 6 (ambient, diffuse,
+specular and their sum, each a ``shading.terms`` subset). A :class:`Compare` names a field
+path and its values (each parsed and checked as a scene file would, by
+:func:`pv112demo.fields.parse_value`) and makes one validated copy of the scene per value.
+The copies are derived from the current scene every time it changes, so every panel stays
+live while the sliders move.
 """
 
 from __future__ import annotations
@@ -75,6 +77,18 @@ class Compare:
                 raise SceneError(str(e)) from None
             out.append(Variant(self.label(k), copy))
         return out
+
+
+#: Slide 6: the Phong model's components alone and their sum (``--view components``, the
+#: window's components layout). Ambient is the global one and every light's; emission, a
+#: property of the material rather than of the lighting, is in none of them (``--terms
+#: emission`` shows it alone).
+COMPONENTS = Compare("shading.terms", (("global_ambient", "ambient"), ("diffuse",),
+                                       ("specular",),
+                                       ("global_ambient", "ambient", "diffuse", "specular")),
+                     ("ambient (global + lights)", "diffuse", "specular", "sum"))
+#: Comparisons with a name of their own.
+PRESETS = {"components": COMPONENTS}
 
 
 def _plain(value: Any) -> str:

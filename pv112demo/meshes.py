@@ -889,6 +889,16 @@ def _file_cached(path: str, mtime_ns: int, size: int, normals: str) -> Mesh:
     return load_mesh_file(path, normals)
 
 
+def mesh_key(model: Model, mode: str = "gouraud") -> tuple:
+    """What decides which mesh :func:`mesh_for_model` gives: shape or file, normals, tessellation.
+
+    Equal keys mean the same vertices and triangles: the renderer's buffers and a probed
+    triangle's index follow it.
+    """
+    tess = model.tessellation_or_default(mode) if model.path is None else None
+    return (model.shape, model.path, model.normals, tess)
+
+
 def mesh_for_model(model: Model, mode: str = "gouraud") -> Mesh:
     """The mesh a scene's model draws, with its normals mode applied; cached.
 

@@ -19,7 +19,8 @@ from __future__ import annotations
 import numpy as np
 from pyglm import glm
 
-from pv112demo.transforms import to_numpy
+from pv112demo.scene import Model
+from pv112demo.transforms import model_matrix, to_numpy
 
 #: A triangle whose |cross(e1, e2)| is below this fraction of |e1| * |e2| (sin of its angle)
 #: is degenerate: its normal would be dominated by rounding error.
@@ -182,6 +183,19 @@ def normal_matrix(model: np.ndarray) -> np.ndarray:
     # 1e-150 scale; inverting M / s and dividing by s gives the same matrix without that.
     s = sv[0]
     return to_numpy(glm.inverseTranspose(glm.dmat3(m / s))) / s
+
+
+def model_transform(model: Model) -> tuple[np.ndarray, np.ndarray]:
+    """The model matrix and the normal matrix a model is drawn with.
+
+    The one home of both: the renderer uploads them, the probe follows a probed point on the
+    model through them, the tests transform vertices with them.
+
+    Returns:
+        (4x4 object-to-world matrix, 3x3 matrix that maps object normals to world normals).
+    """
+    m = model_matrix(model)
+    return m, normal_matrix(m)
 
 
 def transform_normals(model: np.ndarray, normals: np.ndarray) -> np.ndarray:

@@ -1,7 +1,8 @@
 // surface.frag: the model's fragment shader. Gouraud picks the interpolated front or back
 // colour; phong and flat evaluate lighting.glsl per fragment (flat with the face normal);
 // toon picks a band per fragment; constant draws one colour (the benchmark's floor); the
-// G-buffer writes world position, normal and colour (float32) for the GPU-vs-core test.
+// G-buffer writes world position and facing, normal, colour, and object position with the
+// triangle's index (gl_PrimitiveID), all float32: for the GPU-vs-core tests and the probe.
 
 out vec4 frag_color;
 
@@ -23,8 +24,10 @@ in vec4 v_color;
 #endif
 
 #ifdef GBUFFER
+in vec3 v_object;
 layout(location = 1) out vec4 g_normal;
 layout(location = 2) out vec4 g_color;
+layout(location = 3) out vec4 g_object;  // float holds a triangle index exactly below 2^24
 #endif
 
 #ifdef SHADING_CONSTANT
@@ -40,6 +43,7 @@ void main() {
     frag_color = vec4(v_position, gl_FrontFacing ? 1.0 : -1.0);
     g_normal = vec4(v_normal, 1.0);
     g_color = v_color;
+    g_object = vec4(v_object, float(gl_PrimitiveID));
 #elif defined(SHADING_CONSTANT)
     frag_color = constant_color;
 #else

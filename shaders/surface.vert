@@ -1,7 +1,8 @@
 // surface.vert: the model's vertex shader for every shading mode. Gouraud lights each vertex
 // here (front and back colour, as fixed-function GL does with two-sided lighting); the
 // per-fragment modes (phong, flat, toon) and the G-buffer pass the world position and normal
-// on. Defines: SHADING_GOURAUD | SHADING_PHONG | SHADING_FLAT | SHADING_TOON | SHADING_CONSTANT
+// on; the G-buffer also the object-space position (the probe solves the triangle's barycentric
+// weights from it). Defines: SHADING_GOURAUD | SHADING_PHONG | SHADING_FLAT | SHADING_TOON | SHADING_CONSTANT
 // | GBUFFER, plus features.glsl's.
 
 in vec3 in_position;
@@ -27,6 +28,9 @@ out vec3 v_normal;
 #endif
 out vec4 v_color;
 #endif
+#ifdef GBUFFER
+out vec3 v_object;
+#endif
 
 void main() {
     vec4 world = model * vec4(in_position, 1.0);
@@ -43,6 +47,9 @@ void main() {
     v_position = world.xyz;
     v_normal = N;
     v_color = color;
+#endif
+#ifdef GBUFFER
+    v_object = in_position;
 #endif
     gl_Position = view_projection * world;
 }

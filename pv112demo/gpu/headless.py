@@ -10,6 +10,8 @@ import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
 from pv112demo.compare import Variant
+from pv112demo.explain import Explanation
+from pv112demo.gpu.probe import Prober, explain_pixels
 from pv112demo.gpu.renderer import Renderer
 from pv112demo.gpu.views import RenderTarget, WorldViewRenderer, render_screen_view
 from pv112demo.scene import Scene
@@ -44,6 +46,7 @@ class HeadlessRenderer:
         self.renderer = Renderer(self.ctx)
         self.world = WorldViewRenderer(self.ctx)
         self.target = RenderTarget(self.ctx, (1, 1))
+        self.prober = Prober(self.ctx)
 
     def render(self, scene: Scene, view: str = "screen", size: tuple[int, int] = (640, 480),
                screen_aspect: float | None = None, **kwargs) -> np.ndarray:
@@ -66,12 +69,22 @@ class HeadlessRenderer:
             raise ValueError(f"view must be one of {VIEWS}, not {view!r}")
         return self.target.read()
 
+    def explain(self, scene: Scene, size: tuple[int, int],
+                pixels: Sequence[tuple[int, int]]) -> list[Explanation]:
+        """The explanation of pixels (column, row from the top) of the screen view of ``size``.
+
+        Raises:
+            ValueError: a pixel outside the view.
+        """
+        self.render(scene, "screen", size)
+        return explain_pixels(self.renderer, self.prober, scene, self.target, pixels)
+
     def release(self) -> None:
         """Free everything (not the context, if it was given)."""
+        self.prober.release()
         self.target.release()
         self.world.release()
         self.renderer.release()
-
 
     def render_compare(self, variants: Sequence[Variant], size: tuple[int, int] = (640, 480),
                        view: str = "screen") -> np.ndarray:

@@ -20,10 +20,10 @@ from pv112demo.gpu.programs import (
     feature_key,
     set_lighting_uniforms,
 )
-from pv112demo.meshes import Mesh, mesh_for_model
-from pv112demo.normals import normal_matrix
-from pv112demo.scene import Model, Scene
-from pv112demo.transforms import gl_bytes, model_matrix
+from pv112demo.meshes import Mesh, mesh_for_model, mesh_key
+from pv112demo.normals import model_transform
+from pv112demo.scene import Scene
+from pv112demo.transforms import gl_bytes
 
 #: Interleaved vertex layout: position, normal, colour (white where the mesh has none).
 VERTEX_FORMAT = "3f 3f 4f"
@@ -79,11 +79,6 @@ class _MeshKey:
     flat: bool
 
 
-def _model_key(model: Model, mode: str) -> tuple:
-    tess = model.tessellation_or_default(mode) if model.path is None else None
-    return (model.shape, model.path, model.normals, tess)
-
-
 class Renderer:
     """Owns the program cache and the model's GPU mesh; draws the model for a camera.
 
@@ -98,7 +93,7 @@ class Renderer:
 
     def gpu_mesh(self, scene: Scene, flat: bool = False) -> GpuMesh:
         """The scene model's mesh on the GPU (unindexed with face normals for flat shading)."""
-        key = _MeshKey(_model_key(scene.model, scene.shading.mode), flat)
+        key = _MeshKey(mesh_key(scene.model, scene.shading.mode), flat)
         gm = self._meshes.get(key)
         if gm is None:
             # Only the current model (smooth and flat) is kept: switching models frees the old.
@@ -140,10 +135,10 @@ class Renderer:
         mode = mode or scene.shading.mode
         key = self.key_for(scene, mode, general)
         prog = self.programs.get(key)
-        m = model_matrix(scene.model)
+        m, nm = model_transform(scene.model)
         prog["model"].write(gl_bytes(m))
         if "normal_matrix" in prog:
-            prog["normal_matrix"].write(np.ascontiguousarray(normal_matrix(m).T, "f4").tobytes())
+            prog["normal_matrix"].write(np.ascontiguousarray(nm.T, "f4").tobytes())
         prog["view_projection"].write(gl_bytes(projection @ view))
         if "constant_color" in prog:
             prog["constant_color"].value = tuple(constant_color)

@@ -89,32 +89,59 @@ def screen_camera(scene: Scene, aspect: float) -> tuple[np.ndarray, np.ndarray]:
     return view_matrix(cam), perspective(cam.fovy, aspect, cam.near, cam.far)
 
 
+def to_pixels(view: np.ndarray, projection: np.ndarray, size: tuple[int, int],
+              points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Where world points appear in a view of ``size`` drawn with these matrices.
+
+    Returns:
+        (N, 2) pixel coordinates (column, row from the top; pixel centres at .5) and (N,)
+        whether each point is in front of the camera (the others' coordinates mean nothing).
+    """
+    p = np.asarray(points, float).reshape(-1, 3)
+    clip = np.hstack([p, np.ones((len(p), 1))]) @ (projection @ view).T
+    in_front = clip[:, 3] > 1e-12
+    w = np.where(in_front, clip[:, 3], 1.0)
+    x = (clip[:, 0] / w + 1.0) / 2.0 * size[0]
+    y = (1.0 - clip[:, 1] / w) / 2.0 * size[1]
+    return np.stack([x, y], axis=1), in_front
+
+
 def world_camera(scene: Scene, aspect: float) -> tuple[np.ndarray, np.ndarray]:
     """(view, projection) of the outside camera."""
     wv = scene.world_view
     return world_view_matrix(wv), perspective(wv.fovy, aspect, WORLD_NEAR, WORLD_FAR)
 
 
-def _begin(target: RenderTarget, background: tuple[float, ...], alpha: float = 1.0) -> None:
+def _begin(target: RenderTarget, background: tuple[float, ...], alpha: float = 1.0,
+           scissor: tuple[int, int, int, int] | None = None) -> None:
     ctx = target.ctx
     target.fbo.use()
     ctx.viewport = (0, 0, *target.size)
     ctx.scissor = None
     ctx.enable_only(moderngl.DEPTH_TEST)
     ctx.depth_func = "<"
-    target.fbo.clear(*background[:3], alpha, depth=1.0)
+    target.fbo.clear(*background[:3], alpha, depth=1.0, viewport=scissor)
+    ctx.scissor = scissor
 
 
 def render_screen_view(renderer: Renderer, scene: Scene, target: RenderTarget,
-                       mode: str | None = None, general: bool = False) -> None:
-    """Draw what the scene's eye sees into ``target``."""
+                       mode: str | None = None, general: bool = False,
+                       scissor: tuple[int, int, int, int] | None = None) -> None:
+    """Draw what the scene's eye sees into ``target``.
+
+    ``scissor`` (x, y from the bottom, width, height) limits clearing and drawing to a box:
+    the probe rasterizes only the pixels it reads.
+    """
     if mode == "gbuffer":
-        _begin(target, (0.0, 0.0, 0.0), alpha=0.0)  # alpha 0 marks uncovered pixels
+        _begin(target, (0.0, 0.0, 0.0), alpha=0.0, scissor=scissor)  # alpha 0: not covered
     else:
-        _begin(target, scene.shading.background)
+        _begin(target, scene.shading.background, scissor=scissor)
     w, h = target.size
     view, proj = screen_camera(scene, w / h)
-    renderer.draw_model(scene, view, proj, mode=mode, general=general)
+    try:
+        renderer.draw_model(scene, view, proj, mode=mode, general=general)
+    finally:
+        target.ctx.scissor = None
 
 
 class WorldViewRenderer:

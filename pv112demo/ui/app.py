@@ -21,13 +21,20 @@ from pathlib import Path
 
 import moderngl_window as mglw
 import numpy as np
-from imgui_bundle import imgui
+from imgui_bundle import imgui, implot
 
 from pv112demo.gpu.headless import save_png
-from pv112demo.scene import Scene
+from pv112demo.scene import TERMS, Scene
 from pv112demo.ui import keys
 from pv112demo.ui.command_window import command_window_menu, draw_command_window
 from pv112demo.ui.commands import PAGE_TITLES, command_text
+from pv112demo.ui.explain_panel import (
+    CLICK_SLOP,
+    ProbeSession,
+    draw_explain,
+    draw_vectors,
+    probe_button,
+)
 from pv112demo.ui.files import FileActions
 from pv112demo.ui.imgui_input import ImguiInput
 from pv112demo.ui.imgui_renderer import ImguiRenderer, image
@@ -39,7 +46,8 @@ from pv112demo.ui.view_cache import ViewCache
 
 TITLES = {"material": "Light & Material", "position": "Light Positioning"}
 LABELS = {"screen": "Screen-space view", "world": "World-space view",
-          "commands": "Command manipulation window", "panel": "Controls"}
+          "commands": "Command manipulation window", "panel": "Controls",
+          "explain": "Explain: the lighting equation at the probed pixel"}
 #: Frames drawn after an event, so ImGui's hover and active states settle before idling.
 SETTLE_FRAMES = 3
 FONT_SIZE = 16.0
@@ -84,6 +92,7 @@ class TutorApp(mglw.WindowConfig):
         self.state = state
         self.wnd.title = f"{TITLES[state.demo]} - PV112 lighting tutor"
         self.imgui_context = imgui.create_context()
+        self.implot_context = implot.create_context()  # the falloff curves (ui/plots.py)
         io = imgui.get_io()
         io.set_ini_filename("")  # no imgui.ini beside the user's files; the layout is fixed
         io.config_input_text_cursor_blink = False  # a blinking cursor would need frames
@@ -100,6 +109,7 @@ class TutorApp(mglw.WindowConfig):
         self.keys = self.wnd.keys if self.wnd.name != "headless" else _glfw_keys()
         self.input = ImguiInput(self.wnd, keys=self.keys)
         self.views = ViewCache(self.ctx, self.gui)
+        self.probe = ProbeSession(self.ctx)
         self.files = FileActions(state, lambda what: self.views.targets[what].read(),
                                  self.shoot_window)
         self.actions: dict[str, Callable[[], None]] = {
@@ -111,6 +121,9 @@ class TutorApp(mglw.WindowConfig):
             "toggle_panel": state.toggle_panel,
             "copy_code": self.copy_code,
             "quit": self.wnd.close,
+            "probe": state.toggle_probe_mode,
+            "escape": self.escape,
+            **{f"term_{t}": (lambda t=t: state.toggle_term(t)) for t in TERMS},
         }
         self.frames = 0
         self.pending = SETTLE_FRAMES
@@ -126,6 +139,13 @@ class TutorApp(mglw.WindowConfig):
     def run(self, action: str) -> None:
         """Run one of the window's actions by name (keys, menus and buttons all do)."""
         self.actions[action]()
+
+    def escape(self) -> None:
+        """Esc: leave probe mode; outside it, quit."""
+        if self.state.probe_mode:
+            self.state.leave_probe_mode()
+        else:
+            self.wnd.close()
 
     # -- frames ---------------------------------------------------------------------------------
 
@@ -143,6 +163,10 @@ class TutorApp(mglw.WindowConfig):
         self.frames += 1
         self.pending = max(0, self.pending - 1)
         version = self.state.version
+        # Contexts are per window: another window (a test's second app) may have made its own
+        # current.
+        imgui.set_current_context(self.imgui_context)
+        implot.set_current_context(self.implot_context)
         self._apply_scale()
         self.input.new_frame(frame_time)
         imgui.new_frame()
@@ -203,17 +227,21 @@ class TutorApp(mglw.WindowConfig):
                 _window(rects[f"view{k}"], f"{variant.label}###view{k}", view_flags,
                         lambda k=k, v=variant: self.draw_view(f"view{k}", v.scene, "screen"))
         else:
-            rects = layout(st.demo, w, h, st.ui_scale, st.show_panel)
+            rects = layout(st.demo, w, h, st.ui_scale, st.show_panel, explain=st.probe_mode)
             for name in ("screen", "world"):
                 _window(rects[name], LABELS[name], view_flags,
                         lambda name=name: self.draw_view(name))
         # The tutor views' targets stay (coming back is instant); others go with their panels.
         self.views.forget(keep=("screen", "world", *(f"view{k}" for k in range(len(variants)))))
-        title = LABELS["commands"]
-        if st.demo == "material":
-            pages = "/".join(keys.label(f"page_{p}", st.demo) for p in PAGE_TITLES)
-            title += f" - {PAGE_TITLES[st.page]} ({pages})"
-        _window(rects["commands"], title + "###commands", flags, self.draw_commands)
+        if "explain" in rects:
+            _window(rects["explain"], LABELS["explain"] + "###explain", flags,
+                    lambda: draw_explain(st, self.probe, self.run))
+        else:
+            title = LABELS["commands"]
+            if st.demo == "material":
+                pages = "/".join(keys.label(f"page_{p}", st.demo) for p in PAGE_TITLES)
+                title += f" - {PAGE_TITLES[st.page]} ({pages})"
+            _window(rects["commands"], title + "###commands", flags, self.draw_commands)
         if "panel" in rects:
             _window(rects["panel"], LABELS["panel"] + "###panel", flags, self.draw_panel)
         self.files.dialog.draw()
@@ -232,15 +260,27 @@ class TutorApp(mglw.WindowConfig):
         # The frustum drawn in the world view has the screen view's shape (drawn first).
         aspect = pixels[0] / pixels[1] if kind == "screen" else self.views.screen_aspect()
         texture = self.views.texture(name, st, pixels, aspect, scene, kind)
+        tutor_view = scene is None  # not a compare panel
+        if tutor_view and kind == "screen":
+            self.probe.update(st, self.renderer, self.views.targets[name])
         self.wnd.use()
         pos = imgui.get_cursor_screen_pos()
         image(texture, imgui.ImVec2(*size))
-        st.rects[f"view.{name}"] = Rect(pos.x, pos.y, size[0], size[1])
+        rect = st.rects[f"view.{name}"] = Rect(pos.x, pos.y, size[0], size[1])
+        if tutor_view:
+            draw_vectors(self.probe.explanation, st.scene, kind, rect, pixels)
         imgui.set_cursor_screen_pos(pos)
+        imgui.set_next_item_allow_overlap()  # the probe button sits on top of the view
         imgui.invisible_button(f"##mouse_{name}", imgui.ImVec2(*size),
                                imgui.ButtonFlags_.mouse_button_left
                                | imgui.ButtonFlags_.mouse_button_right)
         io = imgui.get_io()
+        if (tutor_view and kind == "screen" and st.probe_mode and imgui.is_item_deactivated()
+                and io.mouse_drag_max_distance_sqr[0] <= CLICK_SLOP ** 2):
+            # a click, not a drag: probe the pixel under the cursor
+            st.probe_click = (int((io.mouse_pos.x - pos.x) * fb.x),
+                              int((io.mouse_pos.y - pos.y) * fb.y))
+            self.wake()
         if imgui.is_item_active() and imgui.is_mouse_dragging(0, 0.0):
             if kind == "screen":
                 st.rotate_model(io.mouse_delta.x, io.mouse_delta.y)
@@ -249,11 +289,15 @@ class TutorApp(mglw.WindowConfig):
         if kind == "world" and imgui.is_item_hovered() and io.mouse_wheel != 0.0:
             st.zoom(io.mouse_wheel)
         if imgui.is_item_hovered() and not imgui.is_item_active():
-            imgui.set_tooltip("drag: rotate the model; right-click: models" if kind == "screen"
-                              else "drag: orbit, wheel: zoom; right-click: menu")
+            imgui.set_tooltip(("click: explain this pixel; " if st.probe_mode else "")
+                              + ("drag: rotate the model; right-click: models" if kind == "screen"
+                                 else "drag: orbit, wheel: zoom; right-click: menu"))
         if imgui.begin_popup_context_item(f"menu_{name}"):
             self.view_menu(kind)
             imgui.end_popup()
+        if tutor_view and kind == "screen":
+            imgui.set_cursor_screen_pos(imgui.ImVec2(pos.x + 4, pos.y + 4))
+            probe_button(st, self.run)
 
     def view_menu(self, name: str) -> None:
         """The right-click menus of the views (the tutors': models, materials, toggle)."""
@@ -356,8 +400,10 @@ class TutorApp(mglw.WindowConfig):
         if self.closed:
             return
         self.closed = True
+        self.probe.release()
         self.views.release()
         self.gui.release()
+        implot.destroy_context(self.implot_context)
         imgui.destroy_context(self.imgui_context)
 
 

@@ -37,7 +37,13 @@ SHORTCUTS: tuple[Shortcut, ...] = (
     Shortcut("M", "m", "page_material", "material page", "material"),
     Shortcut("L", "l", "page_lmodel", "light model page", "material"),
     Shortcut("P", "p", "toggle_panel", "hide or show the panel"),
-    Shortcut("ESCAPE", "Esc", "quit", "quit"),
+    Shortcut("I", "i", "probe", "probe mode: click the screen view to explain a pixel"),
+    Shortcut("NUMBER_1", "1", "term_emission", "emission on/off"),
+    Shortcut("NUMBER_2", "2", "term_global_ambient", "global ambient on/off"),
+    Shortcut("NUMBER_3", "3", "term_ambient", "lights' ambient on/off"),
+    Shortcut("NUMBER_4", "4", "term_diffuse", "diffuse on/off"),
+    Shortcut("NUMBER_5", "5", "term_specular", "specular on/off"),
+    Shortcut("ESCAPE", "Esc", "escape", "leave probe mode, else quit"),
 )
 
 

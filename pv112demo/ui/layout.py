@@ -3,7 +3,8 @@
 Light & Material: screen view top-left, world view bottom-left, command window to their right.
 Light Positioning: world view top-left, screen view top-right, command window below. The
 panel of sliders takes a column on the right (hidden with ``p``). The compare layout puts
-``count`` screen views ("view0", "view1", ...) in a row, the command window below them.
+``count`` screen views ("view0", "view1", ...) in a row, the command window below them. In probe
+mode the Explain window ("explain") takes the command window's place.
 """
 
 from __future__ import annotations
@@ -29,8 +30,8 @@ class Rect:
 
 
 def layout(demo: str, width: float, height: float, scale: float = 1.0,
-           panel: bool = True) -> dict[str, Rect]:
-    """The rectangles of "screen", "world", "commands" and (if shown) "panel"."""
+           panel: bool = True, explain: bool = False) -> dict[str, Rect]:
+    """The rectangles of "screen", "world", "commands" (or "explain") and (if shown) "panel"."""
     g = GAP * scale
     pw = min(PANEL_WIDTH * scale, width * 0.45) if panel else 0.0
     left_w = max(1.0, width - pw - (g if panel else 0.0))
@@ -49,6 +50,8 @@ def layout(demo: str, width: float, height: float, scale: float = 1.0,
         rects["screen"] = Rect(g, g, view_w, view_h)
         rects["world"] = Rect(g, 2 * g + view_h, view_w, view_h)
         rects["commands"] = Rect(2 * g + view_w, g, left_w - view_w - 3 * g, height - 2 * g)
+    if explain:
+        rects["explain"] = rects.pop("commands")
     return rects
 
 

@@ -15,8 +15,17 @@ import numpy as np
 
 from pv112demo import fields
 from pv112demo.compare import Compare, Variant
+from pv112demo.explain import TERM_LABELS, Anchor
 from pv112demo.materials import presets
-from pv112demo.scene import MAX_LIGHTS, Light, Material, Scene, SceneError, camera_problem
+from pv112demo.scene import (
+    MAX_LIGHTS,
+    TERMS,
+    Light,
+    Material,
+    Scene,
+    SceneError,
+    camera_problem,
+)
 from pv112demo.transforms import axis_angle_quaternion, quaternion_multiply
 from pv112demo.ui.commands import DEFAULT_DESCRIPTION, PAGES, Cell
 
@@ -64,6 +73,12 @@ class AppState:
         layout: "tutor" (the tutors' views and command window) or "compare" (one screen
             view per value of ``compare``, side by side).
         compare: What the compare layout compares, or None.
+        probe_mode: Whether a click in the screen view probes a pixel (``i``); the Explain
+            window shows the equation there, the views its vectors.
+        probe: The probed point, fixed on the model (a triangle and barycentric weights),
+            or None.
+        probe_click: A clicked screen-view pixel (column, row from the top) waiting to be
+            probed on the next frame, or None.
     """
 
     scene: Scene
@@ -84,6 +99,9 @@ class AppState:
     rects: dict = field(default_factory=dict)
     layout: str = "tutor"
     compare: Compare | None = None
+    probe_mode: bool = False
+    probe: Anchor | None = None
+    probe_click: tuple[int, int] | None = None
     _variants: tuple[int, list[Variant]] | None = field(default=None, repr=False, compare=False)
 
     @classmethod
@@ -204,6 +222,36 @@ class AppState:
                 self.set_compare(None)
                 return []
         return self._variants[1]
+
+    # -- the probe and the terms ------------------------------------------------------------
+
+    def toggle_probe_mode(self) -> None:
+        """``i``: enter probe mode (a click explains a pixel), or leave it (the probe goes)."""
+        if self.probe_mode:
+            self.leave_probe_mode()
+        else:
+            self.probe_mode = True
+            self.message = "probe mode: click a point of the screen view (i or Esc leaves)"
+
+    def leave_probe_mode(self) -> None:
+        """Esc or ``i`` in probe mode: back to the tutor's views, without a probe."""
+        self.probe_mode = False
+        self.probe = None
+        self.probe_click = None
+        self.message = ""
+
+    def probe_at(self, pixel: tuple[int, int]) -> None:
+        """Probe a screen-view pixel (column, row from the top) on the next frame."""
+        self.probe_mode = True
+        self.probe_click = (int(pixel[0]), int(pixel[1]))
+
+    def toggle_term(self, term: str) -> None:
+        """Keys 1..5: draw a term of the equation or leave it out (``[shading] terms``)."""
+        terms = set(self.scene.shading.terms) ^ {term}
+        fields.assign(self.scene, "shading.terms", tuple(t for t in TERMS if t in terms))
+        self.message = f"{TERM_LABELS[term]} {'on' if term in terms else 'off'}: drawing " + (
+            " + ".join(TERM_LABELS[t] for t in TERMS if t in terms) or "no term (black)")
+        self.changed()
 
     def toggle_panel(self) -> None:
         """``p``: hide or show the panel."""

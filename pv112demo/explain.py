@@ -1,0 +1,548 @@
+"""Explain a pixel: a probed surface point and the lighting equation there, term by term.
+
+The lecture's equation (slides 9-15), evaluated by the core (:func:`pv112demo.shading.shade`)
+at the point the screen view shows at one pixel:
+
+    color = emission + global_ambient * Ka
+          + sum over lights of attenuation * spot * (ambient + diffuse + specular)
+
+:class:`Explanation` holds every factor with its value (n.L, n.H or R.E, the power, d,
+1 / (Kc + Kl d + Kq d^2), the spot cosine against cos(cutoff)), the vectors L, E, H, R, the
+unclamped sum, the clamp and the 8-bit result, beside the colour the GPU drew. In Gouraud mode
+also the triangle's three corners with the colour the core gives each, the barycentric weights
+at the pixel and their mix (what GL draws), so a student sees why Gouraud misses a highlight.
+
+Pure and headless: the point comes from the G-buffer of the draw (:mod:`pv112demo.gpu.probe`)
+as a :class:`SurfacePoint`; :func:`rows` writes the explanation as the Explain panel and the
+command line (``--probe X,Y``) show it, :func:`to_json` as ``--probe X,Y --json`` prints it.
+
+A probed point is kept as an :class:`Anchor` (a triangle of the mesh and barycentric weights):
+it stays on the model while sliders move, and :func:`anchored_point` follows it through the
+current model transform.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from pv112demo.meshes import Mesh, mesh_key
+from pv112demo.normals import model_transform
+from pv112demo.scene import TERMS, Scene
+from pv112demo.shading import light_in_world, shade, specular_factor
+
+#: How each term is called in the explanation (and by the keys 1..5 in the window).
+TERM_LABELS = {"emission": "emission", "global_ambient": "global ambient",
+               "ambient": "ambient", "diffuse": "diffuse", "specular": "specular"}
+EQUATION = ("color = emission + global_ambient * Ka + sum over lights of "
+            "attenuation * spot * (ambient + diffuse + specular)")
+MODE_NAMES = {"gouraud": "Gouraud (per vertex)", "phong": "Phong (per fragment)",
+              "flat": "flat (face normals)", "toon": "toon (four bands)"}
+
+
+# ============================================================================================
+# Where the point is
+# ============================================================================================
+
+
+@dataclass(frozen=True)
+class Anchor:
+    """A point fixed on the model: a triangle of its mesh and the barycentric weights there.
+
+    Attributes:
+        triangle: The triangle's index in the mesh (``gl_PrimitiveID`` of the draw).
+        weights: Barycentric weights of its three corners (sum 1).
+        object_position: The point in object coordinates (for finding it again on another
+            tessellation of the same model).
+        mesh: :func:`pv112demo.meshes.mesh_key` of the mesh the triangle belongs to.
+    """
+
+    triangle: int
+    weights: tuple[float, float, float]
+    object_position: tuple[float, float, float]
+    mesh: tuple
+
+
+@dataclass
+class SurfacePoint:
+    """A point of the drawn surface and what the equation needs there (world space).
+
+    Attributes:
+        position: The point V.
+        normal: The normal as drawn (interpolated, any length; flat mode: the face normal).
+        front: Whether the rasterizer saw its front face.
+        color: The interpolated vertex colour (4,), used where the mesh's colours replace Ka
+            and Kd; None otherwise.
+        anchor: The point on the model.
+        corners: (3, 3) the triangle's corners.
+        corner_normals: (3, 3) their normals (as the vertex shader gets them).
+        corner_colors: (3, 4) their colours, or None.
+        from_draw: True when position, normal and facing were read from the G-buffer at the
+            pixel; False when followed through the model transform (the point is hidden or
+            off the screen view after a rotation).
+    """
+
+    position: np.ndarray
+    normal: np.ndarray
+    front: bool
+    color: np.ndarray | None
+    anchor: Anchor
+    corners: np.ndarray
+    corner_normals: np.ndarray
+    corner_colors: np.ndarray | None
+    from_draw: bool = True
+
+
+def barycentric(p: np.ndarray, a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """Weights (wa, wb, wc) of p in triangle abc, from the signed areas of the sub-triangles.
+
+    For p off the triangle's plane this is the weights of p's projection onto it.
+    """
+    n = np.cross(b - a, c - a)
+    nn = float(n @ n)
+    if nn == 0.0:  # a degenerate triangle is never rasterized; say its first corner
+        return np.array([1.0, 0.0, 0.0])
+    return np.array([np.cross(c - b, p - b) @ n, np.cross(a - c, p - c) @ n,
+                     np.cross(b - a, p - a) @ n]) / nn
+
+
+def _uses_colors(scene: Scene, mesh: Mesh) -> bool:
+    return mesh.colors is not None and scene.model.vertex_colors
+
+
+def _corners(scene: Scene, mesh: Mesh, triangle: int) -> tuple[np.ndarray, ...]:
+    """Object corners, world corners, world corner normals, corner colours of a triangle."""
+    face = mesh.faces[triangle].astype(np.int64)
+    m, nm = model_transform(scene.model)
+    obj = mesh.vertices[face]
+    colors = mesh.colors[face] if _uses_colors(scene, mesh) else None
+    return obj, obj @ m[:3, :3].T + m[:3, 3], mesh.normals[face] @ nm.T, colors
+
+
+def surface_point(scene: Scene, mesh: Mesh, position: np.ndarray, normal: np.ndarray,
+                  front: bool, color: np.ndarray, object_position: np.ndarray,
+                  triangle: int) -> SurfacePoint:
+    """The point a G-buffer pixel shows (``mesh``: the mesh drawn, unindexed in flat mode).
+
+    The weights are solved from the interpolated object position: the rasterizer interpolates
+    it with the same (perspective-correct) weights as every other varying.
+    """
+    obj, corners, corner_normals, corner_colors = _corners(scene, mesh, triangle)
+    weights = barycentric(np.asarray(object_position, float), *obj)
+    anchor = Anchor(int(triangle), tuple(float(w) for w in weights),
+                    tuple(float(c) for c in object_position), mesh_key(scene.model,
+                                                                       scene.shading.mode))
+    return SurfacePoint(np.asarray(position, float), np.asarray(normal, float), bool(front),
+                        np.asarray(color, float) if _uses_colors(scene, mesh) else None,
+                        anchor, corners, corner_normals, corner_colors, from_draw=True)
+
+
+def anchored_point(scene: Scene, mesh: Mesh, anchor: Anchor) -> SurfacePoint:
+    """An anchored point through the scene's current model transform (as the vertex shader).
+
+    Facing: the triangle's winding as the eye sees it now (counter-clockwise is front).
+    """
+    _, corners, corner_normals, corner_colors = _corners(scene, mesh, anchor.triangle)
+    w = np.asarray(anchor.weights)
+    position = w @ corners
+    normal = w @ corner_normals
+    to_eye = np.asarray(scene.camera.eye, float) - position
+    front = bool(np.cross(corners[1] - corners[0], corners[2] - corners[0]) @ to_eye >= 0.0)
+    color = w @ corner_colors if corner_colors is not None else None
+    return SurfacePoint(position, normal, front, color, anchor, corners, corner_normals,
+                        corner_colors, from_draw=False)
+
+
+def anchor_fits(scene: Scene, anchor: Anchor) -> bool:
+    """Whether the anchor's triangle index still means the same triangle (same mesh)."""
+    return anchor.mesh == mesh_key(scene.model, scene.shading.mode)
+
+
+# ============================================================================================
+# The equation there
+# ============================================================================================
+
+
+@dataclass
+class LightExplanation:
+    """One light at the probed point: its vectors, factors and terms.
+
+    RGB terms are before attenuation and spot (as ``shade`` returns them); ``contribution``
+    is ``attenuation * spot * (ambient + diffuse + specular)``.
+    """
+
+    index: int
+    kind: str
+    where: np.ndarray          # world position (xyz / w), or the direction towards it (w = 0)
+    L: np.ndarray
+    E: np.ndarray
+    H: np.ndarray
+    R: np.ndarray
+    n_dot_l: float
+    spec_dot: float
+    spec_power: float          # f * max(spec_dot, 0)^Se
+    distance: float | None     # None for a directional light
+    k: tuple[float, float, float]
+    attenuation: float
+    is_spot: bool
+    spot_axis: np.ndarray      # unit world-space spot direction S
+    spot_cos: float
+    cos_cutoff: float
+    cutoff: float
+    spot_exponent: float
+    spot: float
+    Ia: np.ndarray
+    Id: np.ndarray
+    Is: np.ndarray
+    ambient: np.ndarray
+    diffuse: np.ndarray
+    specular: np.ndarray
+    contribution: np.ndarray
+
+
+@dataclass
+class Explanation:
+    """Everything the Explain panel and ``--probe`` show about one pixel.
+
+    ``hit`` is False over the background: then only ``pixel``, ``mode`` and ``drawn`` mean
+    anything.
+    """
+
+    pixel: tuple[int, int] | None
+    hit: bool
+    mode: str
+    terms: tuple[str, ...] = TERMS
+    specular_model: str = "blinn"
+    drawn: np.ndarray | None = None         # RGB 0..255 the GPU drew at the pixel
+    position: np.ndarray | None = None
+    normal: np.ndarray | None = None        # the unit normal used (flipped on a lit back face)
+    flipped: bool = False                   # two-sided lighting turned the normal around
+    front: bool = True
+    E: np.ndarray | None = None
+    color: np.ndarray | None = None         # the core's RGBA of this pixel in this mode
+    unclamped: np.ndarray | None = None     # the equation's sum at the point
+    equation: np.ndarray | None = None      # its clamp (RGBA): the per-fragment value
+    emission: np.ndarray | None = None
+    global_ambient: np.ndarray | None = None
+    light_model_ambient: np.ndarray | None = None
+    Ka: np.ndarray | None = None
+    Kd: np.ndarray | None = None
+    Ks: np.ndarray | None = None
+    Ke: np.ndarray | None = None
+    shininess: float = 0.0
+    lights: list[LightExplanation] = field(default_factory=list)
+    corners: list[dict[str, np.ndarray]] | None = None   # Gouraud: position, normal, color
+    weights: np.ndarray | None = None                    # Gouraud: barycentric weights
+    mix: np.ndarray | None = None                        # Gouraud: sum of weight * colour
+    toon_intensity: float | None = None
+    toon_band: int | None = None
+    from_draw: bool = True
+    anchor: Anchor | None = None
+
+    def color8(self) -> np.ndarray | None:
+        """The core's colour as the 8-bit framebuffer stores it."""
+        return None if self.color is None else to8(self.color[:3])
+
+    def difference(self) -> np.ndarray | None:
+        """The drawn colour minus the core's 8-bit one, per channel (None if either is missing)."""
+        if self.drawn is None or self.color is None:
+            return None
+        return np.asarray(self.drawn, np.int64) - self.color8()
+
+
+def to8(rgb: np.ndarray) -> np.ndarray:
+    """A colour in 0..1 as an 8-bit unorm framebuffer stores it (round to nearest)."""
+    return np.round(np.clip(np.asarray(rgb, float), 0.0, 1.0) * 255.0).astype(np.int64)
+
+
+def light_kind(scene: Scene, index: int) -> str:
+    """"directional", "point", "spot" or "directional spot"."""
+    light = scene.lights[index]
+    if light.is_spot:
+        return "directional spot" if light.is_directional else "spot"
+    return "directional" if light.is_directional else "point"
+
+
+def _where(position: np.ndarray) -> np.ndarray:
+    xyz, w = np.asarray(position[:3], float), float(position[3])
+    with np.errstate(over="ignore"):
+        return xyz / w if w != 0.0 else xyz / max(float(np.linalg.norm(xyz)), 1e-300)
+
+
+def _material(scene: Scene, front: bool, color: np.ndarray | None) -> tuple:
+    side = scene.material if (front or not scene.light_model.two_side) else scene.back_material
+    Ka, Kd = np.asarray(side.ambient, float), np.asarray(side.diffuse, float)
+    if color is not None:
+        Ka = Kd = np.asarray(color, float)
+    return Ka, Kd, np.asarray(side.specular, float), np.asarray(side.emission, float), \
+        float(side.shininess)
+
+
+def explain(scene: Scene, point: SurfacePoint | None, pixel: tuple[int, int] | None = None,
+            drawn: np.ndarray | None = None) -> Explanation:
+    """The equation at a surface point (None: the background at ``pixel``).
+
+    Args:
+        scene: The scene the point was drawn with (or is followed in).
+        point: The point (:func:`surface_point` or :func:`anchored_point`), or None.
+        pixel: The screen-view pixel (column, row from the top), if any.
+        drawn: The RGB (0..255) the GPU drew there, if known.
+    """
+    mode = scene.shading.mode
+    drawn = None if drawn is None else np.asarray(drawn, np.int64)[:3]
+    if point is None:
+        return Explanation(pixel, False, mode, scene.shading.terms, scene.shading.specular,
+                           drawn)
+    with np.errstate(under="ignore"):  # x^128 of a small x is 0: right, not an error
+        lit = shade(scene, point.position[None], point.normal[None], np.array([point.front]),
+                    None if point.color is None else point.color[None])
+    front = bool(lit.front[0])
+    Ka, Kd, Ks, Ke, Se = _material(scene, front, point.color)
+    ex = Explanation(
+        pixel, True, mode, scene.shading.terms, scene.shading.specular, drawn,
+        position=point.position, normal=lit.normal[0], flipped=not front, front=point.front,
+        E=np.asarray(lit.E[0], float), color=lit.color[0], unclamped=lit.unclamped[0],
+        equation=lit.color[0].copy(), emission=lit.emission[0],
+        global_ambient=lit.global_ambient[0],
+        light_model_ambient=np.asarray(scene.light_model.ambient[:3], float), Ka=Ka[:3],
+        Kd=Kd[:3], Ks=Ks[:3], Ke=Ke[:3], shininess=Se, from_draw=point.from_draw,
+        anchor=point.anchor)
+    if mode == "toon":
+        ex.equation[:3] = np.clip(lit.unclamped[0], 0.0, 1.0)
+        ex.toon_intensity = float(lit.toon_intensity[0])
+        ex.toon_band = int(lit.toon_band[0])
+    for i, light in scene.enabled_lights():
+        lw = light_in_world(light, scene)
+        d = float(lit.distance[i, 0])
+        with np.errstate(under="ignore"):
+            power = float(specular_factor(lit.n_dot_l[i], lit.spec_dot[i], Se)[0])
+        ex.lights.append(LightExplanation(
+            index=i, kind=light_kind(scene, i), where=_where(lw.position), L=lit.L[i, 0],
+            E=ex.E, H=lit.H[i, 0], R=lit.R[i, 0], n_dot_l=float(lit.n_dot_l[i, 0]),
+            spec_dot=float(lit.spec_dot[i, 0]),
+            spec_power=power, distance=d if not light.is_directional else None,
+            k=tuple(light.attenuation), attenuation=float(lit.attenuation[i, 0]),
+            is_spot=light.is_spot, spot_axis=lw.spot_direction,
+            spot_cos=float(lit.spot_cos[i, 0]), cos_cutoff=lw.spot_cos_cutoff,
+            cutoff=light.spot_cutoff, spot_exponent=light.spot_exponent,
+            spot=float(lit.spot[i, 0]), Ia=np.asarray(light.ambient[:3], float),
+            Id=np.asarray(light.diffuse[:3], float), Is=np.asarray(light.specular[:3], float),
+            ambient=lit.ambient[i, 0], diffuse=lit.diffuse[i, 0], specular=lit.specular[i, 0],
+            contribution=(lit.attenuation[i, 0] * lit.spot[i, 0])
+            * (lit.ambient[i, 0] + lit.diffuse[i, 0] + lit.specular[i, 0])))
+    if mode == "gouraud":
+        _gouraud(scene, point, ex)
+    return ex
+
+
+def _gouraud(scene: Scene, point: SurfacePoint, ex: Explanation) -> None:
+    """GL lit the corners and mixed their colours: that mix is what the pixel shows."""
+    with np.errstate(under="ignore"):
+        corners = shade(scene, point.corners, point.corner_normals,
+                        np.full(3, point.front), point.corner_colors)
+    ex.corners = [{"position": point.corners[k], "normal": point.corner_normals[k],
+                   "color": corners.color[k]} for k in range(3)]
+    ex.weights = np.asarray(point.anchor.weights, float)
+    ex.mix = ex.weights @ corners.color
+    ex.color = ex.mix
+
+
+# ============================================================================================
+# How it reads
+# ============================================================================================
+
+
+def _v(x: Any) -> str:
+    """A vector or colour as the explanation writes it: (0.123, 0.456, 0.789)."""
+    return "(" + ", ".join(f"{float(c):.3f}" for c in np.asarray(x).reshape(-1)) + ")"
+
+
+def _n(x: float) -> str:
+    return f"{x:.4g}" if abs(x) < 1e4 else f"{x:.3e}"
+
+
+def _deg(cos: float) -> str:
+    return f"{math.degrees(math.acos(max(-1.0, min(1.0, cos)))):.1f} deg"
+
+
+@dataclass(frozen=True)
+class Row:
+    """One line of the explanation.
+
+    Attributes:
+        label: What it is ("diffuse", "d", "sum (unclamped)").
+        text: The formula with its numbers.
+        value: The RGB result, if the line has one (the panel shows a swatch).
+        term: The term of ``[shading] terms`` it belongs to (keys 1..5), if any.
+        on: Whether that term is drawn (a line of a left-out term is greyed).
+        level: 0 for the equation, 1 for the lines of one light.
+    """
+
+    label: str
+    text: str
+    value: np.ndarray | None = None
+    term: str | None = None
+    on: bool = True
+    level: int = 0
+
+
+def rows(ex: Explanation) -> list[Row]:
+    """The explanation line by line, in the equation's order."""
+    where = "" if ex.pixel is None else f"pixel ({ex.pixel[0]}, {ex.pixel[1]})"
+    if not ex.hit:
+        out = [Row("probe", f"{where}: the background, no surface")]
+        if ex.drawn is not None:
+            out.append(Row("drawn", f"{tuple(int(c) for c in ex.drawn)}", ex.drawn / 255.0))
+        return out
+    side = "front face" if ex.front else "back face"
+    if ex.flipped:
+        side += " (two-sided: the back material and the normal turned around)"
+    out = [Row("probe", f"{where}, {MODE_NAMES.get(ex.mode, ex.mode)}, {side}"
+               + ("" if ex.from_draw else "; hidden from the eye now, followed on the model")),
+           Row("V", f"point {_v(ex.position)}"),
+           Row("N", f"normal {_v(ex.normal)}" + (" = the triangle's face normal"
+                                                 if ex.mode == "flat" else "")),
+           Row("E", f"towards the eye {_v(ex.E)}")]
+    if ex.mode == "toon":
+        out += _toon_rows(ex)
+    else:
+        out += _equation_rows(ex)
+    if ex.mode == "gouraud":
+        out += _gouraud_rows(ex)
+    out += _result_rows(ex)
+    return out
+
+
+def _equation_rows(ex: Explanation) -> list[Row]:
+    on = set(ex.terms)
+    out = [Row("equation", EQUATION)]
+    out.append(Row("emission", "Ke", ex.emission, "emission", "emission" in on))
+    out.append(Row("global ambient", f"{_v(ex.light_model_ambient)} * Ka {_v(ex.Ka)}",
+                   ex.global_ambient, "global_ambient", "global_ambient" in on))
+    spec_name = "R.E" if ex.specular_model == "phong" else "n.H"
+    for lx in ex.lights:
+        at = "from the direction" if lx.distance is None else "at"
+        out.append(Row(f"GL_LIGHT{lx.index}", f"{lx.kind} light {at} {_v(lx.where)}"))
+        if lx.distance is None:
+            out.append(Row("attenuation", "1 (directional: no distance)", level=1))
+        else:
+            k0, k1, k2 = (_n(c) for c in lx.k)
+            d = _n(lx.distance)
+            out.append(Row("attenuation", f"d = {d}: 1 / (Kc + Kl d + Kq d^2) = 1 / ({k0} + "
+                           f"{k1} * {d} + {k2} * {d}^2) = {_n(lx.attenuation)}", level=1))
+        if not lx.is_spot:
+            out.append(Row("spot", "1 (not a spot: cutoff 180)", level=1))
+        else:
+            inside = lx.spot_cos >= lx.cos_cutoff
+            verdict = (f"inside: {_n(max(lx.spot_cos, 0.0))}^{_n(lx.spot_exponent)} = "
+                       f"{_n(lx.spot)}" if inside else "outside the cone: 0")
+            out.append(Row("spot", f"-L.S = {lx.spot_cos:.4f} ({_deg(lx.spot_cos)} off the "
+                           f"axis) {'>=' if inside else '<'} cos({_n(lx.cutoff)}) = "
+                           f"{lx.cos_cutoff:.4f}: {verdict}", level=1))
+        out.append(Row("ambient", f"Ka * Ia = {_v(ex.Ka)} * {_v(lx.Ia)}", lx.ambient,
+                       "ambient", "ambient" in on, level=1))
+        out.append(Row("diffuse", f"max(n.L, 0) * Kd * Id: n.L = {lx.n_dot_l:.4f} "
+                       f"({_deg(lx.n_dot_l)}) * {_v(ex.Kd)} * {_v(lx.Id)}", lx.diffuse,
+                       "diffuse", "diffuse" in on, level=1))
+        if lx.n_dot_l > 0:
+            lobe = (f"{spec_name} = {lx.spec_dot:.4f} ({_deg(lx.spec_dot)}), "
+                    f"max({spec_name}, 0)^Se = {_n(max(lx.spec_dot, 0.0))}^{_n(ex.shininess)}"
+                    f" = {_n(lx.spec_power)}")
+        else:
+            lobe = "n.L <= 0: the light is behind, no highlight (f = 0)"
+        out.append(Row("specular", f"{lobe} * Ks {_v(ex.Ks)} * Is {_v(lx.Is)}", lx.specular,
+                       "specular", "specular" in on, level=1))
+        out.append(Row("sum", f"attenuation * spot * (ambient + diffuse + specular) = "
+                       f"{_n(lx.attenuation)} * {_n(lx.spot)} * "
+                       f"{_v(lx.ambient + lx.diffuse + lx.specular)}", lx.contribution,
+                       level=1))
+    if not ex.lights:
+        out.append(Row("lights", "no light is enabled"))
+    return out
+
+
+def _toon_rows(ex: Explanation) -> list[Row]:
+    if not ex.lights:
+        return [Row("toon", "no light: intensity 0, the darkest band")]
+    lx = ex.lights[0]
+    return [Row("toon", f"intensity = n.L of GL_LIGHT{lx.index} = {ex.toon_intensity:.4f} "
+                f"({_deg(ex.toon_intensity)}): band {ex.toon_band} of 4 (0 brightest); the "
+                "bands replace the whole equation", ex.color[:3])]
+
+
+def _gouraud_rows(ex: Explanation) -> list[Row]:
+    out = [Row("Gouraud", "the equation above is what per-fragment shading gives here; GL "
+               "lit the triangle's corners instead and mixes their colours", ex.equation[:3])]
+    for k, corner in enumerate(ex.corners):
+        out.append(Row(f"v{k}", f"at {_v(corner['position'])}, N {_v(corner['normal'])}: "
+                       f"weight {ex.weights[k]:.4f}", corner["color"][:3], level=1))
+    out.append(Row("mix", "w0 v0 + w1 v1 + w2 v2 = the colour GL draws", ex.mix[:3], level=1))
+    return out
+
+
+def _result_rows(ex: Explanation) -> list[Row]:
+    c8 = ex.color8()
+    out = []
+    if ex.mode != "toon":
+        out.append(Row("sum (unclamped)", _v(ex.unclamped), None))
+    out.append(Row("clamped", f"to [0, 1]: {_v(ex.color[:3])} -> 8-bit "
+                   f"{tuple(int(c) for c in c8)}", ex.color[:3]))
+    if ex.drawn is not None:
+        diff = ex.difference()
+        out.append(Row("drawn", f"by the GPU: {tuple(int(c) for c in ex.drawn)}, difference "
+                       f"{tuple(int(c) for c in diff)}", ex.drawn / 255.0))
+    elif not ex.from_draw:
+        out.append(Row("drawn", "not visible in the screen view now"))
+    return out
+
+
+def text(ex: Explanation) -> str:
+    """The explanation as plain text (``--probe X,Y``)."""
+    lines = []
+    for r in rows(ex):
+        label = ("  " * r.level + r.label).ljust(18)
+        off = "" if r.on else "   [left out by [shading] terms]"
+        value = "" if r.value is None or r.label in ("clamped", "drawn", "probe") else \
+            f" = {_v(r.value)}"
+        lines.append(f"{label}{r.text}{value}{off}".rstrip())
+    return "\n".join(lines)
+
+
+# ============================================================================================
+# JSON
+# ============================================================================================
+
+
+def _list(x: Any) -> list[float] | None:
+    return None if x is None else [float(c) for c in np.asarray(x).reshape(-1)]
+
+
+def _number(x: float | None) -> float | None:
+    # JSON has no infinity: a distance that overflowed (w -> 0) is written as null
+    return None if x is None or not math.isfinite(x) else float(x)
+
+
+def to_json(ex: Explanation) -> dict[str, Any]:
+    """The explanation as ``--probe X,Y --json`` prints it (the issue's keys)."""
+    out: dict[str, Any] = {
+        "pixel": None if ex.pixel is None else list(ex.pixel), "hit": ex.hit, "mode": ex.mode,
+        "position": _list(ex.position), "normal": _list(ex.normal),
+        "front": ex.front if ex.hit else None, "color": _list(ex.color),
+        "drawn": None if ex.drawn is None else [int(c) for c in ex.drawn],
+        "emission": _list(ex.emission), "global_ambient": _list(ex.global_ambient),
+        "lights": [{
+            "index": lx.index, "L": _list(lx.L), "E": _list(lx.E), "H": _list(lx.H),
+            "R": _list(lx.R), "n_dot_l": lx.n_dot_l, "spec_dot": lx.spec_dot,
+            "distance": _number(lx.distance), "attenuation": lx.attenuation, "spot": lx.spot,
+            "ambient": _list(lx.ambient), "diffuse": _list(lx.diffuse),
+            "specular": _list(lx.specular), "contribution": _list(lx.contribution),
+        } for lx in ex.lights],
+    }
+    if ex.mode == "gouraud" and ex.hit:
+        out["vertices"] = [{name: _list(v) for name, v in corner.items()}
+                           for corner in ex.corners]
+        out["weights"] = _list(ex.weights)
+    return out

@@ -1,0 +1,252 @@
+"""The Explain window: the equation at a probed pixel, its vectors over the views, the curves.
+
+:class:`ProbeSession` keeps the probe's explanation up to date: a click (``state.probe_click``)
+is probed in the G-buffer of the screen view just drawn; afterwards the anchored point is
+followed every time the scene changes (sliders, keys, a rotation), so its numbers stay live.
+The plain panel functions draw the explanation (:func:`pv112demo.explain.rows`, the same lines
+``--probe`` prints), the term switches (keys 1..5), the arrows over a view
+(:mod:`pv112demo.gpu.overlays`) and the falloff curves (:mod:`pv112demo.ui.plots`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import moderngl
+import numpy as np
+from imgui_bundle import imgui
+
+from pv112demo.explain import TERM_LABELS, Explanation, rows
+from pv112demo.gpu import overlays
+from pv112demo.gpu.probe import Prober, explain_pixels, follow
+from pv112demo.gpu.renderer import Renderer
+from pv112demo.gpu.views import RenderTarget, screen_camera, world_camera
+from pv112demo.meshes import MeshError
+from pv112demo.scene import TERMS, Scene
+from pv112demo.ui import keys
+from pv112demo.ui.layout import Rect
+from pv112demo.ui.plots import draw_curves
+from pv112demo.ui.state import AppState
+
+#: A press and release closer than this (pixels) is a click (a probe), not a drag.
+CLICK_SLOP = 3.0
+GREY = imgui.ImVec4(0.55, 0.55, 0.55, 1.0)
+HEADING = imgui.ImVec4(0.95, 0.85, 0.45, 1.0)
+
+
+class ProbeSession:
+    """The window's probe: a G-buffer reader and the current explanation.
+
+    Attributes:
+        explanation: The explanation of the probe (or of the background clicked), or None.
+        updates: How many times it was computed (tests: nothing is recomputed idly).
+    """
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        self.prober = Prober(ctx)
+        self.explanation: Explanation | None = None
+        self.updates = 0
+        self._key: tuple | None = None
+
+    def update(self, state: AppState, renderer: Renderer, lit: RenderTarget) -> None:
+        """Probe a click, or follow the probe into the scene as it is now (if it changed).
+
+        ``lit`` is the screen view just drawn for ``state.version``.
+        """
+        if not state.probe_mode:
+            self.explanation, self._key = None, None
+            return
+        key = (state.version, lit.size, state.probe)
+        try:
+            if state.probe_click is not None:
+                w, h = lit.size
+                x, y = state.probe_click
+                state.probe_click = None
+                pixel = (min(max(x, 0), w - 1), min(max(y, 0), h - 1))
+                (self.explanation,) = explain_pixels(renderer, self.prober, state.scene, lit,
+                                                     [pixel])
+                state.probe = self.explanation.anchor if self.explanation.hit else None
+                state.message = "" if self.explanation.hit else "the background: no surface there"
+            elif key != self._key and state.probe is not None:
+                self.explanation = follow(renderer, self.prober, state.scene, lit, state.probe)
+                if self.explanation is None:
+                    state.probe = None
+                    state.message = "the probed point is not on this model any more: click again"
+                else:
+                    state.probe = self.explanation.anchor
+            else:
+                return
+        except (MeshError, ValueError) as e:
+            self.explanation, state.probe = None, None
+            state.message = str(e)
+        self.updates += 1
+        self._key = (state.version, lit.size, state.probe)
+
+    def release(self) -> None:
+        """Free the G-buffer."""
+        self.prober.release()
+
+
+# --- over a view ------------------------------------------------------------------------------
+
+
+def _u32(rgba) -> int:
+    return imgui.get_color_u32(imgui.ImVec4(*rgba))
+
+
+def draw_vectors(explanation: Explanation | None, scene: Scene, kind: str, rect: Rect,
+                 pixels: tuple[int, int]) -> overlays.Overlay | None:
+    """The probed point's arrows, arcs and labels over a view's image.
+
+    Args:
+        explanation: The probe's explanation (nothing is drawn without a hit).
+        scene: The scene the view shows.
+        kind: "screen" or "world": which camera the view has.
+        rect: Where the view's image is in the window.
+        pixels: The view's size in pixels (its render target).
+
+    Returns:
+        What was drawn, in the view's pixels (tests), or None.
+    """
+    if explanation is None or not explanation.hit:
+        return None
+    camera = screen_camera if kind == "screen" else world_camera
+    view, projection = camera(scene, pixels[0] / pixels[1])
+    arrows, angles = overlays.probe_vectors(explanation)
+    overlay = overlays.project(arrows, angles, view, projection, pixels)
+    sx, sy = rect.w / pixels[0], rect.h / pixels[1]
+
+    def at(p: np.ndarray) -> imgui.ImVec2:
+        return imgui.ImVec2(rect.x + float(p[0]) * sx, rect.y + float(p[1]) * sy)
+
+    dl = imgui.get_window_draw_list()
+    dl.push_clip_rect(imgui.ImVec2(rect.x, rect.y), imgui.ImVec2(rect.x + rect.w, rect.y + rect.h),
+                      True)
+    for a, b, color in overlay.segments:
+        dl.add_line(at(a), at(b), _u32(color), 2.0)
+    shadow = _u32((0.0, 0.0, 0.0, 0.85))
+    for p, label, color in overlay.labels:
+        q = at(p)
+        dl.add_text(imgui.ImVec2(q.x + 1, q.y + 1), shadow, label)
+        dl.add_text(q, _u32(color), label)
+    if overlay.point is not None:
+        dl.add_circle(at(overlay.point), 4.0, _u32((1.0, 1.0, 1.0, 1.0)), 12, 2.0)
+    dl.pop_clip_rect()
+    return overlay
+
+
+def probe_button(state: AppState, run: Callable[[str], None]) -> None:
+    """The screen view's toolbar: the probe mode's button, over the view's top-left corner."""
+    on = state.probe_mode
+    if on:
+        imgui.push_style_color(imgui.Col_.button, imgui.ImVec4(0.75, 0.3, 0.2, 1.0))
+    if imgui.small_button(f"probe ({keys.label('probe', state.demo)})"):
+        run("probe")
+    if on:
+        imgui.pop_style_color()
+    lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+    state.rects["button.probe"] = Rect(lo.x, lo.y, hi.x - lo.x, hi.y - lo.y)
+    imgui.set_item_tooltip("Probe mode: click a point of the screen view to see its lighting "
+                           "equation, term by term (drag still rotates)")
+
+
+# --- the Explain window -----------------------------------------------------------------------
+
+
+def term_switches(state: AppState, run: Callable[[str], None]) -> None:
+    """One checkbox per term of the equation (keys 1..5), on one line."""
+    on = set(state.scene.shading.terms)
+    right = imgui.get_cursor_screen_pos().x + imgui.get_content_region_avail().x
+    for k, term in enumerate(TERMS):
+        key = keys.label(f"term_{term}", state.demo)
+        label = f"{key} {TERM_LABELS[term]}"
+        width = imgui.calc_text_size(label).x + imgui.get_frame_height() * 1.5
+        if k:
+            imgui.same_line()
+            if imgui.get_cursor_screen_pos().x + width > right:
+                imgui.new_line()  # wrap rather than run out of the window
+        changed, _ = imgui.checkbox(f"{label}##term_{term}", term in on)
+        imgui.set_item_tooltip(f"Draw the {TERM_LABELS[term]} term or leave it out (key {key}; "
+                               "[shading] terms in a scene file)")
+        if changed:
+            run(f"term_{term}")
+
+
+def _rgb_text(value: np.ndarray) -> str:
+    return "(" + ", ".join(f"{float(c):.3f}" for c in np.asarray(value)[:3]) + ")"
+
+
+def draw_rows(explanation: Explanation, state: AppState) -> int:
+    """The explanation's lines as a table: the name, then the colour, value and formula.
+
+    A left-out term is greyed. Returns how many lines it drew.
+    """
+    lines = rows(explanation)
+    head, body = lines[0], lines[1:]
+    imgui.text_colored(HEADING, head.text)
+    flags = imgui.TableFlags_.row_bg | imgui.TableFlags_.borders_inner_v
+    if not imgui.begin_table("explain_rows", 2, flags):
+        return 0
+    imgui.table_setup_column("term", imgui.TableColumnFlags_.width_fixed, 112 * state.ui_scale)
+    imgui.table_setup_column("formula", imgui.TableColumnFlags_.width_stretch)
+    swatch = imgui.ImVec2(13 * state.ui_scale, 13 * state.ui_scale)
+    for n, row in enumerate(body):
+        imgui.table_next_row()
+        imgui.table_next_column()
+        grey = not row.on
+        if grey:
+            imgui.push_style_color(imgui.Col_.text, GREY)
+        label = ("  " * row.level) + row.label
+        if row.label.startswith("GL_LIGHT") or row.label in ("equation", "Gouraud", "toon"):
+            imgui.text_colored(GREY if grey else HEADING, label)
+        else:
+            imgui.text(label)
+        imgui.table_next_column()
+        text = row.text
+        if row.value is not None:
+            rgb = np.clip(np.asarray(row.value, float)[:3], 0.0, 1.0)
+            imgui.color_button(f"##swatch{n}", imgui.ImVec4(*rgb, 1.0),
+                               imgui.ColorEditFlags_.no_tooltip, swatch)
+            imgui.same_line()
+            if row.label not in ("clamped", "drawn"):  # those say their value themselves
+                text = f"{_rgb_text(row.value)}   {text}"
+        if grey:
+            text += f"   [off: key {keys.label('term_' + row.term, state.demo)}]"
+        imgui.text_wrapped(text)
+        if grey:
+            imgui.pop_style_color()
+    imgui.end_table()
+    return len(body)
+
+
+def draw_explain(state: AppState, session: ProbeSession, run: Callable[[str], None]) -> None:
+    """The Explain window's body: the term switches, the explanation, the curves."""
+    term_switches(state, run)
+    avail = imgui.get_content_region_avail()
+    wide = avail.x > 1.6 * avail.y
+    if wide:
+        text_size = imgui.ImVec2(avail.x * 0.56, avail.y)
+        curves_size = (avail.x * 0.44 - imgui.get_style().item_spacing.x, avail.y)
+    else:
+        text_size = imgui.ImVec2(avail.x, avail.y * 0.52)
+        curves_size = (avail.x, avail.y * 0.48 - imgui.get_style().item_spacing.y)
+    ex = session.explanation
+    if imgui.begin_child("explain_text", text_size):
+        if ex is None:
+            imgui.text_wrapped("Click a point of the screen view: its colour is explained here, "
+                               "term by term, with the numbers of the scene as it is now; "
+                               "the vectors N, L, E, H (or R) are drawn at the point. The point "
+                               "stays on the model while you drag sliders. i or Esc leaves.")
+        else:
+            state.rects["explain.rows"] = Rect(*imgui.get_cursor_screen_pos(), text_size.x,
+                                               text_size.y)
+            draw_rows(ex, state)
+    imgui.end_child()
+    if wide:
+        imgui.same_line()
+    pos = imgui.get_cursor_screen_pos()
+    state.rects["explain.curves"] = Rect(pos.x, pos.y, *curves_size)
+    if imgui.begin_child("explain_curves", imgui.ImVec2(*curves_size)):
+        inner = imgui.get_content_region_avail()
+        draw_curves(state.scene, state.current_light(), ex, inner.x, inner.y)
+    imgui.end_child()
