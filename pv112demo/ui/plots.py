@@ -113,7 +113,8 @@ def curves(scene: Scene, light_index: int | None, explanation: Explanation | Non
     se = float(scene.material.shininess if explanation is None or not explanation.hit
                else explanation.shininess)
     name = "R.E" if scene.shading.specular == "phong" else "n.H"
-    c = Curve("specular", f"specular, Se {se:g}", f"a: ({name} = cos a)^Se", a, specular_factor(lit, cos_a, se),
+    c = Curve("specular", f"specular, Se {se:g}", f"a: ({name} = cos a)^Se", a,
+              specular_factor(lit, cos_a, se),
               [(f"Se {s:g}", specular_factor(lit, cos_a, s)) for s in REFERENCE_SHININESS],
               note="faint: Se 8, 64, 128 (slide 11)", x_max=90.0)
     if probed is not None and probed.n_dot_l > 0.0:
