@@ -91,8 +91,12 @@ class TutorApp(mglw.WindowConfig):
         super().__init__(**kwargs)
         self.state = state
         self.wnd.title = f"{TITLES[state.demo]} - PV112 lighting tutor"
+        # ImGui's CreateContext keeps another window's context current: make ours current
+        # before configuring it (a test's second window would otherwise configure the first's).
         self.imgui_context = imgui.create_context()
+        imgui.set_current_context(self.imgui_context)
         self.implot_context = implot.create_context()  # the falloff curves (ui/plots.py)
+        implot.set_current_context(self.implot_context)
         io = imgui.get_io()
         io.set_ini_filename("")  # no imgui.ini beside the user's files; the layout is fixed
         io.config_input_text_cursor_blink = False  # a blinking cursor would need frames

@@ -69,6 +69,12 @@ def curves(scene: Scene, light_index: int | None, explanation: Explanation | Non
         light_index: The light whose attenuation and spot are drawn.
         explanation: A probed point: its d, spot angle, specular angle and n.L are marked.
     """
+    with np.errstate(under="ignore"):  # (cos a)^128 of a large a is 0: right, not an error
+        return _curves(scene, light_index, explanation)
+
+
+def _curves(scene: Scene, light_index: int | None, explanation: Explanation | None
+            ) -> list[Curve]:
     light = scene.lights[light_index] if light_index is not None else None
     probed = None
     if explanation is not None and explanation.hit:
