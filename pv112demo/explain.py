@@ -410,6 +410,12 @@ def rows(ex: Explanation) -> list[Row]:
         out += _toon_rows(ex)
     else:
         out += _equation_rows(ex)
+        out.append(Row("sum (unclamped)", _v(ex.unclamped)))
+        per_fragment = "; what per-fragment shading would draw here" \
+            if ex.mode == "gouraud" else ""
+        out.append(Row("clamped", f"to [0, 1]: {_v(ex.equation[:3])} -> 8-bit "
+                       f"{tuple(int(c) for c in to8(ex.equation[:3]))}{per_fragment}",
+                       ex.equation[:3]))
     if ex.mode == "gouraud":
         out += _gouraud_rows(ex)
     out += _result_rows(ex)
@@ -474,25 +480,23 @@ def _toon_rows(ex: Explanation) -> list[Row]:
 
 
 def _gouraud_rows(ex: Explanation) -> list[Row]:
-    out = [Row("Gouraud", "the equation above is what per-fragment shading gives here; GL "
-               "lit the triangle's corners instead and mixes their colours", ex.equation[:3])]
+    out = [Row("Gouraud", "GL lit the triangle's corners with the equation instead and mixes "
+               "their colours over the triangle")]
     for k, corner in enumerate(ex.corners):
         out.append(Row(f"v{k}", f"at {_v(corner['position'])}, N {_v(corner['normal'])}: "
                        f"weight {ex.weights[k]:.4f}", corner["color"][:3], level=1))
-    out.append(Row("mix", "w0 v0 + w1 v1 + w2 v2 = the colour GL draws", ex.mix[:3], level=1))
+    out.append(Row("mix", f"w0 v0 + w1 v1 + w2 v2 -> 8-bit "
+                   f"{tuple(int(c) for c in to8(ex.mix[:3]))}: the colour GL draws", ex.mix[:3],
+                   level=1))
     return out
 
 
 def _result_rows(ex: Explanation) -> list[Row]:
-    c8 = ex.color8()
     out = []
-    if ex.mode != "toon":
-        out.append(Row("sum (unclamped)", _v(ex.unclamped), None))
-    out.append(Row("clamped", f"to [0, 1]: {_v(ex.color[:3])} -> 8-bit "
-                   f"{tuple(int(c) for c in c8)}", ex.color[:3]))
     if ex.drawn is not None:
         diff = ex.difference()
-        out.append(Row("drawn", f"by the GPU: {tuple(int(c) for c in ex.drawn)}, difference "
+        out.append(Row("drawn", f"by the GPU: {tuple(int(c) for c in ex.drawn)}; the core's "
+                       f"{tuple(int(c) for c in ex.color8())}, difference "
                        f"{tuple(int(c) for c in diff)}", ex.drawn / 255.0))
     elif not ex.from_draw:
         out.append(Row("drawn", "not visible in the screen view now"))
@@ -505,7 +509,7 @@ def text(ex: Explanation) -> str:
     for r in rows(ex):
         label = ("  " * r.level + r.label).ljust(18)
         off = "" if r.on else "   [left out by [shading] terms]"
-        value = "" if r.value is None or r.label in ("clamped", "drawn", "probe") else \
+        value = "" if r.value is None or r.label in ("clamped", "drawn") else \
             f" = {_v(r.value)}"
         lines.append(f"{label}{r.text}{value}{off}".rstrip())
     return "\n".join(lines)

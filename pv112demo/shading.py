@@ -1,15 +1,19 @@
 """The lighting equation of fixed-function OpenGL 2.1 (spec 2.14.1), exactly, in numpy.
 
 This is the reference every picture is checked against. It reads like ``shaders/lighting.glsl``:
-the same functions in the same order (``safe_normalize``, ``pow_gl``, ``light_term``,
-``lighting``, ``toon``), the same names (``N``, ``L``, ``E``, ``H``, ``n_dot_l``, ``attenuation``,
-``spot``), one short comment per term. Lighting is computed in world space (GL uses eye
-space; lighting is invariant under the rigid view transform, so the results are the same):
+the same functions in the same order (``safe_normalize``, ``pow_gl``, ``attenuation_factor``,
+``spot_factor``, ``specular_factor``, ``light_term``, ``lighting``, ``toon``), the same names
+(``N``, ``L``, ``E``, ``H``, ``n_dot_l``, ``attenuation``, ``spot``), one short comment per
+term. Lighting is computed in world space (GL uses eye space; lighting is invariant under the
+rigid view transform, so the results are the same):
 
     color = emission + global_ambient * Ka
           + sum over enabled lights of attenuation * spot * (ambient + diffuse + f * specular)
 
-clamped to [0, 1]; alpha is the material's diffuse alpha.
+clamped to [0, 1]; alpha is the material's diffuse alpha. ``[shading] terms`` may leave any of
+emission, global ambient, ambient, diffuse and specular out (slide 6: each alone); the vectors
+(L, H, R, E) and factors (d, attenuation, spot, n.L, n.H or R.E) are returned whatever the
+terms, for the explanation of a probed point (:mod:`pv112demo.explain`).
 
 Edge cases (every one defined and finite; the tests pin them down):
 
@@ -121,7 +125,8 @@ def _per_point(front: np.ndarray, fm: Material, bm: Material, name: str,
 
 
 # ============================================================================================
-# The equation, in lighting.glsl's order: safe_normalize, pow_gl, light_term, lighting, toon.
+# The equation, in lighting.glsl's order: safe_normalize, pow_gl, attenuation_factor,
+# spot_factor, specular_factor, light_term, lighting, toon.
 # ============================================================================================
 
 

@@ -16,6 +16,7 @@ from pv112demo.gpu.probe import explain_pixels
 from pv112demo.gpu.views import screen_camera
 from pv112demo.scene import Camera, Light, LightModel, Material, Scene, Shading, load_scene
 from pv112demo.shading import shade
+from pv112demo.ui.explain_panel import view_overlay
 from pv112demo.ui.plots import REFERENCE_SHININESS, SAMPLES, curves
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -208,10 +209,8 @@ def test_a_click_in_probe_mode_explains_that_pixel(app_factory):  # noqa: F811
               & (curve_area[..., 2] < 120)).sum()
     assert yellow > 200  # implot drew the curves through our renderer
     # the N arrow is drawn over the screen view, in its colour
-    view, proj = screen_camera(st.scene, r.w / r.h)
-    arrows, angles = overlays.probe_vectors(ex)
-    ov = overlays.project(arrows[:1], [], view, proj, (int(r.w), int(r.h)))
-    start, end = (p + np.array([r.x, r.y]) for p in ov.segments[0][:2])
+    ov = view_overlay(ex, st.scene, "screen", app.views.targets["screen"].size)
+    start, end = (p + np.array([r.x, r.y]) for p in ov.segments[0][:2])  # N's shaft
     assert np.linalg.norm(end - start) > 15  # long enough to look at
     yellow_samples = 0
     for t in np.linspace(0.55, 0.95, 9):  # near the tip: the other arrows start at V too

@@ -97,45 +97,47 @@ def _unit(v: np.ndarray) -> np.ndarray | None:
     return None if n == 0.0 else np.asarray(v, float) / n
 
 
-def probe_vectors(ex: Explanation) -> tuple[list[Arrow], list[Angle]]:
+def probe_vectors(ex: Explanation, length: float = ARROW_LENGTH,
+                  radius: float = ARC_RADIUS) -> tuple[list[Arrow], list[Angle]]:
     """The arrows and angles of a probed point (none for the background).
 
     The vectors are the explanation's own (the core's): the arrows' directions are exactly
-    N, E, L, H or R and -S, and the angles acos of their dot products.
+    N, E, L, H or R and -S, and the angles acos of their dot products. ``length`` and
+    ``radius`` (world units) size the arrows and arcs, e.g. to a number of pixels in a view.
     """
     if not ex.hit:
         return [], []
     V = np.asarray(ex.position, float)
     N = np.asarray(ex.normal, float)
-    arrows = [Arrow("N", V, N, COLORS["N"])]
+    arrows = [Arrow("N", V, N, COLORS["N"], length)]
     angles = []
     E = _unit(ex.E)
     if E is not None:
-        arrows.append(Arrow("E", V, E, COLORS["E"]))
+        arrows.append(Arrow("E", V, E, COLORS["E"], length))
     phong = ex.specular_model == "phong"
     for lx in ex.lights:
         i = lx.index
         L = _unit(lx.L)
         if L is None:  # the light is on the point: no direction
             continue
-        arrows.append(Arrow(f"L{i}", V, L, COLORS["L"]))
-        angles.append(Angle(f"N-L{i}", V, N, L, COLORS["L"]))
+        arrows.append(Arrow(f"L{i}", V, L, COLORS["L"], length))
+        angles.append(Angle(f"N-L{i}", V, N, L, COLORS["L"], radius))
         if phong:
             R = _unit(lx.R)
             if R is not None:
-                arrows.append(Arrow(f"R{i}", V, R, COLORS["R"]))
+                arrows.append(Arrow(f"R{i}", V, R, COLORS["R"], length))
                 if E is not None:
-                    angles.append(Angle(f"R{i}-E", V, R, E, COLORS["R"]))
+                    angles.append(Angle(f"R{i}-E", V, R, E, COLORS["R"], radius))
         else:
             H = _unit(lx.H)
             if H is not None:
-                arrows.append(Arrow(f"H{i}", V, H, COLORS["H"]))
-                angles.append(Angle(f"N-H{i}", V, N, H, COLORS["H"], ARC_RADIUS * 0.7))
+                arrows.append(Arrow(f"H{i}", V, H, COLORS["H"], length))
+                angles.append(Angle(f"N-H{i}", V, N, H, COLORS["H"], radius * 0.7))
         if lx.is_spot:
             S = _unit(-np.asarray(lx.spot_axis, float))
             if S is not None:
-                arrows.append(Arrow(f"-S{i}", V, S, COLORS["S"], ARROW_LENGTH * 0.8))
-                angles.append(Angle(f"L{i}-S{i}", V, L, S, COLORS["S"], ARC_RADIUS * 1.3))
+                arrows.append(Arrow(f"-S{i}", V, S, COLORS["S"], length * 0.8))
+                angles.append(Angle(f"L{i}-S{i}", V, L, S, COLORS["S"], radius * 1.3))
     return arrows, angles
 
 

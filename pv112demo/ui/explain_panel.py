@@ -10,6 +10,7 @@ The plain panel functions draw the explanation (:func:`pv112demo.explain.rows`, 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import moderngl
@@ -30,6 +31,9 @@ from pv112demo.ui.state import AppState
 
 #: A press and release closer than this (pixels) is a click (a probe), not a drag.
 CLICK_SLOP = 3.0
+#: Length of the arrows and radius of the arcs over a view, in its pixels.
+ARROW_PIXELS = 70.0
+ARC_PIXELS = 24.0
 GREY = imgui.ImVec4(0.55, 0.55, 0.55, 1.0)
 HEADING = imgui.ImVec4(0.95, 0.85, 0.45, 1.0)
 
@@ -94,6 +98,19 @@ def _u32(rgba) -> int:
     return imgui.get_color_u32(imgui.ImVec4(*rgba))
 
 
+def view_overlay(explanation: Explanation, scene: Scene, kind: str,
+                 pixels: tuple[int, int]) -> overlays.Overlay:
+    """The probe's arrows and arcs in a view's pixels, ``ARROW_PIXELS`` long in either view."""
+    camera = screen_camera if kind == "screen" else world_camera
+    view, projection = camera(scene, pixels[0] / pixels[1])
+    depth = max(-(view @ np.append(explanation.position, 1.0))[2], 1e-6)
+    fovy = scene.camera.fovy if kind == "screen" else scene.world_view.fovy
+    per_pixel = 2.0 * depth * math.tan(math.radians(fovy) / 2.0) / pixels[1]
+    arrows, angles = overlays.probe_vectors(explanation, ARROW_PIXELS * per_pixel,
+                                            ARC_PIXELS * per_pixel)
+    return overlays.project(arrows, angles, view, projection, pixels)
+
+
 def draw_vectors(explanation: Explanation | None, scene: Scene, kind: str, rect: Rect,
                  pixels: tuple[int, int]) -> overlays.Overlay | None:
     """The probed point's arrows, arcs and labels over a view's image.
@@ -110,10 +127,7 @@ def draw_vectors(explanation: Explanation | None, scene: Scene, kind: str, rect:
     """
     if explanation is None or not explanation.hit:
         return None
-    camera = screen_camera if kind == "screen" else world_camera
-    view, projection = camera(scene, pixels[0] / pixels[1])
-    arrows, angles = overlays.probe_vectors(explanation)
-    overlay = overlays.project(arrows, angles, view, projection, pixels)
+    overlay = view_overlay(explanation, scene, kind, pixels)
     sx, sy = rect.w / pixels[0], rect.h / pixels[1]
 
     def at(p: np.ndarray) -> imgui.ImVec2:
@@ -208,7 +222,7 @@ def draw_rows(explanation: Explanation, state: AppState) -> int:
             imgui.color_button(f"##swatch{n}", imgui.ImVec4(*rgb, 1.0),
                                imgui.ColorEditFlags_.no_tooltip, swatch)
             imgui.same_line()
-            if row.label not in ("clamped", "drawn"):  # those say their value themselves
+            if row.label not in ("clamped", "drawn"):  # they say their value themselves
                 text = f"{_rgb_text(row.value)}   {text}"
         if grey:
             text += f"   [off: key {keys.label('term_' + row.term, state.demo)}]"

@@ -16,6 +16,7 @@ from typing import Any
 from imgui_bundle import imgui
 
 from pv112demo import fields
+from pv112demo.compare import COMPONENTS
 from pv112demo.materials import presets
 from pv112demo.scene import (
     FILE_NORMAL_MODES,
@@ -29,6 +30,7 @@ from pv112demo.scene import (
 )
 from pv112demo.ui import keys
 from pv112demo.ui.commands import PAGE_TITLES
+from pv112demo.ui.explain_panel import term_switches
 from pv112demo.ui.files import FileActions
 from pv112demo.ui.layout import Rect
 from pv112demo.ui.menus import models_menu_items
@@ -251,11 +253,21 @@ def lmodel_page(state: AppState) -> None:
     checkbox(state, "light_model.two_side", "GL_LIGHT_MODEL_TWO_SIDE")
 
 
-def shading_page(state: AppState, open_mesh: Callable[[], None], info: str) -> None:
-    """Shading and specular model, the model and its normals, the world view."""
+def shading_page(state: AppState, open_mesh: Callable[[], None], info: str,
+                 run: Callable[[str], None]) -> None:
+    """Shading and specular model, the terms drawn, the model and its normals, the world view."""
     scene = state.scene
     combo(state, "shading.mode", "shading", SHADING_MODES)
     combo(state, "shading.specular", "specular", SPECULAR_MODELS)
+    imgui.separator_text("terms of the equation (keys 1..5)")
+    term_switches(state, run)
+    if state.layout == "compare" and state.compare is COMPONENTS:
+        if imgui.button("back to the tutor's views"):
+            state.set_compare(None)
+    elif imgui.button("components: ambient, diffuse, specular, sum"):
+        state.set_compare(COMPONENTS)
+    tip("Slide 6: four live screen views, each term alone and their sum")
+    imgui.separator()
     color(state, "shading.background", "background")
     if scene.shading.mode == "toon":
         th = fields.info("shading.toon_thresholds")
@@ -364,7 +376,7 @@ def draw_panel(state: AppState, files: FileActions, run: Callable[[str], None],
         opened, _ = imgui.begin_tab_item("Shading")
         remember(state, "tab.Shading")
         if opened:
-            shading_page(state, files.ask_mesh, info)
+            shading_page(state, files.ask_mesh, info, run)
             imgui.end_tab_item()
         opened, _ = imgui.begin_tab_item("Camera")
         if opened:
