@@ -2,9 +2,10 @@
 
 For the analytic sphere (radius 1) and torus (ring 0.75, tube 0.25, about z, as the built-in
 shapes), every pixel's ray through its centre (as GL samples) is intersected with the exact
-surface in object space (the model's orientation applied), and the exact point and normal
-are lit by the core. A mesh render is then compared with this image: the difference is what
-tessellation, interpolation and float32 cost.
+surface in object space (the model matrix T R S inverted: a scaled sphere is an exact
+ellipsoid), and the exact point and normal are lit by the core. A mesh render is then
+compared with this image: the difference is what tessellation, interpolation and float32
+cost.
 """
 
 from __future__ import annotations
@@ -15,9 +16,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from pv112demo.meshes import TORUS_RING_RADIUS, TORUS_TUBE_RADIUS
+from pv112demo.normals import normal_matrix
 from pv112demo.scene import Scene
-from pv112demo.shading import shade
-from pv112demo.transforms import eye_to_world, quaternion_matrix
+from pv112demo.shading import safe_normalize, shade
+from pv112demo.transforms import eye_to_world, model_matrix
 
 EXACT_SHAPES = ("sphere", "torus")
 
@@ -148,10 +150,13 @@ def ground_truth(scene: Scene, size: tuple[int, int]) -> GroundTruth:
         raise ValueError(f"no exact surface for {shape!r} (only {EXACT_SHAPES})")
     w, h = size
     eye, d = pixel_rays(scene, size)
-    rot = quaternion_matrix(scene.model.orientation)
-    # object space: rays rotated by the inverse orientation (the model matrix is a rotation)
-    o_obj = rot.T @ eye
-    d_obj = d.reshape(-1, 3) @ rot
+    m = model_matrix(scene.model)
+    # object space: the rays mapped by M^-1 (T R S: a scaled sphere is an exact ellipsoid);
+    # directions renormalized, so t counts object-space units
+    inv = np.linalg.inv(m)
+    o_obj = inv[:3, :3] @ eye + inv[:3, 3]
+    d_obj = d.reshape(-1, 3) @ inv[:3, :3].T
+    d_obj /= np.linalg.norm(d_obj, axis=1, keepdims=True)
     t = _sphere_hit(o_obj, d_obj) if shape == "sphere" else _torus_hit(o_obj, d_obj)
     covered = np.isfinite(t)
     p_obj = o_obj + np.where(covered, t, 0.0)[:, None] * d_obj
@@ -161,8 +166,10 @@ def ground_truth(scene: Scene, size: tuple[int, int]) -> GroundTruth:
     else:
         n_obj = np.where(covered[:, None], _torus_normal(np.where(covered[:, None], p_obj,
                                                                   1.0)), 0.0)
-    p = p_obj @ rot.T
-    n = n_obj @ rot.T
+    p = p_obj @ m[:3, :3].T + m[:3, 3]
+    # The exact surface's normal: always the inverse transpose (the truth, whatever matrix
+    # the scene's renderer is told to use).
+    n = safe_normalize(n_obj @ normal_matrix(m).T)
     color = np.zeros((w * h, 4))
     color[:, :3] = scene.shading.background
     color[:, 3] = 1.0

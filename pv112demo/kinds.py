@@ -103,6 +103,26 @@ class Real:
 
 
 @dataclass(frozen=True)
+class NonZero(Real):
+    """A number in [low, high] whose magnitude is at least ``least``: a scale factor.
+
+    Negative values are allowed (a mirror); zero and anything nearer to it than ``least`` is
+    refused, since a zero scale flattens the model and its normals have no direction.
+    """
+
+    least: float = 0.0
+
+    @property
+    def allowed(self) -> str:
+        """What the kind allows, for messages."""
+        return f"{super().allowed}, magnitude at least {fmt(self.least)} (not 0)"
+
+    def check(self, x: float) -> bool:
+        """Whether x (finite) is allowed."""
+        return super().check(x) and abs(x) >= self.least
+
+
+@dataclass(frozen=True)
 class Numbers:
     """A fixed-length list of numbers, each checked by ``element`` (or ``last`` for the last)."""
 
@@ -181,6 +201,28 @@ class OptionalText:
         """The value, checked; raises KindError."""
         if not isinstance(value, str) or not value:
             raise KindError("not a non-empty string", self.allowed)
+        return value
+
+
+@dataclass(frozen=True)
+class Whole:
+    """One integer in [low, high]."""
+
+    low: int
+    high: int
+    note: str = ""
+
+    @property
+    def allowed(self) -> str:
+        """What the kind allows, for messages."""
+        return f"an integer {self.low}..{self.high}" + (f" ({self.note})" if self.note else "")
+
+    def parse(self, value: Any) -> int:
+        """The value, checked; raises KindError."""
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise KindError("not an integer", self.allowed)
+        if not self.low <= value <= self.high:
+            raise KindError("out of range", self.allowed)
         return value
 
 

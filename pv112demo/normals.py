@@ -5,7 +5,7 @@
   (slide 3, "average"); or weighted by face area ("area") or by the face's angle at the
   vertex ("angle", what trimesh computes).
 * Normal matrix: the inverse transpose of the upper-left 3x3 of the model(-view) matrix
-  (slide 5).
+  (slide 5); :func:`model_normal_matrix` gives the one a scene asks for (right or wrong).
 
 Degenerate triangles (zero area, repeated vertices, slivers whose normal is numerically
 meaningless) have no normal: they are left out of every vertex sum, so they never poison
@@ -19,13 +19,12 @@ from __future__ import annotations
 import numpy as np
 from pyglm import glm
 
-from pv112demo.transforms import to_numpy
+from pv112demo.scene import NORMAL_MATRICES, VERTEX_WEIGHTS, Model
+from pv112demo.transforms import model_matrix, to_numpy
 
 #: A triangle whose |cross(e1, e2)| is below this fraction of |e1| * |e2| (sin of its angle)
 #: is degenerate: its normal would be dominated by rounding error.
 DEGENERATE_SIN = 1.0e-10
-
-VERTEX_WEIGHTS = ("average", "area", "angle")
 
 
 class SingularMatrixError(ValueError):
@@ -181,7 +180,38 @@ def normal_matrix(model: np.ndarray) -> np.ndarray:
     # Its cofactor formula divides by the determinant, which over/underflows for a 1e150 or
     # 1e-150 scale; inverting M / s and dividing by s gives the same matrix without that.
     s = sv[0]
-    return to_numpy(glm.inverseTranspose(glm.dmat3(m / s))) / s
+    with np.errstate(under="ignore"):  # a denormal entry (a 1e-311 rotation term) becomes 0
+        return to_numpy(glm.inverseTranspose(glm.dmat3(m / s))) / s
+
+
+def model_normal_matrix(model: Model, matrix: np.ndarray | None = None) -> np.ndarray:
+    """The matrix the scene transforms normals with, as ``model.normal_matrix`` asks.
+
+    Everything that transforms normals uses this one function: the renderer's uniform, the
+    core's callers, the drawn normals, the probe.
+
+    Args:
+        model: The scene's model; its ``normal_matrix`` says which matrix:
+            "inverse_transpose" (:func:`normal_matrix`, the right one), "model" (the upper
+            3x3 of M itself, the classic mistake: right only for rotations and uniform
+            scales), or "none" (the identity: normals stay in model space).
+        matrix: The model matrix M; by default ``transforms.model_matrix(model)``.
+
+    Returns:
+        3x3 float64 matrix for normals (renormalize after applying it).
+
+    Raises:
+        SingularMatrixError: M is singular ("inverse_transpose" only).
+    """
+    m = model_matrix(model) if matrix is None else np.asarray(matrix, dtype=np.float64)
+    choice = model.normal_matrix
+    if choice == "inverse_transpose":
+        return normal_matrix(m)
+    if choice == "model":
+        return m[:3, :3].copy()
+    if choice == "none":
+        return np.eye(3)
+    raise ValueError(f"normal_matrix must be one of {NORMAL_MATRICES}, not {choice!r}")
 
 
 def transform_normals(model: np.ndarray, normals: np.ndarray) -> np.ndarray:

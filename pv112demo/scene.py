@@ -40,11 +40,13 @@ from pv112demo.kinds import (
     Flag,
     Integers,
     KindError,
+    NonZero,
     NumberLists,
     Numbers,
     OptionalText,
     Real,
     Slider,
+    Whole,
     fmt,
     show,
 )
@@ -54,6 +56,8 @@ Vec3 = tuple[float, float, float]
 Vec4 = tuple[float, float, float, float]
 
 MAX_LIGHTS = 8
+#: The largest vertex index a scene may name (GL's 32-bit signed index range).
+MAX_VERTEX_INDEX = 2**31 - 1
 
 SHADING_MODES = ("gouraud", "phong", "flat", "toon")
 SPECULAR_MODELS = ("blinn", "phong")
@@ -65,6 +69,15 @@ VERTEX_WEIGHTS = ("average", "area", "angle")
 SHAPE_NORMAL_MODES = ("auto", "analytic", *VERTEX_WEIGHTS)
 FILE_NORMAL_MODES = ("auto", *VERTEX_WEIGHTS, "file")
 NORMAL_MODES = ("auto", "analytic", *VERTEX_WEIGHTS, "file")
+#: What normals are transformed with (slide 5): the inverse transpose of the model matrix's
+#: 3x3 (right), that 3x3 itself (the classic mistake), or nothing (left in model space).
+NORMAL_MATRICES = ("inverse_transpose", "model", "none")
+#: Which normals are drawn as line segments: face normals from each triangle's centroid,
+#: vertex normals from each vertex.
+SHOW_NORMALS = ("none", "face", "vertex", "both")
+#: A scale factor: non-zero (a mirror is a negative factor), at most 1000 either way; the
+#: smallest magnitude keeps the model matrix far from singular (a ratio of at most 1e6).
+SCALE_FACTOR = NonZero(-1.0e3, 1.0e3, least=1.0e-3)
 
 
 @dataclass(frozen=True)
@@ -272,6 +285,24 @@ class Model:
     vertex_colors: bool = _f(True, Flag(),
                              "use the mesh's own colours where it has them (GL_COLOR_MATERIAL, "
                              "ambient and diffuse)")
+    scale: Vec3 = _f((1.0, 1.0, 1.0), Numbers(3, SCALE_FACTOR, what="factors (x, y, z)"),
+                     "glScalef: the model's scale along its own axes (negative: a mirror, "
+                     "which flips the triangles' winding)", Slider(-3.0, 3.0, 0.01))
+    translation: Vec3 = _f((0.0, 0.0, 0.0), VEC3, "glTranslatef: where the model's origin goes",
+                           Slider(-5.0, 5.0, 0.01))
+    normal_matrix: str = _f("inverse_transpose", Choice(NORMAL_MATRICES),
+                            "how normals are transformed: inverse_transpose = (M^-1)^T (right), "
+                            "model = the 3x3 of M itself (wrong under a non-uniform scale), "
+                            "none = not at all (left in model space)")
+    show_normals: str = _f("none", Choice(SHOW_NORMALS),
+                           "draw normals as lines: face (from each triangle's centroid), vertex "
+                           "(from each vertex), both or none")
+    normal_length: float = _f(0.15, Real(0.0, 10.0, low_open=True),
+                              "length of the drawn normals, world units",
+                              Slider(0.01, 1.0, 0.005, "%.3f"))
+    picked_vertex: int = _f(-1, Whole(-1, MAX_VERTEX_INDEX, "-1: none"),
+                            "the vertex whose average, area and angle normals are drawn "
+                            "together (-1: none)")
 
     def tessellation_or_default(self, mode: str = "gouraud") -> tuple[int, ...]:
         """The tessellation to use: the scene's, else the shape's default for the mode.

@@ -104,11 +104,38 @@ def axis_angle_quaternion(axis: Sequence[float], degrees: float) -> tuple[float,
     return _tuple(glm.angleAxis(math.radians(degrees), glm.dvec3(*map(float, a))))
 
 
+def rotation_angle_axis(q: Sequence[float]) -> tuple[float, tuple[float, float, float]]:
+    """``glRotatef``'s arguments for a quaternion (w, x, y, z): (degrees, unit axis).
+
+    The angle is in 0..180 (q and -q are the same rotation); no rotation gives axis +z.
+    """
+    g = glm.normalize(_quat(q))
+    if g.w < 0.0:
+        g = -g
+    axis = glm.axis(g)
+    return math.degrees(glm.angle(g)), (axis.x + 0.0, axis.y + 0.0, axis.z + 0.0)  # no -0.0
+
+
 def model_matrix(model: Model) -> np.ndarray:
-    """4x4 model matrix: the model's orientation (meshes are already unitized)."""
+    """4x4 model matrix T R S: scale, then the orientation, then the translation.
+
+    The order of ``glTranslatef; glRotatef; glScalef`` in the command window: the scale acts
+    along the model's own axes (meshes are unitized, so a scale of 2 doubles an extent of 2).
+    """
     m = np.eye(4)
-    m[:3, :3] = quaternion_matrix(model.orientation)
+    with np.errstate(under="ignore"):  # a tiny rotation entry times a small scale: 0 is right
+        m[:3, :3] = quaternion_matrix(model.orientation) * np.asarray(model.scale, np.float64)
+    m[:3, 3] = model.translation
     return m
+
+
+def is_mirror(m: np.ndarray) -> bool:
+    """Whether the 3x3 part of ``m`` mirrors (negative determinant): it flips the winding.
+
+    A counter-clockwise (front) triangle comes out clockwise on screen, so a mirrored model
+    is drawn with the clockwise faces as its front faces.
+    """
+    return bool(np.linalg.det(np.asarray(m, dtype=np.float64)[:3, :3]) < 0.0)
 
 
 def world_view_matrix(view: WorldView) -> np.ndarray:

@@ -44,8 +44,8 @@ if "OpenGL" not in sys.modules:
     # PyOpenGL picks its platform (GLX, EGL, ...) once, on first import.
     os.environ["PYOPENGL_PLATFORM"] = "egl"
 
-from pv112demo.scene import MAX_LIGHTS, Scene  # noqa: E402
-from pv112demo.transforms import perspective, view_matrix  # noqa: E402
+from pv112demo.scene import MAX_LIGHTS, Model, Scene  # noqa: E402
+from pv112demo.transforms import perspective, rotation_angle_axis, view_matrix  # noqa: E402
 
 __all__ = [
     "FFGLUnavailableError",
@@ -379,6 +379,17 @@ def _load_scene(GL: Any, scene: Scene, view: np.ndarray, color_material: bool) -
     GL.glClampColor(GL.GL_CLAMP_READ_COLOR, GL.GL_FIXED_ONLY)
 
 
+def _model_transform(GL: Any, model: Model) -> None:
+    """The model's T R S as the GL calls of the command window, on the modelview (the view)."""
+    angle, axis = rotation_angle_axis(model.orientation)
+    GL.glTranslatef(*(float(t) for t in model.translation))
+    GL.glRotatef(float(angle), *(float(a) for a in axis))
+    GL.glScalef(*(float(s) for s in model.scale))
+    GL.glEnable(GL.GL_NORMALIZE)  # glScalef changes the normals' length
+    sx, sy, sz = model.scale
+    GL.glFrontFace(GL.GL_CW if sx * sy * sz < 0 else GL.GL_CCW)
+
+
 def _unit_normals(normals: np.ndarray) -> np.ndarray:
     """Unit vectors in float64 (zero stays zero), without numpy floating-point warnings."""
     n = np.asarray(normals, dtype=np.float64)
@@ -563,7 +574,8 @@ def _parse_triangles(values: np.ndarray, n: int, polygon_token: int) -> np.ndarr
 
 
 def render_gouraud(scene: Scene, vertices: np.ndarray, normals: np.ndarray, faces: np.ndarray,
-                   width: int, height: int, colors: np.ndarray | None = None) -> np.ndarray:
+                   width: int, height: int, colors: np.ndarray | None = None,
+                   transform: Model | None = None) -> np.ndarray:
     """Draw a triangle mesh with fixed-function Gouraud lighting; read back RGBA8.
 
     The projection is ``gluPerspective(fovy, width / height, near, far)``, the modelview the
@@ -572,12 +584,17 @@ def render_gouraud(scene: Scene, vertices: np.ndarray, normals: np.ndarray, face
 
     Args:
         scene: The scene (as for :func:`lit_vertex_colors`).
-        vertices: (V, 3) world-space positions.
+        vertices: (V, 3) world-space positions (object space with ``transform``).
         normals: (V, 3) world-space normals (normalized here; zero stays zero).
         faces: (F, 3) vertex indices, counter-clockwise front faces.
         width: Picture width in pixels.
         height: Picture height in pixels.
         colors: (V, 4) vertex colours for ``GL_COLOR_MATERIAL``, or None.
+        transform: A model whose transform GL applies itself, after the lights, as the code
+            would: ``glTranslatef``, ``glRotatef``, ``glScalef``, with ``GL_NORMALIZE`` on (GL
+            maps the normals by the inverse transpose of its modelview, then normalizes
+            them); a mirror (negative scale determinant) gets ``glFrontFace(GL_CW)``. The
+            vertices and normals are then in the model's object space.
 
     Returns:
         (height, width, 4) uint8, row 0 at the top.
@@ -607,6 +624,8 @@ def render_gouraud(scene: Scene, vertices: np.ndarray, normals: np.ndarray, face
     with ctx.current():
         ctx.framebuffer(width, height)
         _load_scene(GL, scene, view, C is not None)
+        if transform is not None:
+            _model_transform(GL, transform)
         GL.glViewport(0, 0, width, height)
         GL.glDepthRange(0.0, 1.0)
         GL.glMatrixMode(GL.GL_PROJECTION)
@@ -628,6 +647,8 @@ def render_gouraud(scene: Scene, vertices: np.ndarray, normals: np.ndarray, face
             pixels = np.frombuffer(bytes(data), dtype=np.uint8).reshape(height, width, 4)
         finally:
             _disable_client_arrays(GL)
+            GL.glFrontFace(GL.GL_CCW)
+            GL.glDisable(GL.GL_NORMALIZE)
             GL.glDisable(GL.GL_DEPTH_TEST)
             GL.glMatrixMode(GL.GL_PROJECTION)
             GL.glLoadIdentity()

@@ -101,12 +101,14 @@ def gouraud_vertex_colors(headless, scene: Scene, general: bool = False):
     """Per-vertex (front, back) colours of the Gouraud vertex shader, by transform feedback.
 
     Returns:
-        (front (V, 4), back (V, 4), world positions (V, 3), world normals (V, 3), colors).
+        (front (V, 4), back (V, 4), world positions (V, 3), world normals (V, 3) as the
+        scene's normal matrix makes them, colors).
     """
     import moderngl
 
     from pv112demo.gpu.programs import program_sources, set_lighting_uniforms
-    from pv112demo.normals import normal_matrix
+    from pv112demo.gpu.renderer import normal_matrix_bytes
+    from pv112demo.normals import model_normal_matrix
     from pv112demo.transforms import gl_bytes, model_matrix
 
     ctx = headless.ctx
@@ -117,9 +119,9 @@ def gouraud_vertex_colors(headless, scene: Scene, general: bool = False):
     gm = r.gpu_mesh(scene)
     mesh = gm.mesh
     m = model_matrix(scene.model)
-    nm = normal_matrix(m)
+    nm = model_normal_matrix(scene.model, m)  # the one the scene asks for, right or wrong
     prog["model"].write(gl_bytes(m))
-    prog["normal_matrix"].write(np.ascontiguousarray(nm.T, "f4").tobytes())
+    prog["normal_matrix"].write(normal_matrix_bytes(nm))
     if "view_projection" in prog:
         prog["view_projection"].write(gl_bytes(np.eye(4)))
     set_lighting_uniforms(prog, scene, key)

@@ -11,12 +11,19 @@ from pv112demo.scene import (
     COORD_LIMIT,
     LIGHT_SPACES,
     MAX_LIGHTS,
+    MAX_VERTEX_INDEX,
+    NORMAL_MATRICES,
+    SCALE_FACTOR,
     SHADING_MODES,
+    SHAPE_NORMAL_MODES,
+    SHAPES,
+    SHOW_NORMALS,
     SPECULAR_MODELS,
     Camera,
     Light,
     LightModel,
     Material,
+    Model,
     Scene,
     SceneError,
     Shading,
@@ -82,6 +89,35 @@ def cameras(draw, limit: float = 50.0) -> Camera:
     return Camera(eye, center, up, draw(st.floats(1.0, 179.0)), near, far)
 
 
+#: Scale factors: either sign, the smallest and largest magnitudes allowed, and ordinary ones.
+scale_factors = st.one_of(
+    st.sampled_from([1.0, -1.0, 2.0, 0.5, SCALE_FACTOR.least, -SCALE_FACTOR.least,
+                     SCALE_FACTOR.high, SCALE_FACTOR.low]),
+    st.floats(SCALE_FACTOR.least, SCALE_FACTOR.high).flatmap(
+        lambda x: st.sampled_from([x, -x])),
+)
+
+
+@st.composite
+def models(draw, limit: float = COORD_LIMIT) -> Model:
+    """A built-in shape with any transform, normal matrix and drawn normals."""
+    q = draw(st.tuples(*[st.floats(-1.0, 1.0)] * 4))
+    assume(sum(c * c for c in q) > 1e-6)
+    return Model(
+        shape=draw(st.sampled_from(sorted(SHAPES))),
+        normals=draw(st.sampled_from(SHAPE_NORMAL_MODES)),
+        orientation=q,
+        vertex_colors=draw(st.booleans()),
+        scale=draw(st.tuples(scale_factors, scale_factors, scale_factors)),
+        translation=draw(vec3(limit)),
+        normal_matrix=draw(st.sampled_from(NORMAL_MATRICES)),
+        show_normals=draw(st.sampled_from(SHOW_NORMALS)),
+        normal_length=draw(st.one_of(st.floats(1e-3, 10.0), st.sampled_from([10.0, 1e-300]))),
+        picked_vertex=draw(st.one_of(st.just(-1), st.integers(0, 100),
+                                     st.just(MAX_VERTEX_INDEX))),
+    )
+
+
 @st.composite
 def scenes(draw, limit: float = COORD_LIMIT, max_lights: int = MAX_LIGHTS,
            modes: tuple[str, ...] = SHADING_MODES) -> Scene:
@@ -94,6 +130,7 @@ def scenes(draw, limit: float = COORD_LIMIT, max_lights: int = MAX_LIGHTS,
         shading=Shading(mode=draw(st.sampled_from(modes)),
                         specular=draw(st.sampled_from(SPECULAR_MODELS)),
                         background=draw(color3)),
+        model=draw(models(limit)),
     )
     try:
         validate_scene(scene)

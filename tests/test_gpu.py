@@ -12,7 +12,7 @@ from scenegen import random_scene
 
 from pv112demo.gpu.programs import FeatureKey, LightFeatures, defines, feature_key
 from pv112demo.meshes import Mesh, mesh_for_model
-from pv112demo.normals import normal_matrix
+from pv112demo.normals import model_normal_matrix
 from pv112demo.scene import SHAPES, Light, Material, Model, load_scene
 from pv112demo.shading import shade
 from pv112demo.transforms import model_matrix
@@ -103,7 +103,7 @@ def ffgl_image(scene, size):
     mesh = mesh_for_model(scene.model)
     m = model_matrix(scene.model)
     vertices = mesh.vertices @ m[:3, :3].T + m[:3, 3]
-    normals = mesh.normals @ normal_matrix(m).T
+    normals = mesh.normals @ model_normal_matrix(scene.model, m).T
     colors = mesh.colors if scene.model.vertex_colors else None
     return ffgl.render_gouraud(scene, vertices, normals, mesh.faces, *size, colors=colors)
 

@@ -278,3 +278,37 @@ def test_validate_in_memory_scene():
         validate_scene(scene)
     assert validate_scene(Scene(material=Material.from_preset("jade"))).material.matching_preset() \
         == "jade"
+
+
+def test_model_transform_and_drawn_normals_load_and_save(tmp_path):
+    scene = loads_scene('[model]\nshape = "sphere"\nscale = [2, -0.5, 1]\n'
+                        'translation = [0.5, 0, -1]\nnormal_matrix = "model"\n'
+                        'show_normals = "both"\nnormal_length = 0.3\npicked_vertex = 7\n')
+    m = scene.model
+    assert (m.scale, m.translation) == ((2.0, -0.5, 1.0), (0.5, 0.0, -1.0))
+    assert (m.normal_matrix, m.show_normals, m.normal_length, m.picked_vertex) == \
+        ("model", "both", 0.3, 7)
+    save_scene(scene, tmp_path / "s.toml")
+    assert load_scene(tmp_path / "s.toml") == scene
+    # what a file leaves out: no scale, the right normal matrix, nothing drawn
+    d = Scene().model
+    assert (d.scale, d.translation, d.normal_matrix, d.show_normals, d.picked_vertex) == \
+        ((1.0, 1.0, 1.0), (0.0, 0.0, 0.0), "inverse_transpose", "none", -1)
+
+
+@pytest.mark.parametrize("text,expected", [
+    ("scale = [2, 0, 1]", "model.scale = [2, 0, 1]: element 1 (0) is out of range (allowed: 3 "
+     "factors (x, y, z), each -1000..1000, magnitude at least 0.001 (not 0))"),
+    ("scale = [2, 1e-4, 1]", "element 1 (0.0001) is out of range"),
+    ("scale = [2, 1]", "model.scale = [2, 1]: has 2 elements"),
+    ("scale = [2, inf, 1]", "infinity is not a value"),
+    ("translation = [0, nan, 0]", "NaN is not a value"),
+    ('normal_matrix = "inverse_tranpose"', 'model.normal_matrix = "inverse_tranpose": unknown '
+     '(did you mean "inverse_transpose"?) (allowed: "inverse_transpose", "model", "none")'),
+    ('show_normals = "all"', 'allowed: "none", "face", "vertex", "both"'),
+    ("normal_length = 0", "model.normal_length = 0: out of range (allowed: greater than 0"),
+    ("picked_vertex = -2", "model.picked_vertex = -2: out of range (allowed: an integer -1.."),
+    ("picked_vertex = 1.5", "model.picked_vertex = 1.5: not an integer"),
+])
+def test_bad_model_transform_and_normals_are_one_line_errors(text, expected):
+    assert expected in error_of(f"[model]\n{text}\n")

@@ -10,10 +10,12 @@ from hypothesis import given
 from hypothesis import strategies as st
 from pyglm import glm
 
-from pv112demo.scene import WorldView
+from pv112demo.scene import Model, WorldView
 from pv112demo.transforms import (
     axis_angle_quaternion,
+    is_mirror,
     look_at,
+    model_matrix,
     perspective,
     quaternion_matrix,
     quaternion_multiply,
@@ -93,3 +95,22 @@ def test_world_view_matrix_is_translate_pitch_yaw(distance, yaw, pitch):
     ry[0, 0], ry[0, 2], ry[2, 0], ry[2, 2] = math.cos(y), math.sin(y), -math.sin(y), math.cos(y)
     m = world_view_matrix(WorldView(distance=distance, yaw=yaw, pitch=pitch))
     assert m == pytest.approx(t @ rx @ ry, abs=1e-12)
+
+
+@given(quat, vec3, st.tuples(*[st.sampled_from([-2.0, -0.5, 0.25, 1.0, 3.0])] * 3))
+def test_model_matrix_is_translate_rotate_scale(q, t, scale):
+    """T R S as glTranslatef; glRotatef; glScalef compose it (GLM's own functions)."""
+    model = Model(orientation=q, translation=t, scale=scale)
+    m = glm.translate(glm.dmat4(1.0), glm.dvec3(*t))
+    m = m * glm.mat4_cast(glm.normalize(glm.dquat(*q)))
+    m = glm.scale(m, glm.dvec3(*scale))
+    assert model_matrix(model) == pytest.approx(to_numpy(m), abs=1e-12)
+    assert is_mirror(model_matrix(model)) == (scale[0] * scale[1] * scale[2] < 0)
+
+
+def test_model_scale_acts_along_the_models_own_axes():
+    # rotate 90 degrees about z after scaling x by 2: the model's x axis ends up along world y
+    model = Model(orientation=axis_angle_quaternion((0, 0, 1), 90.0), scale=(2.0, 1.0, 1.0),
+                  translation=(0.0, 0.0, 5.0))
+    p = model_matrix(model) @ np.array([1.0, 0.0, 0.0, 1.0])
+    assert p == pytest.approx([0.0, 2.0, 5.0, 1.0])

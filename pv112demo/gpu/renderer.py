@@ -21,13 +21,18 @@ from pv112demo.gpu.programs import (
     set_lighting_uniforms,
 )
 from pv112demo.meshes import Mesh, mesh_for_model
-from pv112demo.normals import normal_matrix
+from pv112demo.normals import model_normal_matrix
 from pv112demo.scene import Model, Scene
-from pv112demo.transforms import gl_bytes, model_matrix
+from pv112demo.transforms import gl_bytes, is_mirror, model_matrix
 
 #: Interleaved vertex layout: position, normal, colour (white where the mesh has none).
 VERTEX_FORMAT = "3f 3f 4f"
 VERTEX_ATTRIBUTES = ("in_position", "in_normal", "in_color")
+
+
+def normal_matrix_bytes(nm: np.ndarray) -> bytes:
+    """A 3x3 normal matrix as a GLSL ``mat3`` uniform's bytes (column-major float32)."""
+    return np.ascontiguousarray(np.asarray(nm).T, "f4").tobytes()
 
 
 class GpuMesh:
@@ -127,7 +132,7 @@ class Renderer:
         """Draw the model into the bound framebuffer.
 
         Args:
-            scene: The scene (model, orientation, lights, materials, shading mode).
+            scene: The scene (model and its transform, lights, materials, shading mode).
             view: 4x4 world-to-eye matrix of the camera looking.
             projection: 4x4 projection of that camera.
             mode: Override the shading mode ("gbuffer", "constant" for tests and benchmarks).
@@ -143,12 +148,19 @@ class Renderer:
         m = model_matrix(scene.model)
         prog["model"].write(gl_bytes(m))
         if "normal_matrix" in prog:
-            prog["normal_matrix"].write(np.ascontiguousarray(normal_matrix(m).T, "f4").tobytes())
+            prog["normal_matrix"].write(normal_matrix_bytes(model_normal_matrix(scene.model, m)))
         prog["view_projection"].write(gl_bytes(projection @ view))
         if "constant_color" in prog:
             prog["constant_color"].value = tuple(constant_color)
         set_lighting_uniforms(prog, scene, key)
-        self.gpu_mesh(scene, flat=self.flat_mesh(scene, mode)).vao(prog).render(moderngl.TRIANGLES)
+        vao = self.gpu_mesh(scene, flat=self.flat_mesh(scene, mode)).vao(prog)
+        # A mirror turns the outside's counter-clockwise triangles clockwise on screen: they
+        # stay the front faces (front material, culling) by declaring clockwise the front.
+        self.ctx.front_face = "cw" if is_mirror(m) else "ccw"
+        try:
+            vao.render(moderngl.TRIANGLES)
+        finally:
+            self.ctx.front_face = "ccw"
         return key
 
     def release(self) -> None:
