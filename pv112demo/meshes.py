@@ -16,6 +16,8 @@ cylinder   radius 1, y in [-1, 1], smooth side, two flat caps            2, 2, 2
 cone       base radius 1 at y = -1, apex at y = +1, flat base            2, 2, 2
 teapot     Newell's 32 Bezier patches, y up, spout towards +x            2, 0.98, 1.24
 soccer     truncated icosahedron on the unit sphere, per-vertex colours  2, 2, ~2
+prism      low regular prism, y in [-0.25, 0.25], a corner at +x; caps are  2, 0.5, <= 2
+           fans from that corner (average / area / angle differ there)
 ========== ============================================================= ================
 
 The extents are those of the exact surfaces; a coarse tessellation's vertices lie on the
@@ -645,10 +647,49 @@ def _soccer(subdivisions: int) -> tuple:
     return v, f, v.copy(), colors
 
 
+#: The prism's half height: low, so its side faces are small next to its caps.
+PRISM_HALF_HEIGHT = 0.25
+#: The prism's vertex (top corner at +x) where average, area and angle weighting differ most
+#: clearly: the n - 2 long thin triangles of the cap's fan meet there (all the cap's area,
+#: a 180 - 360 / n degree corner) next to four side triangles (little area, two right
+#: angles). For 8 sides the three normals lean 31.6, 14.0 and 50.9 degrees from +y.
+WEIGHTING_VERTEX = 0
+
+
+def _prism(sides: int) -> tuple:
+    # Corner k at angle 2 pi k / n about y from +x; every face has vertices of its own (flat,
+    # exact normals, as the cube). Caps: fans from corner 0. Side quads: split by the diagonal
+    # through the top corner nearer to corner 0, so the mesh is mirror-symmetric about z = 0
+    # and corner 0's top copy is in both triangles of its two quads.
+    k = np.arange(sides)
+    angle = 2.0 * np.pi * k / sides
+    ring = np.stack([np.cos(angle), np.zeros(sides), np.sin(angle)], -1)
+    top, bottom = ring + [0.0, PRISM_HALF_HEIGHT, 0.0], ring - [0.0, PRISM_HALF_HEIGHT, 0.0]
+    fan = np.stack([np.zeros(sides - 2, int), k[1:-1], k[2:]], -1)
+    tris = [top[fan], bottom[fan]]
+    for j in range(sides):
+        j1 = (j + 1) % sides
+        a, b, c, d = top[j], top[j1], bottom[j1], bottom[j]
+        # j in the first half: the diagonal from top j; else from top j + 1 (the mirror)
+        if 2 * j < sides - 1 or (2 * j == sides - 1 and sides % 2 == 0):
+            tris.append(np.array([[a, d, c], [a, c, b]]))
+        else:
+            tris.append(np.array([[b, a, d], [b, d, c]]))
+    t = np.concatenate(tris)
+    # Convex and centred: a triangle faces out iff its normal points away from the centre.
+    n = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
+    inward = np.einsum("ij,ij->i", n, t.sum(axis=1)) < 0
+    t[inward] = t[inward][:, [0, 2, 1]]  # the first corner stays first (corner 0 is vertex 0)
+    n[inward] = -n[inward]
+    v = t.reshape(-1, 3)
+    normals = np.repeat(_unit(n), 3, axis=0)
+    return v, np.arange(len(v)).reshape(-1, 3), normals
+
+
 _BUILDERS = {
     "torus": _torus, "sphere": _sphere, "icosphere": _icosphere, "cube": _cube,
     "plane": _plane, "cylinder": _cylinder, "cone": _cone, "teapot": _teapot,
-    "soccer": _soccer,
+    "soccer": _soccer, "prism": _prism,
 }
 
 

@@ -124,6 +124,7 @@ SHAPES: dict[str, ShapeInfo] = {
     "cone": ShapeInfo(("slices", "stacks"), (32, 1), (3, 1), (2048, 1024)),
     "teapot": ShapeInfo(("patch_divisions",), (8,), (1,), (64,)),
     "soccer": ShapeInfo(("subdivisions",), (2,), (0,), (6,)),
+    "prism": ShapeInfo(("sides",), (8,), (3,), (64,)),
 }
 
 

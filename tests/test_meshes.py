@@ -84,7 +84,7 @@ def tessellations(shape: str) -> list[tuple[int, ...]]:
     # Maximum-ish: up to the real maximum where that is cheap.
     big = {"torus": (64, 96), "sphere": (96, 48), "icosphere": (5,), "cube": (24,),
            "plane": (64, 48), "cylinder": (96, 12), "cone": (96, 12), "teapot": (24,),
-           "soccer": (4,)}[shape]
+           "soccer": (4,), "prism": (64,)}[shape]
     return [info.default, info.low, big]
 
 
@@ -121,7 +121,7 @@ def test_default_extent_and_centre(shape):
 
 @pytest.mark.parametrize(("shape", "extent"), [
     ("torus", (2, 2, 0.5)), ("sphere", (2, 2, 2)), ("cube", (2, 2, 2)), ("plane", (2, 2, 0)),
-    ("cylinder", (2, 2, 2)), ("cone", (2, 2, 2)), ("soccer", (2, 2, 2)),
+    ("cylinder", (2, 2, 2)), ("cone", (2, 2, 2)), ("soccer", (2, 2, 2)), ("prism", (2, 0.5, 2)),
 ])
 def test_default_extents(shape, extent):
     lo, hi = mh.build_shape(shape).bounds
@@ -129,7 +129,7 @@ def test_default_extents(shape, extent):
 
 
 @pytest.mark.parametrize("shape", ["torus", "sphere", "icosphere", "cube", "cylinder", "cone",
-                                   "teapot", "soccer"])
+                                   "teapot", "soccer", "prism"])
 def test_closed_shapes_enclose_positive_volume(shape):
     assert signed_volume(mh.build_shape(shape)) > 0
 
@@ -784,3 +784,69 @@ def test_mesh_for_model_file_reloads_when_edited(tmp_path):
         mh.mesh_for_model(Model(path=str(tmp_path / "gone.obj")))
     with pytest.raises(mh.MeshError, match="analytic"):
         mh.mesh_for_model(Model(path=str(path), normals="analytic"))
+
+
+# --------------------------------------------------------------------------------------------
+# The weighting shape: a low prism whose caps are fans from one corner (slide 3, and beyond)
+# --------------------------------------------------------------------------------------------
+
+#: Each pair of the three vertex normals at the prism's fan corner (8 sides) differs by more.
+WEIGHTINGS_DIFFER_BY_DEG = 15.0
+
+
+def prism_by_hand(sides: int) -> dict[str, np.ndarray]:
+    """The three normals at the fan corner, from the geometry alone.
+
+    The corner (1, h, 0) is in the top cap's n - 2 fan triangles (normal +y; together all of
+    the cap's area (n / 2) sin(2 pi / n) and its whole corner angle pi - 2 pi / n) and in both
+    triangles of each of its two side quads (normals (cos(pi / n), 0, +-sin(pi / n)); each
+    quad's full area 2 sin(pi / n) * 2h and its right angle).
+    """
+    up = np.array([0.0, 1.0, 0.0])
+    a = np.pi / sides
+    s1, s2 = np.array([np.cos(a), 0.0, np.sin(a)]), np.array([np.cos(a), 0.0, -np.sin(a)])
+    quad_area = 2.0 * np.sin(a) * 2.0 * mh.PRISM_HALF_HEIGHT
+    sums = {
+        "average": (sides - 2) * up + 2 * s1 + 2 * s2,
+        "area": sides / 2 * np.sin(2 * a) * up + quad_area * (s1 + s2),
+        "angle": (np.pi - 2 * a) * up + np.pi / 2 * (s1 + s2),
+    }
+    return {k: v / np.linalg.norm(v) for k, v in sums.items()}
+
+
+@pytest.mark.parametrize("sides", [3, 5, 8, 12])
+def test_prism_corner_normals_agree_with_a_hand_computation(sides):
+    m = mh.build_shape("prism", (sides,))
+    k = mh.WEIGHTING_VERTEX
+    assert m.vertices[k] == pytest.approx([1.0, mh.PRISM_HALF_HEIGHT, 0.0])
+    for weighting, expected in prism_by_hand(sides).items():
+        got = mh.welded_vertex_normals(m.vertices, m.faces, weighting)[k]
+        assert got == pytest.approx(expected, abs=1e-12), weighting
+        # every copy of the corner (it has one per face: flat, exact normals) agrees
+        same = np.flatnonzero(np.all(np.abs(m.vertices - m.vertices[k]) < 1e-12, axis=1))
+        assert len(same) == (sides - 2) + 4  # cap fan + both triangles of two side quads
+        n = mh.welded_vertex_normals(m.vertices, m.faces, weighting)[same]
+        assert n == pytest.approx(np.tile(expected, (len(same), 1)), abs=1e-12)
+
+
+def test_prism_weightings_clearly_differ_at_the_fan_corner():
+    m = mh.build_shape("prism")
+    k = mh.WEIGHTING_VERTEX
+    n = {w: mh.welded_vertex_normals(m.vertices, m.faces, w)[k]
+         for w in ("average", "area", "angle")}
+    pairs = [("average", "area"), ("average", "angle"), ("area", "angle")]
+    for a, b in pairs:
+        assert angle_deg(n[a][None], n[b][None])[0] > WEIGHTINGS_DIFFER_BY_DEG, (a, b)
+    tilt = {w: float(np.degrees(np.arccos(v[1]))) for w, v in n.items()}  # from +y
+    assert tilt == pytest.approx({"average": 31.63, "area": 14.04, "angle": 50.93}, abs=0.01)
+    # on the built-in shapes the three look the same (why this shape exists): the sphere
+    s = mh.build_shape("sphere")
+    sn = [mh.welded_vertex_normals(s.vertices, s.faces, w) for w in ("average", "area", "angle")]
+    assert angle_deg(sn[0], sn[1]).max() < 3.0 and angle_deg(sn[0], sn[2]).max() < 3.0
+
+
+def test_prism_analytic_normals_are_its_face_normals():
+    m = mh.build_shape("prism")
+    fn, valid = face_normals(m.vertices, m.faces)
+    assert valid.all()
+    assert m.normals == pytest.approx(np.repeat(fn, 3, axis=0))
