@@ -107,7 +107,6 @@ def gouraud_vertex_colors(headless, scene: Scene, general: bool = False):
     import moderngl
 
     from pv112demo.gpu.programs import program_sources, set_lighting_uniforms
-    from pv112demo.gpu.renderer import normal_matrix_bytes
     from pv112demo.normals import model_normal_matrix
     from pv112demo.transforms import gl_bytes, model_matrix
 
@@ -121,7 +120,7 @@ def gouraud_vertex_colors(headless, scene: Scene, general: bool = False):
     m = model_matrix(scene.model)
     nm = model_normal_matrix(scene.model, m)  # the one the scene asks for, right or wrong
     prog["model"].write(gl_bytes(m))
-    prog["normal_matrix"].write(normal_matrix_bytes(nm))
+    prog["normal_matrix"].write(gl_bytes(nm))
     if "view_projection" in prog:
         prog["view_projection"].write(gl_bytes(np.eye(4)))
     set_lighting_uniforms(prog, scene, key)

@@ -33,10 +33,14 @@ WRONG_SHARE_AT_LEAST = 0.6
 
 
 def squashed(normal_matrix: str = "inverse_transpose", mode: str | None = None) -> Scene:
-    """The sphere scaled by (2, 0.5, 1) of assets/scenes/normal_matrix.toml."""
+    """The sphere scaled by (2, 0.5, 1) of assets/scenes/normal_matrix.toml, seen straight on,
+    with the mode's own default tessellation and no normals drawn (they are not lighting)."""
     scene = load_scene(SQUASHED)
     assert scene.model.shape == "sphere" and scene.model.scale == (2.0, 0.5, 1.0)
-    scene.model = dataclasses.replace(scene.model, normal_matrix=normal_matrix)
+    scene.model = dataclasses.replace(scene.model, normal_matrix=normal_matrix,
+                                      tessellation=None, show_normals="none")
+    # straight on (the file looks from above): the picture's extents are the scale's
+    scene.camera = dataclasses.replace(scene.camera, eye=(0.0, 0.0, 3.0))
     if mode is not None:
         scene.shading.mode = mode
     return scene

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
+from pv112demo.gpu.normal_overlay import NormalOverlay
 from pv112demo.gpu.programs import (
     UNLIT_MODES,
     FeatureKey,
@@ -28,11 +29,6 @@ from pv112demo.transforms import gl_bytes, is_mirror, model_matrix
 #: Interleaved vertex layout: position, normal, colour (white where the mesh has none).
 VERTEX_FORMAT = "3f 3f 4f"
 VERTEX_ATTRIBUTES = ("in_position", "in_normal", "in_color")
-
-
-def normal_matrix_bytes(nm: np.ndarray) -> bytes:
-    """A 3x3 normal matrix as a GLSL ``mat3`` uniform's bytes (column-major float32)."""
-    return np.ascontiguousarray(np.asarray(nm).T, "f4").tobytes()
 
 
 class GpuMesh:
@@ -94,12 +90,14 @@ class Renderer:
 
     Attributes:
         programs: The compile cache (one program per feature key).
+        normal_overlay: The drawn normals (``model.show_normals``, ``model.picked_vertex``).
     """
 
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
         self.programs = ProgramCache(ctx)
         self._meshes: dict[_MeshKey, GpuMesh] = {}
+        self.normal_overlay = NormalOverlay(ctx)
 
     def gpu_mesh(self, scene: Scene, flat: bool = False) -> GpuMesh:
         """The scene model's mesh on the GPU (unindexed with face normals for flat shading)."""
@@ -148,7 +146,7 @@ class Renderer:
         m = model_matrix(scene.model)
         prog["model"].write(gl_bytes(m))
         if "normal_matrix" in prog:
-            prog["normal_matrix"].write(normal_matrix_bytes(model_normal_matrix(scene.model, m)))
+            prog["normal_matrix"].write(gl_bytes(model_normal_matrix(scene.model, m)))
         prog["view_projection"].write(gl_bytes(projection @ view))
         if "constant_color" in prog:
             prog["constant_color"].value = tuple(constant_color)
@@ -163,9 +161,14 @@ class Renderer:
             self.ctx.front_face = "ccw"
         return key
 
+    def draw_normals(self, scene: Scene, view: np.ndarray, projection: np.ndarray) -> int:
+        """Draw the normals the scene asks to see (after the model); returns how many."""
+        return self.normal_overlay.draw(scene, view, projection)
+
     def release(self) -> None:
-        """Free programs and meshes."""
+        """Free programs, meshes and the drawn normals."""
         for gm in self._meshes.values():
             gm.release()
         self._meshes.clear()
         self.programs.release()
+        self.normal_overlay.release()

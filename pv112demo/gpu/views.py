@@ -6,6 +6,9 @@
   background): the model lit exactly as the eye sees it, plus the gizmos of
   :mod:`pv112demo.gpu.gizmos`.
 
+Both draw the normals the scene asks to see (:mod:`pv112demo.gpu.normal_overlay`) over the
+model.
+
 Both draw into a :class:`RenderTarget` (an RGBA8 texture and a depth buffer) that the window
 shows with ``imgui.image`` and that screenshots read back.
 """
@@ -18,7 +21,7 @@ import moderngl
 import numpy as np
 
 from pv112demo.gpu.gizmos import build_gizmos
-from pv112demo.gpu.programs import load_source
+from pv112demo.gpu.programs import UNLIT_MODES, load_source
 from pv112demo.gpu.renderer import Renderer
 from pv112demo.scene import Scene
 from pv112demo.transforms import gl_bytes, perspective, view_matrix, world_view_matrix
@@ -115,6 +118,8 @@ def render_screen_view(renderer: Renderer, scene: Scene, target: RenderTarget,
     w, h = target.size
     view, proj = screen_camera(scene, w / h)
     renderer.draw_model(scene, view, proj, mode=mode, general=general)
+    if mode not in UNLIT_MODES:  # the G-buffer and the benchmark's floor are the model alone
+        renderer.draw_normals(scene, view, proj)
 
 
 class WorldViewRenderer:
@@ -146,6 +151,7 @@ class WorldViewRenderer:
         view, proj = world_camera(scene, w / h)
         if scene.world_view.show_model:
             renderer.draw_model(scene, view, proj)
+            renderer.draw_normals(scene, view, proj)
         inv = np.linalg.inv(view)
         right, up = inv[:3, 0], inv[:3, 1]
         # Labels keep a constant size on screen: scale with the distance to the origin.
