@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from pv112demo.compare import Compare, parse_compare
-from pv112demo.meshes import MeshError, mesh_for_model
+from pv112demo.meshes import MeshError, check_picked_vertex, mesh_for_model
 from pv112demo.scene import Scene, SceneError, load_scene
 from pv112demo.ui.state import UI_SCALE_RANGE, AppState
 
@@ -94,6 +94,17 @@ def build_parser() -> argparse.ArgumentParser:
 def scene_from_args(args: argparse.Namespace) -> Scene:
     """The scene the flags ask for (a file, else the demo's)."""
     return load_scene(args.scene if args.scene is not None else DEMOS[args.demo])
+
+
+def check_mesh(scene: Scene, args: argparse.Namespace) -> None:
+    """Build the scene's mesh now, so that a bad mesh or pick is one line before any window.
+
+    Raises:
+        MeshError: the mesh cannot be built or read, or ``model.picked_vertex`` is not one
+            of its vertices.
+    """
+    mesh = mesh_for_model(scene.model, scene.shading.mode)
+    check_picked_vertex(scene.model, mesh, str(args.scene or DEMOS[args.demo]))
 
 
 def state_from_args(args: argparse.Namespace, scene: Scene) -> AppState:
@@ -194,9 +205,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         scene = scene_from_args(args)
         if args.print_shader:
             return _print_shader(scene)
+        check_mesh(scene, args)
         if args.screenshot is not None:
             return _screenshot(args, scene)
-        mesh_for_model(scene.model, scene.shading.mode)
         if args.window == "headless":
             raise UsageError(f"{PROG}: --window headless draws nothing to look at; use it with "
                              "--screenshot OUT.png --view window")

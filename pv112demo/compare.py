@@ -20,6 +20,17 @@ from pv112demo.scene import Scene, SceneError, validate_scene
 #: More panels than this would each be too small to read.
 MAX_VALUES = 8
 
+#: One-click comparisons of the lecture (the window's panel and view menu offer them):
+#: what a student should see side by side, as ``PATH=V1,V2,...``.
+PRESETS: dict[str, str] = {
+    "normal matrix: right vs wrong (slide 5)": "model.normal_matrix=inverse_transpose,model",
+    "normal matrix: right, wrong, none": "model.normal_matrix=inverse_transpose,model,none",
+    "vertex normals: average, area, angle (slide 3)": "model.normals=average,area,angle",
+    "flat vs smooth (slides 2, 3)": "shading.mode=flat,phong",
+    "shininess 8, 64, 128 (slide 11)": "material.shininess=8,64,128",
+    "specular: Blinn vs Phong (slides 11, 12)": "shading.specular=blinn,phong",
+}
+
 
 @dataclass(frozen=True)
 class Variant:

@@ -959,6 +959,18 @@ def mesh_for_model(model: Model, mode: str = "gouraud") -> Mesh:
     return _file_cached(str(path.resolve()), st.st_mtime_ns, st.st_size, model.normals)
 
 
+def check_picked_vertex(model: Model, mesh: Mesh, name: str = "scene") -> None:
+    """A scene's ``model.picked_vertex`` must name a vertex of its mesh (or be -1).
+
+    Raises:
+        MeshError: one line naming the scene, the key, the value and the allowed range.
+    """
+    k, count = model.picked_vertex, len(mesh.vertices)
+    if not -1 <= k < count:
+        raise MeshError(f"{name}: model.picked_vertex = {k}: out of range (allowed: -1.."
+                        f"{count - 1}: this model has {count} vertices; -1: none)")
+
+
 def clear_cache() -> None:
     """Forget every cached mesh (tests; freeing memory)."""
     _shape_cached.cache_clear()

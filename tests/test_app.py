@@ -284,3 +284,90 @@ def test_compare_layout_shows_one_live_view_per_value(app_factory):
     st.set_compare(None)
     app.render_frame()
     assert st.layout == "tutor" and set(app.views.targets) == {"screen", "world"}
+
+
+# --- the normals lab in the window -----------------------------------------------------------
+
+
+def click(app, x: float, y: float, times: int = 1) -> None:
+    app.on_mouse_position_event(x, y, 0, 0)
+    app.render_frame()
+    for _ in range(times):
+        app.on_mouse_press_event(x, y, 1)
+        app.render_frame()
+        app.on_mouse_release_event(x, y, 1)
+        app.render_frame()
+    settle(app)
+
+
+def test_normals_keys_and_a_one_click_compare(app_factory):
+    app = app_factory("--scene", "assets/scenes/normal_matrix.toml")
+    st = app.state
+    before = screen_pixels(app)
+    press(app, app.keys.F)
+    assert (st.scene.shading.mode, st.scene.model.show_normals) == ("flat", "face")
+    assert np.abs(screen_pixels(app) - before).max() > 50  # facets and face normals
+    press(app, app.keys.F)
+    assert (st.scene.shading.mode, st.scene.model.show_normals) == ("phong", "vertex")
+    press(app, app.keys.N)
+    assert st.scene.model.show_normals == "both"
+    press(app, app.keys.W)
+    assert st.scene.model.normals == "average"
+    # the Normals tab, and its preset: right against wrong, side by side, live
+    x, y = center(st.rects["tab.Normals"])
+    click(app, x, y)
+    text = "model.normal_matrix=inverse_transpose,model"
+    x, y = center(st.rects[f"compare.{text}"])
+    click(app, x, y)
+    assert st.layout == "compare"
+    assert [v.scene.model.normal_matrix for v in st.variants()] == ["inverse_transpose", "model"]
+    right, wrong = (app.views.targets[f"view{k}"].read().astype(int) for k in range(2))
+    assert np.abs(right - wrong)[..., :3].max(axis=2).mean() > 5  # the highlight moved
+    st.set_compare(None)
+    app.render_frame()
+    assert st.layout == "tutor"
+
+
+def test_ctrl_and_shift_drags_scale_and_move_the_model(app_factory):
+    app = app_factory("--demo", "material")
+    st = app.state
+    x, y = center(st.rects["view.screen"])
+    app.wnd.modifiers.ctrl = True
+    try:
+        drag(app, x, y, x + 60, y)
+    finally:
+        app.wnd.modifiers.ctrl = False
+    sx, sy, sz = st.scene.model.scale
+    assert sx > 1.5 and sy == pytest.approx(1.0) and sz == 1.0
+    assert st.scene.model.orientation == (1.0, 0.0, 0.0, 0.0)  # not rotated
+    app.wnd.modifiers.shift = True
+    try:
+        drag(app, x, y, x, y - 40)
+    finally:
+        app.wnd.modifiers.shift = False
+    assert st.scene.model.translation[1] > 0.1  # moved up
+    assert "glScalef( " in app.code() and f"{sx:.6g}"[:4] in app.code()
+
+
+def test_double_click_picks_the_vertex_under_the_mouse(app_factory, tmp_path):
+    scene_file = tmp_path / "prism.toml"
+    scene_file.write_text('[model]\nshape = "prism"\nnormals = "average"\n'
+                          'orientation = [0.9659258, 0.258819, 0.0, 0.0]\n')
+    app = app_factory("--scene", str(scene_file))
+    st = app.state
+    from pv112demo.gpu.views import screen_camera
+    from pv112demo.meshes import WEIGHTING_VERTEX, mesh_for_model
+    from pv112demo.transforms import model_matrix
+
+    r = st.rects["view.screen"]
+    view, proj = screen_camera(st.scene, r.w / r.h)
+    corner = mesh_for_model(st.scene.model).vertices[WEIGHTING_VERTEX]
+    clip = proj @ view @ model_matrix(st.scene.model) @ np.array([*corner, 1.0])
+    x = r.x + (clip[0] / clip[3] + 1) / 2 * r.w
+    y = r.y + (1 - clip[1] / clip[3]) / 2 * r.h
+    before = screen_pixels(app)
+    click(app, x, y, times=2)
+    k = st.scene.model.picked_vertex
+    assert k >= 0 and np.allclose(mesh_for_model(st.scene.model).vertices[k], corner)
+    assert np.abs(screen_pixels(app) - before).max() > 100  # its three normals are drawn
+    assert st.scene.model.orientation == (0.9659258, 0.258819, 0.0, 0.0)  # no drag

@@ -7,6 +7,7 @@ import dataclasses
 import pytest
 
 from pv112demo.scene import Light, Material, load_scene
+from pv112demo.transforms import axis_angle_quaternion
 from pv112demo.ui.commands import cells, command_text, format_value
 
 MATERIAL_TOP = """\
@@ -18,7 +19,13 @@ glLightfv(GL_LIGHT0, GL_POSITION, light_pos);
 glLightfv(GL_LIGHT0, GL_AMBIENT, light_Ka);
 glLightfv(GL_LIGHT0, GL_DIFFUSE, light_Kd);
 glLightfv(GL_LIGHT0, GL_SPECULAR, light_Ks);
-"""
+""" + "MODEL\n"
+
+MODEL = """\
+glTranslatef( 0.00 , 0.00 , 0.00 );
+glRotatef( 0.00 , 0.00 , 0.00 , 1.00 );
+glScalef( 1.00 , 1.00 , 1.00 );"""
+MATERIAL_TOP = MATERIAL_TOP.replace("MODEL", MODEL)
 
 MATERIAL_PAGE = """\
 GLfloat material_Ka[] = {  0.11 ,  0.06 ,  0.11 ,  1.00 };
@@ -54,14 +61,16 @@ GLfloat pos[4] = {  1.50 ,  1.00 ,  1.00 ,  0.00 };
         gluLookAt( 0.00 , 0.00 , 2.00 ,   <- eye
                    0.00 , 0.00 , 0.00 ,   <- center
                    0.00 , 1.00 , 0.00 );  <- up
-glLightfv(GL_LIGHT0, GL_POSITION, pos);"""
+glLightfv(GL_LIGHT0, GL_POSITION, pos);
+""" + MODEL
 
 POSITION_SWAPPED = """\
 GLfloat pos[4] = {  1.50 ,  1.00 ,  1.00 ,  1.00 };
 glLightfv(GL_LIGHT0, GL_POSITION, pos);
         gluLookAt( 0.00 , 0.00 , 2.00 ,   <- eye
                    0.00 , 0.00 , 0.00 ,   <- center
-                   0.00 , 1.00 , 0.00 );  <- up"""
+                   0.00 , 1.00 , 0.00 );  <- up
+""" + MODEL
 
 
 @pytest.fixture
@@ -167,3 +176,35 @@ def test_format_value():
     assert format_value(0.105882) == "0.105882"
     assert format_value(10.0, "whole") == "10" and format_value(9.84615, "whole") == "9.84615"
     assert format_value(1.0, "flag") == "1.0"
+
+
+def test_model_transform_lines_are_cells_in_gl_order(material_scene):
+    s = material_scene
+    s.model = dataclasses.replace(s.model, translation=(0.5, 0.0, -1.0), scale=(2.0, 0.5, 1.0),
+                                  orientation=axis_angle_quaternion((0.0, 1.0, 0.0), 30.0))
+    lines = command_text(s, "material").splitlines()
+    k = lines.index("glTranslatef( 0.50 , 0.00 , -1.00 );")
+    assert lines[k + 1] == "glRotatef( 30.00 , 0.00 , 1.00 , 0.00 );"
+    assert lines[k + 2] == "glScalef( 2.00 , 0.50 , 1.00 );"
+    assert lines[k + 3].startswith("glEnable(GL_NORMALIZE);")  # a scale: GL needs it
+    assert lines[k - 1].startswith("glLightfv(GL_LIGHT0, GL_SPECULAR")  # after the lights
+    c = cells(s, "material")
+    for k in range(3):
+        assert f"model.translation[{k}]" in c and f"model.scale[{k}]" in c
+    assert (c["model.scale[0]"].low, c["model.scale[0]"].high) == (-3.0, 3.0)
+    # the wrong normal matrices are said, as what GL would not do
+    s.model = dataclasses.replace(s.model, normal_matrix="model")
+    assert "/* normals by M's own 3x3, not (M^-1)^T" in command_text(s, "material")
+    s.model = dataclasses.replace(s.model, normal_matrix="none")
+    assert "/* normals not transformed at all" in command_text(s, "position")
+
+
+def test_dragging_a_scale_cell_jumps_over_zero(material_scene):
+    from pv112demo.ui.state import AppState
+
+    st = AppState.create(material_scene, "material")
+    c = cells(st.scene, "material")["model.scale[1]"]
+    assert st.apply(c, 0.01) and st.scene.model.scale[1] == 0.01
+    assert not st.apply(c, 0.0)  # refused: a zero scale flattens the model
+    assert st.scene.model.scale[1] == 0.01 and "not allowed" in st.message
+    assert st.apply(c, c.drag_value(0.01, -2)) and st.scene.model.scale[1] == -0.01  # a mirror

@@ -71,3 +71,61 @@ def test_compare_view_needs_compare(tmp_path):
                        cwd=ROOT, timeout=120)
     assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1
     assert "--compare PATH=V1,V2" in p.stderr
+
+
+def run_app(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, str(ROOT / "app.py"), *args], capture_output=True,
+                          text=True, cwd=ROOT, timeout=120)
+
+
+@pytest.mark.gl
+def test_headless_normal_matrix_compare_shows_right_against_wrong(tmp_path):
+    out = tmp_path / "nm.png"
+    p = run_app("--scene", "assets/scenes/normal_matrix.toml", "--view", "compare",
+                "--compare", "model.normal_matrix=inverse_transpose,model", "--size", "320x240",
+                "--screenshot", str(out))
+    assert p.returncode == 0, p.stderr
+    img = np.asarray(Image.open(out)).astype(int)
+    label = img.shape[0] - 240
+    right, wrong = img[label:, :320], img[label:, 320:]
+    diff = np.abs(right - wrong)[..., :3].max(axis=2)
+    assert (diff > 30).sum() > 2000  # the highlight and the drawn normals are elsewhere
+    # the scene's own normals are drawn (cyan), and the wrong panel has the faint white ones
+    def cyan(a):
+        return ((a[..., 2] > 200) & (a[..., 1] > 150) & (a[..., 0] < 120)).sum()
+
+    def grey_white(a):
+        return ((np.abs(a[..., 0] - a[..., 2]) < 12) & (a[..., 0] > 110)).sum()
+
+    assert cyan(right) > 300 and cyan(wrong) > 300
+    assert grey_white(wrong) > grey_white(right) + 100
+
+
+@pytest.mark.gl
+def test_screenshots_honour_the_model_transform_and_drawn_normals(tmp_path):
+    scene = tmp_path / "s.toml"
+    scene.write_text('[model]\nshape = "prism"\nscale = [1.5, -1, 1]\ntranslation = [0, 0.3, 0]\n'
+                     'show_normals = "both"\npicked_vertex = 0\nnormals = "area"\n')
+    plain = tmp_path / "plain.toml"
+    plain.write_text('[model]\nshape = "prism"\nnormals = "area"\n')
+    images = {}
+    for name, path in (("scene", scene), ("plain", plain)):
+        for view in ("screen", "world", "window"):
+            out = tmp_path / f"{name}-{view}.png"
+            p = run_app("--scene", str(path), "--view", view, "--screenshot", str(out))
+            assert p.returncode == 0, p.stderr
+            images[name, view] = np.asarray(Image.open(out)).astype(int)
+    for view in ("screen", "world", "window"):
+        assert np.abs(images["scene", view] - images["plain", view]).max() > 100, view
+    # the picked vertex's three normals (red, green, violet) are on the screen view
+    s = images["scene", "screen"]
+    assert ((s[..., 0] > 230) & (s[..., 1] < 110) & (s[..., 2] < 110)).sum() > 20
+
+
+def test_a_picked_vertex_beyond_the_mesh_is_one_line(tmp_path):
+    scene = tmp_path / "bad.toml"
+    scene.write_text('[model]\nshape = "prism"\npicked_vertex = 500\n')
+    p = run_app("--scene", str(scene), "--screenshot", str(tmp_path / "x.png"))
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1
+    assert "model.picked_vertex = 500: out of range (allowed: -1..83" in p.stderr
+    assert not (tmp_path / "x.png").exists()

@@ -94,3 +94,69 @@ def test_every_change_bumps_the_version(material):
     assert material.version == v + 3
     material.set_page("lmodel")  # the page is not the scene: no redraw of the views
     assert material.version == v + 3
+
+
+# --- the normals lab ------------------------------------------------------------------------
+
+
+def test_weighting_key_cycles_average_area_angle(material):
+    assert material.scene.model.normals == "auto"
+    seen = []
+    for _ in range(4):
+        material.cycle_weighting()
+        seen.append(material.scene.model.normals)
+    assert seen == ["average", "area", "angle", "average"]
+    assert "plain average" in material.message
+
+
+def test_normals_key_cycles_what_is_drawn(material):
+    seen = []
+    for _ in range(4):
+        material.cycle_show_normals()
+        seen.append(material.scene.model.show_normals)
+    assert seen == ["face", "vertex", "both", "none"]
+
+
+def test_flat_and_smooth_in_one_click_the_drawn_normals_following(material):
+    material.scene.shading.mode = "phong"
+    material.toggle_flat_smooth()
+    assert (material.scene.shading.mode, material.scene.model.show_normals) == ("flat", "face")
+    material.toggle_flat_smooth()
+    assert (material.scene.shading.mode, material.scene.model.show_normals) == ("phong",
+                                                                                "vertex")
+    material.cycle_show_normals()  # vertex -> both: both stay
+    material.toggle_flat_smooth()
+    assert material.scene.model.show_normals == "both"
+
+
+def test_screen_view_drags_rotate_move_and_scale(material):
+    st = material
+    st.drag_screen_view(0, 0, 300)
+    v = st.version
+    st.drag_screen_view(30, 0, 300, shift=True)  # move right in the eye's plane (x here)
+    t = st.scene.model.translation
+    assert t[0] > 0 and t[1] == pytest.approx(0.0) and st.scene.model.orientation[0] == 1.0
+    # 300 pixels span the view's height at the centre's distance: 2 * 3 * tan(30 deg)
+    assert t[0] == pytest.approx(30 * 2 * 3 * np.tan(np.radians(30)) / 300)
+    st.drag_screen_view(100, -50, 300, ctrl=True)  # wider and taller
+    sx, sy, sz = st.scene.model.scale
+    assert sx == pytest.approx(np.e) and sy == pytest.approx(np.exp(0.5)) and sz == 1.0
+    st.drag_screen_view(0, 10000, 300, ctrl=True, shift=True)  # z, far down: the smallest
+    assert st.scene.model.scale[2] == 1e-3
+    st.drag_screen_view(10, 0, 300)
+    assert st.scene.model.orientation != (1.0, 0.0, 0.0, 0.0)
+    assert st.version == v + 4
+
+
+def test_picking_draws_a_vertex_and_a_bad_compare_is_one_line(material):
+    material.pick_vertex(5)
+    assert material.scene.model.picked_vertex == 5 and "average red" in material.message
+    material.pick_vertex(None)
+    assert material.scene.model.picked_vertex == -1
+    assert material.start_compare("model.normal_matrix=inverse_transpose,model")
+    assert material.layout == "compare" and len(material.variants()) == 2
+    assert not material.start_compare("model.normal_matrix=inverse,model")
+    assert "\n" not in material.message and "allowed" in material.message
+    assert not material.start_compare("model.tessellation=[3]")  # does not fit the torus
+    assert "does not fit" in material.message
+    assert material.layout == "compare"  # a refused comparison leaves the shown one

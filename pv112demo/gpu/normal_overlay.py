@@ -33,6 +33,7 @@ VERTEX_COLOR = (0.25, 0.85, 1.0, 1.0)
 #: The picked vertex's three normals (the panel says which is which in the same colours).
 WEIGHTING_COLORS = {"average": (1.0, 0.3, 0.3, 1.0), "area": (0.3, 1.0, 0.3, 1.0),
                     "angle": (0.7, 0.45, 1.0, 1.0)}
+WEIGHTING_COLOR_NAMES = {"average": "red", "area": "green", "angle": "violet"}
 #: The right normals drawn beside the wrong ones: white, faint.
 RIGHT_FAINT = (1.0, 1.0, 1.0, 0.45)
 #: The picked vertex's normals are this many times normal_length, and this wide (pixels).

@@ -32,7 +32,7 @@ from pv112demo.ui.files import FileActions
 from pv112demo.ui.imgui_input import ImguiInput
 from pv112demo.ui.imgui_renderer import ImguiRenderer, image
 from pv112demo.ui.layout import Rect, compare_layout, layout
-from pv112demo.ui.menus import models_menu_items
+from pv112demo.ui.menus import compare_menu_items, models_menu_items
 from pv112demo.ui.panels import draw_panel
 from pv112demo.ui.state import AppState
 from pv112demo.ui.view_cache import ViewCache
@@ -40,6 +40,9 @@ from pv112demo.ui.view_cache import ViewCache
 TITLES = {"material": "Light & Material", "position": "Light Positioning"}
 LABELS = {"screen": "Screen-space view", "world": "World-space view",
           "commands": "Command manipulation window", "panel": "Controls"}
+SCREEN_VIEW_TIP = ("drag: rotate the model; shift+drag: move it; ctrl+drag: scale x and y "
+                   "(ctrl+shift: z)\ndouble-click: pick a vertex (its three weighted normals); "
+                   "right-click: models, compare")
 #: Frames drawn after an event, so ImGui's hover and active states settle before idling.
 SETTLE_FRAMES = 3
 FONT_SIZE = 16.0
@@ -109,6 +112,9 @@ class TutorApp(mglw.WindowConfig):
             "page_spot": lambda: state.set_page("spot"),
             "page_lmodel": lambda: state.set_page("lmodel"),
             "toggle_panel": state.toggle_panel,
+            "flat_smooth": state.toggle_flat_smooth,
+            "cycle_normals": state.cycle_show_normals,
+            "cycle_weighting": state.cycle_weighting,
             "copy_code": self.copy_code,
             "quit": self.wnd.close,
         }
@@ -243,13 +249,16 @@ class TutorApp(mglw.WindowConfig):
         io = imgui.get_io()
         if imgui.is_item_active() and imgui.is_mouse_dragging(0, 0.0):
             if kind == "screen":
-                st.rotate_model(io.mouse_delta.x, io.mouse_delta.y)
+                st.drag_screen_view(io.mouse_delta.x, io.mouse_delta.y, size[1], io.key_shift,
+                                    io.key_ctrl)
             else:
                 st.orbit(io.mouse_delta.x, io.mouse_delta.y)
+        if kind == "screen" and imgui.is_item_hovered() and imgui.is_mouse_double_clicked(0):
+            st.pick_at(io.mouse_pos.x - pos.x, io.mouse_pos.y - pos.y, size, scene)
         if kind == "world" and imgui.is_item_hovered() and io.mouse_wheel != 0.0:
             st.zoom(io.mouse_wheel)
         if imgui.is_item_hovered() and not imgui.is_item_active():
-            imgui.set_tooltip("drag: rotate the model; right-click: models" if kind == "screen"
+            imgui.set_tooltip(SCREEN_VIEW_TIP if kind == "screen"
                               else "drag: orbit, wheel: zoom; right-click: menu")
         if imgui.begin_popup_context_item(f"menu_{name}"):
             self.view_menu(kind)
@@ -260,6 +269,9 @@ class TutorApp(mglw.WindowConfig):
         st = self.state
         if name == "screen":
             models_menu_items(st, self.files.ask_mesh)
+            if imgui.begin_menu("Compare side by side"):
+                compare_menu_items(st)
+                imgui.end_menu()
             if st.layout == "compare" and imgui.menu_item("back to the tutor's views", "",
                                                           False)[0]:
                 st.set_compare(None)

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 from pv112demo import fields
 from pv112demo.scene import Scene
+from pv112demo.transforms import rotation_angle_axis
 
 PAGES = ("material", "spot", "lmodel")
 PAGE_TITLES = {"material": "Material", "spot": "Spotlight & attenuation",
@@ -172,6 +173,28 @@ def light_block(scene: Scene, i: int) -> list[Line]:
     return lines
 
 
+def model_lines(scene: Scene) -> list[Line]:
+    """The model transform after the lights (which it must not move): T, R, S as GL composes.
+
+    Translation and scale are cells; the rotation is the screen view's drag (a quaternion),
+    shown as ``glRotatef``'s angle and axis. ``GL_NORMALIZE`` is the code's part of a scale:
+    fixed-function GL maps normals by the inverse transpose, which changes their length.
+    """
+    t = [cell(f"model.translation[{k}]", f"glTranslatef {XYZW[k]}") for k in range(3)]
+    s = [cell(f"model.scale[{k}]", f"glScalef {XYZW[k]}") for k in range(3)]
+    angle, axis = rotation_angle_axis(scene.model.orientation)
+    rotate = " , ".join(format_value(round(x, 2)) for x in (angle, *axis))
+    lines = [
+        Line(["glTranslatef( ", t[0], " , ", t[1], " , ", t[2], " );"]),
+        Line([f"glRotatef( {rotate} );"]),  # not cells: the screen view's drag rotates
+        Line(["glScalef( ", s[0], " , ", s[1], " , ", s[2], " );"]),
+    ]
+    if scene.model.scale != (1.0, 1.0, 1.0):
+        lines.append(Line(["glEnable(GL_NORMALIZE);  /* a scale changes the normals' length */"],
+                          "small"))
+    return lines
+
+
 def material_page(scene: Scene) -> list[Line]:
     """The ``m`` page: the front material (and the back one with two-sided lighting)."""
     sides = [("material", "GL_FRONT", "material")]
@@ -252,8 +275,8 @@ def position_lines(scene: Scene, i: int) -> list[Line]:
     ]
     light = Line([f"glLightfv(GL_LIGHT{i}, GL_POSITION, pos);"])
     if scene.lights[i].space == "eye":
-        return [declare, light, *look]  # before gluLookAt: the light lives in eye space
-    return [declare, *look, light]
+        return [declare, light, *look, *model_lines(scene)]  # before gluLookAt: eye space
+    return [declare, *look, light, *model_lines(scene)]
 
 
 def comments(scene: Scene, i: int) -> list[Line]:
@@ -272,6 +295,10 @@ def comments(scene: Scene, i: int) -> list[Line]:
         out.append(f"/* lit {what}: shaders/lighting.glsl, not fixed-function GL */")
     if scene.shading.specular == "phong":
         out.append("/* specular (R.Eye)^Se as the lecture's slide, not GL's (N.H)^Se */")
+    wrong = {"model": "normals by M's own 3x3, not (M^-1)^T: wrong for a non-uniform scale",
+             "none": "normals not transformed at all: left in model space"}
+    if scene.model.normal_matrix in wrong:
+        out.append(f"/* {wrong[scene.model.normal_matrix]} (not GL) */")
     return [Line([c], "small", comment=True) for c in out]
 
 
@@ -283,7 +310,7 @@ def command_lines(scene: Scene, demo: str, page: str = "material",
     i = min(max(light_index, 0), len(scene.lights) - 1)
     if demo == "position":
         return position_lines(scene, i) + comments(scene, i)
-    lines = light_block(scene, i)
+    lines = light_block(scene, i) + model_lines(scene)
     if page == "material":
         lines += material_page(scene)
     elif page == "spot":

@@ -13,7 +13,7 @@ import numpy as np
 from imgui_bundle import imgui
 
 from pv112demo.gpu.headless import save_png
-from pv112demo.meshes import SUPPORTED_SUFFIXES, MeshError, mesh_for_model
+from pv112demo.meshes import SUPPORTED_SUFFIXES, MeshError, check_picked_vertex, mesh_for_model
 from pv112demo.scene import Model, SceneError, load_scene, save_scene
 from pv112demo.ui.dialog import FileDialog
 from pv112demo.ui.state import AppState
@@ -98,7 +98,8 @@ class FileActions:
         """Load a scene file (its errors are shown, nothing changes)."""
         try:
             scene = load_scene(path)
-            mesh_for_model(scene.model)
+            check_picked_vertex(scene.model, mesh_for_model(scene.model, scene.shading.mode),
+                                str(path))
         except (SceneError, MeshError) as e:
             return str(e)
         st = self.state

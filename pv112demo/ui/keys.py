@@ -37,6 +37,9 @@ SHORTCUTS: tuple[Shortcut, ...] = (
     Shortcut("M", "m", "page_material", "material page", "material"),
     Shortcut("L", "l", "page_lmodel", "light model page", "material"),
     Shortcut("P", "p", "toggle_panel", "hide or show the panel"),
+    Shortcut("F", "f", "flat_smooth", "flat (face normals) or smooth (vertex normals)"),
+    Shortcut("N", "n", "cycle_normals", "draw no / face / vertex / both normals"),
+    Shortcut("W", "w", "cycle_weighting", "vertex normals: average, area or angle weighted"),
     Shortcut("ESCAPE", "Esc", "quit", "quit"),
 )
 

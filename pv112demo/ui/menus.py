@@ -1,11 +1,14 @@
-"""Menus shared by several places of the window (one models menu: views' and panel's)."""
+"""Menus shared by several places of the window: models and compare (views' and panel's)."""
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 
 from imgui_bundle import imgui
 
+from pv112demo.compare import PRESETS, parse_compare
+from pv112demo.meshes import WEIGHTING_VERTEX
 from pv112demo.scene import SHAPES, Model
 from pv112demo.ui.state import AppState
 
@@ -28,8 +31,30 @@ def models_menu_items(state: AppState, open_mesh: Callable[[], None],
     model = state.scene.model
     for shape in SHAPES:
         if item(shape, model.path is None and model.shape == shape):
-            state.scene.model = Model(shape=shape, orientation=model.orientation,
-                                      vertex_colors=model.vertex_colors)
+            state.scene.model = shape_model(model, shape)
             state.changed()
     if item("open file...", False):
         open_mesh()
+
+
+def shape_model(model: Model, shape: str) -> Model:
+    """``model`` with another built-in shape: its transform and drawn normals kept.
+
+    The tessellation and normals start at the shape's defaults; the prism starts with the
+    lecture's averaged normals and its fan corner picked, as it is there to show weighting.
+    """
+    new = dataclasses.replace(model, shape=shape, path=None, normals="auto", tessellation=None,
+                              picked_vertex=-1)
+    if shape == "prism":
+        new = dataclasses.replace(new, normals="average", picked_vertex=WEIGHTING_VERTEX)
+    return new
+
+
+def compare_menu_items(state: AppState) -> None:
+    """The lecture's comparisons (compare.PRESETS), and stopping the one shown."""
+    for label, text in PRESETS.items():
+        current = state.compare is not None and state.compare == parse_compare(text)
+        if imgui.menu_item(label, "", current)[0]:
+            state.start_compare(text)
+    if state.compare is not None and imgui.menu_item("stop comparing", "", False)[0]:
+        state.set_compare(None)

@@ -9,6 +9,7 @@ said in the status line; nothing else here checks ranges, the widgets' ranges do
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
@@ -16,13 +17,19 @@ from typing import Any
 from imgui_bundle import imgui
 
 from pv112demo import fields
+from pv112demo.compare import PRESETS, parse_compare
+from pv112demo.gpu.normal_overlay import FACE_COLOR, RIGHT_FAINT, VERTEX_COLOR, WEIGHTING_COLORS
 from pv112demo.materials import presets
+from pv112demo.meshes import MeshError, mesh_for_model
 from pv112demo.scene import (
     FILE_NORMAL_MODES,
+    NORMAL_MATRICES,
     SHADING_MODES,
     SHAPE_NORMAL_MODES,
     SHAPES,
+    SHOW_NORMALS,
     SPECULAR_MODELS,
+    VERTEX_WEIGHTS,
     Material,
     SceneError,
     validate_scene,
@@ -31,7 +38,7 @@ from pv112demo.ui import keys
 from pv112demo.ui.commands import PAGE_TITLES
 from pv112demo.ui.files import FileActions
 from pv112demo.ui.layout import Rect
-from pv112demo.ui.menus import models_menu_items
+from pv112demo.ui.menus import models_menu_items, shape_model
 from pv112demo.ui.state import UI_SCALE_RANGE, AppState
 
 
@@ -298,6 +305,102 @@ def shading_page(state: AppState, open_mesh: Callable[[], None], info: str) -> N
     imgui.text_wrapped(info)
 
 
+def scale_drag(state: AppState) -> bool:
+    """The three factors of glScalef; a drag through 0 skips it (0 flattens the model)."""
+    fi = fields.info("model.scale[0]")
+    s, least = fi.slider, fi.real.least
+    old = state.scene.model.scale
+    changed, v = imgui.drag_float3("scale", _floats(old), s.step, s.low, s.high, s.format)
+    tip(fi.doc + " (ctrl+drag in the screen view; negative: a mirror)")
+    if changed:
+        # ImGui may land on 0 or near it: keep the old sign at the smallest allowed magnitude
+        fields.assign(state.scene, "model.scale", tuple(
+            float(x) if abs(x) >= least else math.copysign(least, o) for x, o in zip(v, old)))
+    return changed
+
+
+def normals_page(state: AppState, run: Callable[[str], None]) -> None:
+    """The normals lab (slides 2-5), and any comparison side by side.
+
+    The model transform, the normal matrix right or wrong, the normals drawn, weighting,
+    flat or smooth.
+    """
+    scene = state.scene
+    imgui.separator_text("model transform M = T R S")
+    drag3(state, "model.translation", "translate", " (shift+drag in the screen view)")
+    scale_drag(state)
+    if imgui.button("reset transform"):
+        for path, value in (("model.translation", (0.0, 0.0, 0.0)),
+                            ("model.scale", (1.0, 1.0, 1.0)),
+                            ("model.orientation", (1.0, 0.0, 0.0, 0.0))):
+            fields.assign(scene, path, value)
+    tip("No translation, rotation or scale: M = I")
+    imgui.separator_text("normals (slides 2-5)")
+    combo(state, "model.normal_matrix", "normal matrix", NORMAL_MATRICES)
+    combo(state, "model.show_normals", f"draw ({keys.label('cycle_normals', state.demo)})",
+          SHOW_NORMALS)
+    slider(state, "model.normal_length", "length")
+    flat = scene.shading.mode == "flat"
+    if imgui.button(("smooth" if flat else "flat")
+                    + f" ({keys.label('flat_smooth', state.demo)})"):
+        run("flat_smooth")
+    tip("One click between face normals (flat, slide 2) and vertex normals (smooth, slide 3)")
+    imgui.same_line()
+    if imgui.button(f"weighting: {scene.model.normals} "
+                    f"({keys.label('cycle_weighting', state.demo)})"):
+        run("cycle_weighting")
+    tip("Vertex normals averaged (the lecture), area- or angle-weighted; see them differ on "
+        "the prism")
+    mesh_vertices = _vertex_count(state)
+    changed, k = imgui.input_int("picked vertex", scene.model.picked_vertex)
+    tip(fields.info("model.picked_vertex").doc + "; double-click a vertex in the screen view")
+    if changed and mesh_vertices is not None:
+        fields.assign(scene, "model.picked_vertex", min(max(k, -1), mesh_vertices - 1))
+    if imgui.button("the prism's fan corner"):
+        scene.model = shape_model(scene.model, "prism")
+    tip("A low prism whose caps are fans from one corner: there the three weightings differ "
+        "by 17 to 37 degrees")
+    _legend()
+    imgui.separator_text("compare side by side")
+    compare_page(state)
+
+
+def _vertex_count(state: AppState) -> int | None:
+    try:
+        return len(mesh_for_model(state.scene.model, state.scene.shading.mode).vertices)
+    except MeshError:
+        return None
+
+
+def _legend() -> None:
+    """The drawn normals' colours (gpu/normal_overlay.py), in words and in colour."""
+    items = [("face", FACE_COLOR), ("vertex", VERTEX_COLOR), ("right (faint)", RIGHT_FAINT),
+             *((w, WEIGHTING_COLORS[w]) for w in VERTEX_WEIGHTS)]
+    for n, (label, rgba) in enumerate(items):
+        if n:
+            imgui.same_line()
+        imgui.text_colored(imgui.ImVec4(*rgba[:3], 1.0), label)
+
+
+def compare_page(state: AppState) -> None:
+    """Start or stop a comparison: a preset of the lecture's, or any PATH=V1,V2 typed."""
+    for label, text in PRESETS.items():
+        if imgui.selectable(label, state.compare == parse_compare(text))[0]:
+            state.start_compare(text)
+        tip(text)
+        remember(state, f"compare.{text}")
+    imgui.set_next_item_width(-80 * state.ui_scale)
+    _, state.compare_input = imgui.input_text_with_hint("##compare", "PATH=V1,V2,...",
+                                                        state.compare_input)
+    tip("Any scene value and its values, as in a scene file: material.shininess=8,64,128, "
+        "lights[0].position[3]=0,1, model.scale=[1,1,1],[2,0.5,1]")
+    imgui.same_line()
+    if imgui.button("compare") and state.compare_input.strip():
+        state.start_compare(state.compare_input.strip())
+    if state.compare is not None and imgui.button("stop comparing"):
+        state.set_compare(None)
+
+
 def camera_page(state: AppState) -> None:
     """The camera page: gluLookAt / gluPerspective, and the world view's camera."""
     for name in ("eye", "center", "up"):
@@ -365,6 +468,12 @@ def draw_panel(state: AppState, files: FileActions, run: Callable[[str], None],
         remember(state, "tab.Shading")
         if opened:
             shading_page(state, files.ask_mesh, info)
+            imgui.end_tab_item()
+        flags = imgui.TabItemFlags_.set_selected if state.select_tab == "Normals" else 0
+        opened, _ = imgui.begin_tab_item("Normals", None, flags)
+        remember(state, "tab.Normals")
+        if opened:
+            normals_page(state, run)
             imgui.end_tab_item()
         opened, _ = imgui.begin_tab_item("Camera")
         if opened:

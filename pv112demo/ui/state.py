@@ -14,9 +14,19 @@ from pathlib import Path
 import numpy as np
 
 from pv112demo import fields
-from pv112demo.compare import Compare, Variant
+from pv112demo.compare import Compare, Variant, parse_compare
 from pv112demo.materials import presets
-from pv112demo.scene import MAX_LIGHTS, Light, Material, Scene, SceneError, camera_problem
+from pv112demo.scene import (
+    MAX_LIGHTS,
+    SCALE_FACTOR,
+    SHOW_NORMALS,
+    VERTEX_WEIGHTS,
+    Light,
+    Material,
+    Scene,
+    SceneError,
+    camera_problem,
+)
 from pv112demo.transforms import axis_angle_quaternion, quaternion_multiply
 from pv112demo.ui.commands import DEFAULT_DESCRIPTION, PAGES, Cell
 
@@ -28,6 +38,14 @@ ORBIT_DEGREES_PER_PIXEL = 0.4
 ZOOM_PER_NOTCH = 0.9
 #: The smallest and largest scale of the whole interface (``--ui-scale``, the panel).
 UI_SCALE_RANGE = (0.5, 4.0)
+#: A ctrl-drag in the screen view scales by e^(this per pixel): 100 pixels is a factor 2.7.
+SCALE_PER_PIXEL = 0.01
+#: What each vertex weighting means, for the status line (slide 3 is "average").
+WEIGHTING_WORDS = {
+    "average": "the lecture's plain average: every face counts once",
+    "area": "area-weighted: each face counts by its area",
+    "angle": "angle-weighted: each face counts by its angle at the vertex (trimesh's)",
+}
 
 
 @dataclass
@@ -64,6 +82,8 @@ class AppState:
         layout: "tutor" (the tutors' views and command window) or "compare" (one screen
             view per value of ``compare``, side by side).
         compare: What the compare layout compares, or None.
+        smooth_mode: The shading mode flat/smooth goes back to (the last one not flat).
+        compare_input: What is typed in the panel's compare field (``PATH=V1,V2``).
     """
 
     scene: Scene
@@ -84,6 +104,8 @@ class AppState:
     rects: dict = field(default_factory=dict)
     layout: str = "tutor"
     compare: Compare | None = None
+    smooth_mode: str = "gouraud"
+    compare_input: str = ""
     _variants: tuple[int, list[Variant]] | None = field(default=None, repr=False, compare=False)
 
     @classmethod
@@ -171,6 +193,11 @@ class AppState:
         old = cell.get(self.scene)
         if value == old:
             return True
+        real = fields.info(cell.key).real
+        if real is not None and not real.check(value):
+            # a hole in the range (a scale of 0): the drag jumps over it on the next pixel
+            self.message = f"{cell.key} = {value:g}: not allowed ({real.allowed})"
+            return False
         camera = self.scene.camera
         cell.set(self.scene, value)
         problem = camera_problem(self.scene.camera)
@@ -188,6 +215,22 @@ class AppState:
         self._variants = None
         self.changed()
 
+    def start_compare(self, text: str) -> bool:
+        """Compare ``PATH=V1,V2,...`` (a preset's or typed); a bad one goes to the status line.
+
+        Returns:
+            Whether the compare layout is now shown.
+        """
+        try:
+            compare = parse_compare(text)
+            compare.variants(self.scene)  # a value this scene cannot take is refused now
+        except SceneError as e:
+            self.message = str(e)
+            return False
+        self.set_compare(compare)
+        self.message = f"comparing {text} (stop: the panel's Normals tab or the view's menu)"
+        return True
+
     def variants(self) -> list[Variant]:
         """The compare layout's panels for the current scene (made once per scene version).
 
@@ -204,6 +247,106 @@ class AppState:
                 self.set_compare(None)
                 return []
         return self._variants[1]
+
+    # -- the normals lab (slides 2-5) ---------------------------------------------------------
+
+    def _model(self, **changes) -> None:
+        self.scene.model = dataclasses.replace(self.scene.model, **changes)
+        self.changed()
+
+    def cycle_weighting(self) -> None:
+        """``w``: the vertex normals' weighting, average -> area -> angle -> average."""
+        current = self.scene.model.normals
+        k = VERTEX_WEIGHTS.index(current) + 1 if current in VERTEX_WEIGHTS else 0
+        weighting = VERTEX_WEIGHTS[k % len(VERTEX_WEIGHTS)]
+        self._model(normals=weighting)
+        self.message = f"vertex normals: {WEIGHTING_WORDS[weighting]}"
+
+    def cycle_show_normals(self) -> None:
+        """``n``: which normals are drawn, none -> face -> vertex -> both -> none."""
+        k = SHOW_NORMALS.index(self.scene.model.show_normals)
+        self._model(show_normals=SHOW_NORMALS[(k + 1) % len(SHOW_NORMALS)])
+
+    def toggle_flat_smooth(self) -> None:
+        """``f``: face normals (flat, slide 2) or vertex normals (smooth, slide 3), one click.
+
+        The drawn normals follow (face normals with flat, vertex normals with smooth, unless
+        both are shown); smooth goes back to the mode that was on before flat.
+        """
+        shading = self.scene.shading
+        flat = shading.mode != "flat"
+        if flat:
+            self.smooth_mode = shading.mode
+        self.scene.shading = dataclasses.replace(shading,
+                                                 mode="flat" if flat else self.smooth_mode)
+        show = self.scene.model.show_normals
+        if show != "both":
+            show = "face" if flat else "vertex"
+        self._model(show_normals=show)
+        self.message = ("flat: one normal per triangle, the cross product of two edges"
+                        if flat else "smooth: one normal per vertex, from the faces around it")
+
+    def pick_vertex(self, vertex: int | None) -> None:
+        """Draw the average, area and angle normals of ``vertex`` together (None: no pick)."""
+        # The GPU modules load only when needed: the command line imports this module first.
+        from pv112demo.gpu.normal_overlay import WEIGHTING_COLOR_NAMES
+
+        self._model(picked_vertex=-1 if vertex is None else int(vertex))
+        legend = ", ".join(f"{w} {WEIGHTING_COLOR_NAMES[w]}" for w in VERTEX_WEIGHTS)
+        self.message = ("no vertex picked" if vertex is None else
+                        f"vertex {vertex}'s normals: {legend}")
+
+    def pick_at(self, x: float, y: float, size: tuple[int, int],
+                scene: Scene | None = None) -> None:
+        """Double-click in a screen view: pick the vertex there (nothing near: no pick).
+
+        Args:
+            x: Pixel column in the view, from the left.
+            y: Pixel row, from the top.
+            size: The view's size in pixels.
+            scene: The scene the view shows (a compare panel's), by default the state's.
+        """
+        from pv112demo.gpu.normal_overlay import pick_vertex
+        from pv112demo.gpu.views import screen_camera
+
+        scene = scene or self.scene
+        view, projection = screen_camera(scene, size[0] / max(size[1], 1))
+        self.pick_vertex(pick_vertex(scene, view, projection, x, y, size))
+
+    def translate_model(self, dx: float, dy: float, view_height: float) -> None:
+        """Shift-drag in the screen view: move the model in the eye's plane with the mouse."""
+        cam = self.scene.camera
+        eye, center = np.asarray(cam.eye, dtype=float), np.asarray(cam.center, dtype=float)
+        f = center - eye
+        distance = float(np.linalg.norm(f))
+        f /= distance
+        s = np.cross(f, cam.up)
+        s /= np.linalg.norm(s)
+        u = np.cross(s, f)
+        # world units per pixel at the centre's distance: the model follows the mouse there
+        per_pixel = 2.0 * distance * math.tan(math.radians(cam.fovy) / 2.0) / max(view_height, 1)
+        t = np.asarray(self.scene.model.translation) + per_pixel * (dx * s - dy * u)
+        limit = fields.info("model.translation[0]").real
+        self._model(translation=tuple(float(min(max(c, limit.low), limit.high)) for c in t))
+
+    def scale_model(self, dx: float, dy: float, z: bool = False) -> None:
+        """Ctrl-drag: scale x (right: larger) and y (up: larger); with shift, z (up: larger).
+
+        Multiplicative, so a factor never crosses 0 (a mirror is typed or dragged in the
+        command window); each stays within the scene's range.
+        """
+        sx, sy, sz = self.scene.model.scale
+        if z:
+            sz *= math.exp(-dy * SCALE_PER_PIXEL)
+        else:
+            sx *= math.exp(dx * SCALE_PER_PIXEL)
+            sy *= math.exp(-dy * SCALE_PER_PIXEL)
+        k = SCALE_FACTOR
+
+        def clamp(x: float) -> float:
+            return math.copysign(min(max(abs(x), k.least), k.high), x)
+
+        self._model(scale=(clamp(sx), clamp(sy), clamp(sz)))
 
     def toggle_panel(self) -> None:
         """``p``: hide or show the panel."""
@@ -252,6 +395,22 @@ class AppState:
         self.scene.model = dataclasses.replace(self.scene.model,
                                                orientation=tuple(c / norm for c in q))
         self.changed()
+
+    def drag_screen_view(self, dx: float, dy: float, view_height: float, shift: bool = False,
+                         ctrl: bool = False) -> None:
+        """A drag in the screen view: rotate the model, or (modifiers) move or scale it.
+
+        Shift: move it; ctrl: scale x and y; ctrl + shift: scale z (the model transform's
+        three parts, README "Using the window").
+        """
+        if dx == 0 and dy == 0:
+            return
+        if ctrl:
+            self.scale_model(dx, dy, z=shift)
+        elif shift:
+            self.translate_model(dx, dy, view_height)
+        else:
+            self.rotate_model(dx, dy)
 
     def orbit(self, dx: float, dy: float) -> None:
         """World-view drag: orbit the outside camera."""
