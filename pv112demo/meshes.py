@@ -44,13 +44,13 @@ from typing import Any
 import numpy as np
 
 from pv112demo import normals as nrm
-from pv112demo.scene import SHAPES, Model
+from pv112demo.scene import FILE_NORMAL_MODES, SHAPE_NORMAL_MODES, SHAPES, Model
 
 #: File types :func:`load_mesh_file` reads (through trimesh).
 SUPPORTED_SUFFIXES = (".obj", ".stl", ".ply", ".off", ".glb", ".gltf")
-#: Normal modes for each kind of model (see ``scene.NORMAL_MODES``).
-SHAPE_NORMALS = ("auto", "analytic", "average", "area", "angle")
-FILE_NORMALS = ("auto", "average", "area", "angle", "file")
+#: Normal modes for each kind of model: the scene's (their one home).
+SHAPE_NORMALS = SHAPE_NORMAL_MODES
+FILE_NORMALS = FILE_NORMAL_MODES
 
 SOCCER_WHITE = (1.0, 1.0, 1.0, 1.0)
 SOCCER_BLACK = (0.1, 0.1, 0.1, 1.0)

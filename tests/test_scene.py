@@ -312,3 +312,17 @@ def test_model_transform_and_drawn_normals_load_and_save(tmp_path):
 ])
 def test_bad_model_transform_and_normals_are_one_line_errors(text, expected):
     assert expected in error_of(f"[model]\n{text}\n")
+
+
+@pytest.mark.parametrize("name", ["normal_matrix", "weighting"])
+def test_normals_lab_scenes_load_and_round_trip(name, tmp_path):
+    from pv112demo.meshes import WEIGHTING_VERTEX, check_picked_vertex, mesh_for_model
+
+    scene = load_scene(Path(__file__).parents[1] / "assets" / "scenes" / f"{name}.toml")
+    check_picked_vertex(scene.model, mesh_for_model(scene.model, scene.shading.mode))
+    save_scene(scene, tmp_path / "s.toml")
+    assert load_scene(tmp_path / "s.toml") == scene
+    if name == "weighting":
+        assert (scene.model.shape, scene.model.picked_vertex) == ("prism", WEIGHTING_VERTEX)
+    else:
+        assert scene.model.scale == (2.0, 0.5, 1.0) and scene.model.show_normals == "vertex"
