@@ -11,8 +11,11 @@ normals together, longer and on top of everything (slide 3 and what it leaves ou
 
 Each set is one instanced line draw (``shaders/normals.vert``): a per-instance buffer of
 (origin, normal) in model space, uploaded once per mesh, so moving a slider uploads nothing
-(100k triangles: 100k face normals, 2.4 MB, drawn as 200k line vertices). :func:`segments`
-computes the same segments in float64 on the CPU; the tests hold the shader to it.
+(100k triangles: 100k face normals, 2.4 MB, drawn as 200k line vertices; on llvmpipe such a
+set costs about three times the lit model's own render, on a GPU next to nothing; the views
+re-render only when the scene changes).
+:func:`segments` computes the same segments in float64 on the CPU; the tests hold the
+shader to it.
 """
 
 from __future__ import annotations
@@ -204,14 +207,16 @@ class NormalOverlay:
         prog, ctx = self.program, self.ctx
         prog["model"].write(gl_bytes(m))
         prog["view_projection"].write(gl_bytes(projection @ view))
-        ctx.enable(moderngl.DEPTH_TEST | moderngl.BLEND)
+        ctx.enable(moderngl.DEPTH_TEST)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
         try:
             for which in sets:
                 inst = self.instances(mesh, which)
                 color = FACE_COLOR if which == "face" else VERTEX_COLOR
                 if right is not None:  # the right ones, faint, beside the scene's wrong ones
+                    ctx.enable(moderngl.BLEND)  # only here: blending costs llvmpipe ~10 %
                     self._lines(inst, right, model.normal_length, RIGHT_FAINT)
+                    ctx.disable(moderngl.BLEND)
                 self._lines(inst, nm, model.normal_length, color)
             if picked:
                 # On top, wide: the one vertex the weighting is about must never hide.
