@@ -271,7 +271,11 @@ class Material:
 
 @dataclass
 class Model:
-    """What is drawn: a built-in shape or a mesh file, and how its normals are made."""
+    """What is drawn: a built-in shape or a mesh file, where (T R S), and its normals.
+
+    How the normals are made (``normals``), transformed (``normal_matrix``: right or the
+    classic mistake, slide 5) and drawn (``show_normals``, ``picked_vertex``).
+    """
 
     shape: str = _f("torus", Choice(tuple(SHAPES)), "a built-in shape")
     path: str | None = _f(None, OptionalText("a path to an OBJ, STL, PLY, OFF or GLB file"),
