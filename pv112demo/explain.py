@@ -33,6 +33,7 @@ from pv112demo.meshes import Mesh, mesh_key
 from pv112demo.normals import model_transform
 from pv112demo.scene import TERMS, Scene
 from pv112demo.shading import light_in_world, shade, specular_factor
+from pv112demo.transforms import is_mirror
 
 #: How each term is called in the explanation (and by the keys 1..5 in the window).
 TERM_LABELS = {"emission": "emission", "global_ambient": "global ambient",
@@ -143,14 +144,16 @@ def surface_point(scene: Scene, mesh: Mesh, position: np.ndarray, normal: np.nda
 def anchored_point(scene: Scene, mesh: Mesh, anchor: Anchor) -> SurfacePoint:
     """An anchored point through the scene's current model transform (as the vertex shader).
 
-    Facing: the triangle's winding as the eye sees it now (counter-clockwise is front).
+    Facing: the triangle's winding as the eye sees it now (counter-clockwise is front; a
+    mirroring model matrix turns that around, as the renderer's front face does).
     """
     _, corners, corner_normals, corner_colors = _corners(scene, mesh, anchor.triangle)
     w = np.asarray(anchor.weights)
     position = w @ corners
     normal = w @ corner_normals
     to_eye = np.asarray(scene.camera.eye, float) - position
-    front = bool(np.cross(corners[1] - corners[0], corners[2] - corners[0]) @ to_eye >= 0.0)
+    ccw = bool(np.cross(corners[1] - corners[0], corners[2] - corners[0]) @ to_eye >= 0.0)
+    front = ccw != is_mirror(model_transform(scene.model)[0])
     color = w @ corner_colors if corner_colors is not None else None
     return SurfacePoint(position, normal, front, color, anchor, corners, corner_normals,
                         corner_colors, from_draw=False)

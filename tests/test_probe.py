@@ -285,3 +285,30 @@ def test_terms_flag_and_the_components_view(tmp_path):
     for a, b in ((0, 1), (1, 2), (0, 2)):
         assert np.abs(panels[a] - panels[b]).max() > 30
     assert (c[:label, :, :3] > 180).any(axis=2).sum() > 80  # four labels
+
+
+@pytest.mark.parametrize("normal_matrix", ["inverse_transpose", "model"])
+def test_the_probe_reads_the_draws_transform_scale_mirror_and_normal_matrix(headless,
+                                                                           normal_matrix):
+    """A mirrored, stretched, moved sphere: the probed point is on that ellipsoid, its normal
+    is what the chosen normal matrix gives, and following it keeps its facing."""
+    from pv112demo.explain import anchored_point
+
+    scene = demo()
+    scene.shading.mode = "phong"
+    scene.model = dataclasses.replace(scene.model, shape="sphere", scale=(-0.9, 0.6, 0.8),
+                                      translation=(0.1, -0.1, 0.0),
+                                      normal_matrix=normal_matrix)
+    covered = np.any(headless.render(scene, "screen", SIZE)[..., :3] != 51, axis=2)
+    pixels = interior_pixels(covered, 30, seed=9)
+    m, nm = model_transform(scene.model)
+    mesh = drawn_mesh(headless.renderer, scene)
+    for ex in headless.explain(scene, SIZE, pixels):
+        assert ex.hit and ex.front  # a mirror keeps its outside the front (cw declared front)
+        obj = np.linalg.solve(m[:3, :3], ex.position - m[:3, 3])
+        assert abs(np.linalg.norm(obj) - 1.0) < 2e-4  # on the unit sphere in object space
+        want = nm @ (obj / np.linalg.norm(obj))
+        assert np.allclose(ex.normal, want / np.linalg.norm(want), atol=2e-3)
+        assert np.abs(ex.drawn - ex.color[:3] * 255).max() <= 1.0
+        followed = anchored_point(scene, mesh, ex.anchor)
+        assert followed.front and np.allclose(followed.position, ex.position, atol=1e-5)

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
+from pv112demo.gpu.normal_overlay import NormalOverlay
 from pv112demo.gpu.programs import (
     UNLIT_MODES,
     FeatureKey,
@@ -21,9 +22,9 @@ from pv112demo.gpu.programs import (
     set_lighting_uniforms,
 )
 from pv112demo.meshes import Mesh, mesh_for_model, mesh_key
-from pv112demo.normals import model_transform
+from pv112demo.normals import model_normal_matrix
 from pv112demo.scene import Scene
-from pv112demo.transforms import gl_bytes
+from pv112demo.transforms import gl_bytes, is_mirror, model_matrix
 
 #: Interleaved vertex layout: position, normal, colour (white where the mesh has none).
 VERTEX_FORMAT = "3f 3f 4f"
@@ -84,12 +85,14 @@ class Renderer:
 
     Attributes:
         programs: The compile cache (one program per feature key).
+        normal_overlay: The drawn normals (``model.show_normals``, ``model.picked_vertex``).
     """
 
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
         self.programs = ProgramCache(ctx)
         self._meshes: dict[_MeshKey, GpuMesh] = {}
+        self.normal_overlay = NormalOverlay(ctx)
 
     def gpu_mesh(self, scene: Scene, flat: bool = False) -> GpuMesh:
         """The scene model's mesh on the GPU (unindexed with face normals for flat shading)."""
@@ -122,7 +125,7 @@ class Renderer:
         """Draw the model into the bound framebuffer.
 
         Args:
-            scene: The scene (model, orientation, lights, materials, shading mode).
+            scene: The scene (model and its transform, lights, materials, shading mode).
             view: 4x4 world-to-eye matrix of the camera looking.
             projection: 4x4 projection of that camera.
             mode: Override the shading mode ("gbuffer", "constant" for tests and benchmarks).
@@ -135,20 +138,32 @@ class Renderer:
         mode = mode or scene.shading.mode
         key = self.key_for(scene, mode, general)
         prog = self.programs.get(key)
-        m, nm = model_transform(scene.model)
+        m = model_matrix(scene.model)
         prog["model"].write(gl_bytes(m))
         if "normal_matrix" in prog:
-            prog["normal_matrix"].write(np.ascontiguousarray(nm.T, "f4").tobytes())
+            prog["normal_matrix"].write(gl_bytes(model_normal_matrix(scene.model, m)))
         prog["view_projection"].write(gl_bytes(projection @ view))
         if "constant_color" in prog:
             prog["constant_color"].value = tuple(constant_color)
         set_lighting_uniforms(prog, scene, key)
-        self.gpu_mesh(scene, flat=self.flat_mesh(scene, mode)).vao(prog).render(moderngl.TRIANGLES)
+        vao = self.gpu_mesh(scene, flat=self.flat_mesh(scene, mode)).vao(prog)
+        # A mirror turns the outside's counter-clockwise triangles clockwise on screen: they
+        # stay the front faces (front material, culling) by declaring clockwise the front.
+        self.ctx.front_face = "cw" if is_mirror(m) else "ccw"
+        try:
+            vao.render(moderngl.TRIANGLES)
+        finally:
+            self.ctx.front_face = "ccw"
         return key
 
+    def draw_normals(self, scene: Scene, view: np.ndarray, projection: np.ndarray) -> int:
+        """Draw the normals the scene asks to see (after the model); returns how many."""
+        return self.normal_overlay.draw(scene, view, projection)
+
     def release(self) -> None:
-        """Free programs and meshes."""
+        """Free programs, meshes and the drawn normals."""
         for gm in self._meshes.values():
             gm.release()
         self._meshes.clear()
         self.programs.release()
+        self.normal_overlay.release()
