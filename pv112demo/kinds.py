@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import sys
 from dataclasses import dataclass
 from typing import Any
 
@@ -19,20 +20,70 @@ from typing import Any
 COORD_LIMIT = 1.0e6
 #: Upper limit of each attenuation coefficient.
 ATTENUATION_LIMIT = 1.0e6
+#: The largest integer a float64 holds (about 1.8e308): a TOML integer beyond it is refused.
+FLOAT_MAX_INT = int(sys.float_info.max)
+
+#: The longest text a message quotes of one value (a string, a path, a list): a file can hold
+#: a 50 MB string, and a message is one short line.
+SHOW_LIMIT = 80
+#: Integers with more digits than this are described, not written out (Python refuses to
+#: write those of more than 4300 digits at all, and no scene value needs more than a few).
+SHOW_DIGITS = 30
 
 
+def printable(text: str, limit: int = SHOW_LIMIT) -> str:
+    r"""``text`` safe for a one-line message: controls escaped, at most ``limit`` characters.
 
-def show(value: Any) -> str:
-    """A value as TOML would write it, for messages."""
+    Control characters, line and paragraph separators and bytes that were not UTF-8 (a file
+    name's surrogate escapes) are written as ``\xNN`` / ``\uNNNN``; a longer text keeps its
+    beginning and end around "...".
+    """
+    out = []
+    for ch in text:
+        code = ord(ch)
+        if ch.isprintable() or ch == " ":
+            out.append(ch)
+        elif 0xDC80 <= code <= 0xDCFF:  # a byte os.fsdecode could not decode
+            out.append(f"\\x{code - 0xDC00:02x}")
+        elif code < 0x100:
+            out.append(f"\\x{code:02x}")
+        elif code < 0x10000:
+            out.append(f"\\u{code:04x}")
+        else:
+            out.append(f"\\U{code:08x}")
+    if len(out) > limit:
+        head = max(1, (limit * 2) // 3)
+        tail = max(1, limit - head - 3)
+        out = [*out[:head], "...", *out[-tail:]]
+    return "".join(out)
+
+
+def show(value: Any, limit: int = SHOW_LIMIT, _depth: int = 0) -> str:
+    """A value as TOML would write it, for messages: one line, at most about ``limit`` long."""
     if isinstance(value, bool):
         return "true" if value else "false"
+    if isinstance(value, int) and abs(value) >= 10**SHOW_DIGITS:
+        digits = int(abs(value).bit_length() * math.log10(2)) + 1
+        return f"<an integer of about {digits} digits>"
     if isinstance(value, str):
-        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        quoted = value[: limit + 1].replace("\\", "\\\\").replace('"', '\\"')
+        if len(value) > limit:
+            return f'"{printable(quoted[:limit], limit)}..." ({len(value)} characters)'
+        return f'"{printable(quoted, 2 * limit)}"'
     if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(show(v) for v in value) + "]"
+        if _depth >= 3 and value:  # arrays nested thousands deep are legal TOML
+            return "[...]"
+        parts, length = [], 0
+        for v in value:
+            text = show(v, limit, _depth + 1)
+            length += len(text) + 2
+            if length > limit and parts:
+                return "[" + ", ".join(parts) + f", ... ({len(value)} elements)]"
+            parts.append(text)
+        return "[" + ", ".join(parts) + "]"
     if isinstance(value, dict):
         return "{...}"
-    return repr(value)
+    return printable(repr(value), limit)
 
 
 class KindError(Exception):
@@ -48,6 +99,8 @@ def _number(x: Any, allowed: str) -> float:
     # bool is an int in Python; `true` where a number belongs is a mistake, not 1.0.
     if isinstance(x, bool) or not isinstance(x, (int, float)):
         raise KindError("not a number", allowed)
+    if isinstance(x, int) and abs(x) > FLOAT_MAX_INT:
+        raise KindError("too large for a float (TOML allows integers no float holds)", allowed)
     if isinstance(x, float) and math.isnan(x):
         raise KindError("NaN is not a value", allowed)
     if isinstance(x, float) and math.isinf(x):

@@ -16,8 +16,8 @@ import dataclasses
 import difflib
 import math
 import os
+import re
 import sys
-import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -46,14 +46,32 @@ from pv112demo.kinds import (
     Real,
     Slider,
     fmt,
+    printable,
     show,
 )
 from pv112demo.materials import presets
+from pv112demo.userfiles import (
+    UserFileError,
+    display_path,
+    read_user_file,
+    size_text,
+    user_path,
+    write_user_file,
+)
 
 Vec3 = tuple[float, float, float]
 Vec4 = tuple[float, float, float, float]
 
 MAX_LIGHTS = 8
+#: The largest scene file read (or TOML text parsed): a full scene with eight lights is about
+#: 4 KiB; the limit keeps a 50 MB string or a million-element array from being parsed at all.
+SCENE_FILE_LIMIT = 1 << 20
+#: The most digits a run of digits in a scene may have: no value needs more than 17, and
+#: Python's ``int()`` of a very long one takes seconds (tomllib calls it on every integer).
+SCENE_DIGITS_LIMIT = 1000
+#: The largest far / near ratio of the camera: beyond it a 24-bit depth buffer (and float32
+#: vertex arithmetic) cannot tell the model from the far plane, and the view would be blank.
+DEPTH_RATIO_LIMIT = 2.0e5
 
 SHADING_MODES = ("gouraud", "phong", "flat", "toon")
 SPECULAR_MODELS = ("blinn", "phong")
@@ -151,12 +169,15 @@ class Camera:
                       Slider(-10.0, 10.0, 0.01))
     up: Vec3 = _f((0.0, 1.0, 0.0), VEC3, "gluLookAt up: which way is up on screen",
                   Slider(-2.0, 2.0, 0.01))
-    fovy: float = _f(60.0, Real(0.0, 180.0, low_open=True, high_open=True),
+    # Below 0.001 degrees the projection's scale (1 / tan(fovy / 2)) heads for float32's
+    # overflow (at 5e-324 it is infinite): a blank view, not a narrower lens.
+    fovy: float = _f(60.0, Real(1.0e-3, 180.0, high_open=True),
                      "gluPerspective fovy: vertical field of view, degrees",
                      Slider(5.0, 170.0, 1.0, "%.1f deg"))
-    near: float = _f(0.5, Real(0.0, COORD_LIMIT, low_open=True), "near clipping plane distance",
+    # far / near is limited too (DEPTH_RATIO_LIMIT, see camera_problem).
+    near: float = _f(0.5, Real(1.0e-6, COORD_LIMIT), "near clipping plane distance",
                      Slider(0.01, 100.0, 0.01))
-    far: float = _f(8.0, Real(0.0, COORD_LIMIT, low_open=True), "far clipping plane distance",
+    far: float = _f(8.0, Real(1.0e-6, COORD_LIMIT), "far clipping plane distance",
                     Slider(0.01, 100.0, 0.01))
 
 
@@ -397,12 +418,11 @@ class _Reader:
         return SceneError(f"{self.name}: {key} = {show(value)}: {problem} (allowed: {allowed})")
 
     def unknown(self, key: str, where: str, allowed: Sequence[str]) -> SceneError:
-        close = difflib.get_close_matches(key, allowed, n=1)
+        close = difflib.get_close_matches(key[:100], allowed, n=1)
         hint = f"; did you mean '{close[0]}'?" if close else ""
         table = f" in [{where}]" if where else ""
-        return SceneError(
-            f"{self.name}: unknown key '{key}'{table}{hint} (allowed: {', '.join(allowed)})"
-        )
+        return SceneError(f"{self.name}: unknown key '{printable(key)}'{table}{hint} "
+                          f"(allowed: {', '.join(allowed)})")
 
     def table(self, cls: type, data: Any, where: str, defaults: dict[str, Any] | None = None,
               extra: tuple[str, ...] = ()) -> tuple[Any, dict[str, Any]]:
@@ -461,11 +481,20 @@ class _Reader:
                 for i, item in enumerate(raw)
             ]
         scene = Scene(**parts)
-        if scene.model.path is not None and self.base_dir is not None:
-            path = Path(scene.model.path).expanduser()
-            if not path.is_absolute():
-                path = self.base_dir / path
-            scene.model.path = str(path.resolve())
+        if scene.model.path is not None:
+            try:
+                path = user_path(scene.model.path)
+            except UserFileError as e:
+                problem = str(e).split(": ", 1)[-1]
+                raise self.fail("model.path", scene.model.path, problem,
+                                "a path to a mesh file") from None
+            if self.base_dir is not None:
+                if not path.is_absolute():
+                    path = self.base_dir / path
+                try:
+                    scene.model.path = str(path.resolve())
+                except (OSError, RuntimeError):  # a link loop: reading the mesh says so
+                    scene.model.path = os.path.abspath(path)
         self.check(scene, shape_given="shape" in doc.get("model", {}))
         return scene
 
@@ -529,6 +558,10 @@ def camera_problem(cam: Camera) -> tuple[str, Any, str, str] | None:
                 "a vector not parallel to center - eye")
     if cam.far <= cam.near:
         return "camera.far", cam.far, f"is not beyond near ({fmt(cam.near)})", "far > near"
+    if cam.far > DEPTH_RATIO_LIMIT * cam.near:
+        return ("camera.far", cam.far,
+                f"is {fmt(cam.far / cam.near)} times near ({fmt(cam.near)}): the depth buffer "
+                "cannot resolve that", f"far at most {fmt(DEPTH_RATIO_LIMIT)} x near")
     return None
 
 
@@ -539,6 +572,9 @@ def _toml_error_line(err: Exception) -> str:
         lineno = text.split("(at line ", 1)[1].split(",", 1)[0].split(")", 1)[0]
     msg = text.split(" (at line ")[0]
     return f"line {lineno}: {msg}" if lineno is not None else msg
+
+
+_LONG_DIGITS = re.compile(rf"[0-9_]{{{SCENE_DIGITS_LIMIT + 1},}}")
 
 
 def loads_scene(text: str, name: str = "<scene>", base_dir: str | Path | None = None) -> Scene:
@@ -555,10 +591,24 @@ def loads_scene(text: str, name: str = "<scene>", base_dir: str | Path | None = 
     Raises:
         SceneError: with a one-line message naming the key, value and what is allowed.
     """
+    if len(text) > SCENE_FILE_LIMIT:
+        raise SceneError(f"{name}: {len(text)} characters; a scene is at most "
+                         f"{size_text(SCENE_FILE_LIMIT)}")
+    digits = _LONG_DIGITS.search(text)
+    if digits is not None:
+        line = text.count("\n", 0, digits.start()) + 1
+        raise SceneError(f"{name}: line {line}: a number of more than {SCENE_DIGITS_LIMIT} "
+                         "digits (no scene value needs more than 17)")
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
-        raise SceneError(f"{name}: TOML syntax error at {_toml_error_line(e)}") from None
+        raise SceneError(f"{name}: TOML syntax error at "
+                         f"{printable(_toml_error_line(e), 200)}") from None
+    except RecursionError:
+        raise SceneError(f"{name}: arrays or tables nested too deeply for the TOML reader "
+                         "(a scene nests at most 2 deep)") from None
+    except (ValueError, MemoryError) as e:  # tomllib passes on int() / float() errors
+        raise SceneError(f"{name}: cannot read the TOML: {printable(str(e))}") from None
     return _Reader(name, Path(base_dir) if base_dir is not None else None).scene(doc)
 
 
@@ -574,20 +624,17 @@ def load_scene(path: str | Path) -> Scene:
     Raises:
         SceneError: a missing or unreadable file, bad TOML, or any invalid value.
     """
-    path = Path(path)
     try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise SceneError(f"{path}: no such scene file") from None
-    except IsADirectoryError:
-        raise SceneError(f"{path}: is a directory, not a scene file") from None
-    except OSError as e:
-        raise SceneError(f"{path}: cannot read: {e.strerror}") from None
+        path = user_path(path)
+        raw = read_user_file(path, "scene file", SCENE_FILE_LIMIT)
+    except UserFileError as e:
+        raise SceneError(str(e)) from None
+    name = display_path(path)
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as e:
-        raise SceneError(f"{path}: not UTF-8 text (byte {e.start})") from None
-    return loads_scene(text, str(path), path.parent.resolve())
+        raise SceneError(f"{name}: not UTF-8 text (byte {e.start})") from None
+    return loads_scene(text, name, path.parent.resolve())
 
 
 def validate_scene(scene: Scene, name: str = "scene") -> Scene:
@@ -682,29 +729,42 @@ def dumps_scene(scene: Scene, base_dir: str | Path | None = None) -> str:
 
 
 def save_scene(scene: Scene, path: str | Path, overwrite: bool = False) -> Path:
-    """Write a scene file atomically (a half-written file never replaces a good one).
+    """Write a scene file atomically (see :func:`pv112demo.userfiles.write_user_file`).
+
+    What would not load back is refused before anything is written: the text is parsed by
+    the same reader as a file (a NaN, a ninth light, a path with control characters all
+    fail here, naming the key).
 
     Args:
         scene: The scene.
         path: Target ``.toml`` file.
-        overwrite: Replace an existing file; without it an existing file is an error.
+        overwrite: Replace an existing file; without it an existing file (or one that appears
+            while saving) is an error and is kept.
 
     Returns:
         The path written.
 
     Raises:
-        SceneError: the file exists and ``overwrite`` is false, or it cannot be written.
+        SceneError: the scene is not valid, the file exists and ``overwrite`` is false, or it
+            cannot be written (nothing is left behind).
     """
-    path = Path(path)
-    if path.exists() and not overwrite:
-        raise SceneError(f"{path}: exists; not overwritten (choose another name or overwrite)")
-    text = dumps_scene(scene, path.parent.resolve())
     try:
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except OSError as e:
-        raise SceneError(f"{path}: cannot write: {e.strerror}") from None
-    return path
+        path = user_path(path)
+        folder = path.parent.resolve()
+    except UserFileError as e:
+        raise SceneError(str(e)) from None
+    except (OSError, RuntimeError) as e:
+        raise SceneError(f"{display_path(path)}: cannot write: {e}") from None
+    name = display_path(path)
+    text = dumps_scene(scene, folder)
+    try:
+        data = text.encode("utf-8")
+    except UnicodeEncodeError as e:  # a file name that was not UTF-8 (surrogate escapes)
+        raise SceneError(f"{name}: not saved: {printable(text[max(0, e.start - 40):e.end])} "
+                         "is not UTF-8 text, which TOML needs") from None
+    loads_scene(text, f"{name} (not saved)", folder)
+    try:
+        return write_user_file(path, data, "scene file", overwrite=overwrite)
+    except UserFileError as e:
+        raise SceneError(str(e)) from None
 

@@ -211,7 +211,7 @@ def test_values_out_of_range():
     msg = error_of("[[lights]]\nspot_exponent = 129\n")
     assert "lights[0].spot_exponent = 129: out of range (allowed: 0..128)" in msg
     msg = error_of("[camera]\nfovy = 180\n")
-    assert "camera.fovy = 180: out of range (allowed: greater than 0 and less than 180)" in msg
+    assert "camera.fovy = 180: out of range (allowed: at least 0.001 and less than 180)" in msg
 
 
 def test_nan_and_infinity():
