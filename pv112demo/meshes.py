@@ -35,6 +35,9 @@ Meshes are immutable: the dataclass is frozen and every array is read-only, beca
 from __future__ import annotations
 
 import functools
+import io
+import os
+import struct
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -42,10 +45,26 @@ from typing import Any
 import numpy as np
 
 from pv112demo import normals as nrm
+from pv112demo.kinds import printable
 from pv112demo.scene import SHAPES, Model
+from pv112demo.userfiles import (
+    UserFileError,
+    display_path,
+    read_user_file,
+    size_text,
+    stat_user_file,
+    user_path,
+)
 
 #: File types :func:`load_mesh_file` reads (through trimesh).
 SUPPORTED_SUFFIXES = (".obj", ".stl", ".ply", ".off", ".glb", ".gltf")
+#: The most triangles a mesh file may have: a 2-million-triangle file loads in seconds and
+#: draws interactively on llvmpipe only with per-vertex lighting; far beyond that a file is
+#: refused (simplify it first) rather than exhausting memory.
+MESH_TRIANGLE_LIMIT = 4_000_000
+#: The largest mesh file (or file it refers to, an MTL or a glTF buffer) read: an OBJ of
+#: MESH_TRIANGLE_LIMIT triangles is about 250 MB.
+MESH_FILE_LIMIT = 512 << 20
 #: Normal modes for each kind of model (see ``scene.NORMAL_MODES``).
 SHAPE_NORMALS = ("auto", "analytic", "average", "area", "angle")
 FILE_NORMALS = ("auto", "average", "area", "angle", "file")
@@ -164,8 +183,40 @@ def weld(vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     scale = max(1.0, float(np.abs(v).max()))  # unitized meshes: 1, so the quantum is absolute
     with np.errstate(under="ignore"):
         key = np.rint(v * (1.0 / (WELD_QUANTUM * scale))).astype(np.int64)
-    _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
-    return v[first], inverse.reshape(-1)
+    first, inverse = _unique_rows(key)
+    return v[first], inverse
+
+
+def _mix(h: np.ndarray) -> np.ndarray:
+    """A 64-bit finalizer (splitmix64's): scrambles every bit into every other."""
+    h = h ^ (h >> np.uint64(31))
+    h = h * np.uint64(0xBF58476D1CE4E5B9)
+    return h ^ (h >> np.uint64(29))
+
+
+def _unique_rows(key: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(index of each distinct row's first occurrence, inverse), as np.unique(axis=0).
+
+    np.unique sorts the rows as opaque 24-byte records, which takes most of a large mesh's
+    load time (6 million rows: 5 s); sorting one 64-bit hash per row is several times faster.
+    The hash only groups: rows are compared afterwards, and a collision falls back to
+    np.unique. (The hash mixes non-linearly: a linear one, e.g. x * A ^ y * B ^ z * C,
+    collides on symmetric meshes such as the torus.) Distinct rows come in hash order.
+    """
+    k = np.ascontiguousarray(key, dtype=np.int64).view(np.uint64)
+    a, b = np.uint64(0x9E3779B97F4A7C15), np.uint64(0xC2B2AE3D27D4EB4F)
+    h = _mix((_mix(k[:, 0] * a) + k[:, 1]) * b + k[:, 2])  # uint64 arithmetic wraps
+    order = np.argsort(h, kind="stable")  # stable: each group's first index is its smallest
+    hs = h[order]
+    new = np.empty(len(h), dtype=bool)
+    new[0] = True
+    np.not_equal(hs[1:], hs[:-1], out=new[1:])
+    inverse = np.empty(len(h), dtype=np.int64)
+    inverse[order] = np.cumsum(new) - 1
+    first = order[new]
+    if not np.array_equal(key[first][inverse], key):
+        _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    return first, inverse.reshape(-1)
 
 
 def welded_vertex_normals(vertices: np.ndarray, faces: np.ndarray,
@@ -686,9 +737,66 @@ def build_shape(shape: str, tessellation: tuple[int, ...] | None = None) -> Mesh
 # --------------------------------------------------------------------------------------------
 
 
-def _reason(e: BaseException) -> str:
+def _reason(e: BaseException, kind: str) -> str:
+    """What trimesh's exception means, or its first line where that is clear enough.
+
+    trimesh fails on a damaged file with whatever its parser hit (an IndexError, a failed
+    unpack, a missing optional module it would use for some other variant of the format):
+    those say nothing about the file, so the message says what they mean.
+    """
     text = str(e).strip().splitlines()
-    return text[0] if text and text[0] else type(e).__name__
+    first = text[0] if text and text[0] else type(e).__name__
+    if isinstance(e, ImportError) or "No module named" in first:
+        return (f"not a {kind} file it can read (trimesh wanted an optional module for it: "
+                f"{printable(first, 60)})")
+    if isinstance(e, (IndexError, struct.error)) or "unpack" in first:
+        return f"not a valid {kind} file (truncated or damaged?)"
+    if isinstance(e, (FileNotFoundError, UserFileError)):
+        return f"a file it refers to cannot be read: {printable(first, 100)}"
+    return printable(first, 120)
+
+
+def _obj_zero_index_line(data: bytes) -> int | None:
+    """The line (1-based) of the first OBJ face using vertex index 0, or None.
+
+    OBJ counts vertices from 1 (negative indices count back from the last): a 0 is an error
+    that trimesh silently turns into another face. Vectorized, as a file can have millions
+    of faces: a " 0" token followed by a separator, on a line that starts with "f ".
+    """
+    a = np.frombuffer(data + b"\n", dtype=np.uint8)
+    blank = (a == ord(" ")) | (a == ord("\t"))
+    after = blank | (a == ord("/")) | (a == ord("\n")) | (a == ord("\r"))
+    zeros = np.flatnonzero(blank[:-2] & (a[1:-1] == ord("0")) & after[2:]) + 1
+    if not len(zeros):
+        return None
+    newlines = np.flatnonzero(a == ord("\n"))
+    line = np.searchsorted(newlines, zeros)  # newlines before each zero: its line - 1
+    starts = np.where(line > 0, newlines[np.maximum(line - 1, 0)] + 1, 0)
+    face = (a[starts] == ord("f")) & blank[np.minimum(starts + 1, len(a) - 1)]
+    hits = line[face]
+    return int(hits[0]) + 1 if len(hits) else None
+
+
+def _precheck(data: bytes, suffix: str, name: str) -> None:
+    """Problems a file's bytes show before trimesh parses them (faster, and clearer)."""
+    if not data:
+        raise MeshError(f"{name}: empty mesh: cannot read anything from a file of 0 bytes")
+    if suffix == ".obj":
+        line = _obj_zero_index_line(data)
+        if line is not None:
+            raise MeshError(f"{name}: line {line}: face index 0 (OBJ counts vertices from 1)")
+    elif suffix == ".stl" and len(data) >= 84 and not (
+            data[:5].lower() == b"solid" and b"facet" in data[:4096]):
+        count = struct.unpack_from("<I", data, 80)[0]
+        if count > MESH_TRIANGLE_LIMIT:
+            raise MeshError(f"{name}: {count} triangles; at most {MESH_TRIANGLE_LIMIT} "
+                            "(simplify the mesh first)")
+        if len(data) < 84 + 50 * count:
+            raise MeshError(f"{name}: truncated binary STL: its header says {count} triangles "
+                            f"({size_text(84 + 50 * count)}), the file has "
+                            f"{size_text(len(data))}")
+    elif suffix == ".glb" and len(data) < 20:
+        raise MeshError(f"{name}: not a valid GLB file ({len(data)} bytes; truncated?)")
 
 
 def _material_color(material: Any) -> np.ndarray | None:
@@ -762,16 +870,42 @@ def _part(geom: Any, transform: np.ndarray | None, name: str) -> _Part:
     return _Part(v, f, n, colors)
 
 
-def _read_parts(path: Path, name: str) -> list[_Part]:
+def _resolver(folder: Path) -> Any:
+    """The resolver trimesh reads the files a mesh refers to (MTL, textures, glTF buffers).
+
+    It reads them as the mesh itself is read (regular files only, never blocking, at most
+    MESH_FILE_LIMIT), inside the mesh's folder as trimesh allows.
+    """
+    from trimesh.resolvers import FilePathResolver
+
+    class SafeResolver(FilePathResolver):
+        def get(self, name: str) -> bytes:
+            for candidate in (name.strip(), name.strip().lstrip("/"), os.path.split(name)[-1]):
+                try:
+                    path = self.absolute(candidate)
+                except ValueError:
+                    continue
+                if path.exists():
+                    return read_user_file(path, "file a mesh refers to", MESH_FILE_LIMIT)
+            self.absolute(name)  # raises trimesh's clear error for a name outside the folder
+            raise FileNotFoundError(name)
+
+    return SafeResolver(str(folder) + os.sep)
+
+
+def _read_parts(data: bytes, path: Path, name: str) -> list[_Part]:
     import trimesh
 
+    kind = path.suffix.lstrip(".").upper()
+    _precheck(data, path.suffix.lower(), name)
     try:
         # trimesh's own arithmetic on arbitrary input is none of ours to police: its result
         # is checked below (finite, in range).
         with np.errstate(all="ignore"):
-            loaded = trimesh.load(str(path), process=False)
+            loaded = trimesh.load(io.BytesIO(data), file_type=path.suffix.lower().lstrip("."),
+                                  resolver=_resolver(path.parent), process=False)
     except Exception as e:  # trimesh raises anything (ValueError, IndexError, struct.error...)
-        raise MeshError(f"{name}: cannot read: {_reason(e)}") from None
+        raise MeshError(f"{name}: cannot read: {_reason(e, kind)}") from None
     if isinstance(loaded, trimesh.Scene):
         items = []
         for node in loaded.graph.nodes_geometry:
@@ -780,6 +914,10 @@ def _read_parts(path: Path, name: str) -> list[_Part]:
     else:
         items = [(loaded, None)]
     parts, others = [], []
+    triangles = sum(len(g.faces) for g, _ in items if isinstance(g, trimesh.Trimesh))
+    if triangles > MESH_TRIANGLE_LIMIT:
+        raise MeshError(f"{name}: {triangles} triangles; at most {MESH_TRIANGLE_LIMIT} "
+                        "(simplify the mesh first)")
     for geom, transform in items:
         if isinstance(geom, trimesh.Trimesh):
             if len(geom.faces):
@@ -794,8 +932,7 @@ def _read_parts(path: Path, name: str) -> list[_Part]:
     if not parts:
         if others:
             raise MeshError(f"{name}: no triangles ({others[0]})")
-        raise MeshError(f"{name}: empty mesh (nothing read; not a valid "
-                        f"{path.suffix.lstrip('.').upper()} file?)")
+        raise MeshError(f"{name}: empty mesh (nothing read; not a valid {kind} file?)")
     return parts
 
 
@@ -822,21 +959,25 @@ def load_mesh_file(path: str | Path, normals: str = "auto") -> Mesh:
         MeshError: one line naming the file: missing, unsupported type, unreadable, empty,
             no triangles, non-finite coordinates, zero extent, or no normals for "file".
     """
-    path = Path(path)
-    name = str(path)
+    try:
+        path = user_path(path)
+    except UserFileError as e:
+        raise MeshError(str(e)) from None
+    name = display_path(path)
     if normals not in FILE_NORMALS:
         hint = " (a mesh file has no analytic normals)" if normals == "analytic" else ""
         raise MeshError(f"{name}: normals = '{normals}' is not allowed for a file{hint} "
                         f"(allowed: {', '.join(FILE_NORMALS)})")
     suffix = path.suffix.lower()
     if suffix not in SUPPORTED_SUFFIXES:
-        raise MeshError(f"{name}: unsupported file type '{path.suffix or '(none)'}' "
-                        f"(supported: {', '.join(SUPPORTED_SUFFIXES)})")
-    if not path.exists():
-        raise MeshError(f"{name}: no such file")
-    if path.is_dir():
-        raise MeshError(f"{name}: is a directory, not a mesh file")
-    parts = _read_parts(path, name)
+        raise MeshError(f"{name}: unsupported file type '{printable(path.suffix, 20) or '(none)'}'"
+                        f" (supported: {', '.join(SUPPORTED_SUFFIXES)})")
+    try:
+        data = read_user_file(path, "mesh file", MESH_FILE_LIMIT)
+    except UserFileError as e:
+        raise MeshError(str(e)) from None
+    parts = _read_parts(data, path, name)
+    del data
     offsets = np.cumsum([0] + [len(p.vertices) for p in parts])
     v = np.concatenate([p.vertices for p in parts])
     f = np.concatenate([p.faces + o for p, o in zip(parts, offsets[:-1], strict=True)])
@@ -908,14 +1049,11 @@ def mesh_for_model(model: Model, mode: str = "gouraud") -> Mesh:
                             f"built-in shape (allowed: {', '.join(SHAPE_NORMALS)})")
         tess = tuple(int(t) for t in model.tessellation_or_default(mode))
         return _shape_cached(model.shape, tess, model.normals)
-    path = Path(model.path).expanduser()
     try:
-        st = path.stat()
-    except FileNotFoundError:
-        raise MeshError(f"{path}: no such file") from None
-    except OSError as e:
-        raise MeshError(f"{path}: cannot read: {e.strerror}") from None
-    return _file_cached(str(path.resolve()), st.st_mtime_ns, st.st_size, model.normals)
+        path, st = stat_user_file(model.path, "mesh file")
+    except UserFileError as e:
+        raise MeshError(str(e)) from None
+    return _file_cached(str(path), st.st_mtime_ns, st.st_size, model.normals)
 
 
 def clear_cache() -> None:

@@ -711,7 +711,7 @@ def test_bad_files(tmp_path, filename):
 
 
 def test_missing_file_and_directory(tmp_path):
-    with pytest.raises(mh.MeshError, match=r"nope\.obj: no such file"):
+    with pytest.raises(mh.MeshError, match=r"nope\.obj: no such (mesh )?file"):
         mh.load_mesh_file(tmp_path / "nope.obj")
     d = tmp_path / "dir.obj"
     d.mkdir()
@@ -780,7 +780,7 @@ def test_mesh_for_model_file_reloads_when_edited(tmp_path):
     second = mh.mesh_for_model(Model(path=str(path)))
     assert second is not first
     assert not np.array_equal(second.normals, first.normals)
-    with pytest.raises(mh.MeshError, match=r"gone\.obj: no such file"):
+    with pytest.raises(mh.MeshError, match=r"gone\.obj: no such (mesh )?file"):
         mh.mesh_for_model(Model(path=str(tmp_path / "gone.obj")))
     with pytest.raises(mh.MeshError, match="analytic"):
         mh.mesh_for_model(Model(path=str(path), normals="analytic"))
