@@ -229,11 +229,48 @@ def shade(scene: Scene, positions: np.ndarray, normals: np.ndarray,
 
     Returns:
         A :class:`Lighting` with the final colour and every term.
+
+    Raises:
+        ValueError: an argument of the wrong shape or type, naming it: positions and normals
+            must be (N, 3) (or (3,) for one point) of floats or integers, the same N;
+            ``front_facing`` (N,) booleans; ``colors`` (N, 4) numbers. Nothing is reshaped
+            or broadcast to fit.
     """
+    positions = _points("positions", positions, 3, None)
+    count = positions.shape[0]
+    normals = _points("normals", normals, 3, count)
+    if front_facing is not None:
+        front_facing = _checked("front_facing", front_facing, (count,), "b", "booleans")
+    if colors is not None:
+        colors = _points("colors", colors, 4, count)
     # Underflow to 0 is the right answer everywhere in the equation (tiny colours, x^128 of
     # small x); overflow, invalid operations and division by zero are never expected.
     with np.errstate(under="ignore"):
         return _lighting(scene, positions, normals, front_facing, colors, dtype)
+
+
+def _checked(name: str, value: object, shape: tuple[int, ...], kinds: str,
+             what: str) -> np.ndarray:
+    a = np.asarray(value)
+    if a.shape != shape or a.dtype.kind not in kinds:
+        want = "(" + ", ".join(str(n) for n in shape) + (",)" if len(shape) == 1 else ")")
+        raise ValueError(f"shade(): {name} must be shape {want} of {what}, not shape "
+                         f"{a.shape} of {a.dtype}")
+    return a
+
+
+def _points(name: str, value: object, width: int, count: int | None) -> np.ndarray:
+    """(N, width) numbers, a single (width,) one as (1, width); N must be ``count``."""
+    a = np.asarray(value)
+    if a.shape == (width,):
+        a = a[None, :]
+    n = a.shape[0] if count is None and a.ndim == 2 else count
+    shape = f"(N, {width}) or ({width},)" if count is None else \
+        f"({count}, {width}) like positions" + (f" or ({width},)" if count == 1 else "")
+    if a.ndim != 2 or a.shape != (n, width) or a.dtype.kind not in "fiu":
+        raise ValueError(f"shade(): {name} must be shape {shape} of floats or integers, not "
+                         f"shape {np.shape(value)} of {np.asarray(value).dtype}")
+    return a
 
 
 def _lighting(scene: Scene, positions: np.ndarray, normals: np.ndarray,

@@ -17,14 +17,22 @@ import math
 import moderngl
 import numpy as np
 
-from pv112demo.gpu.gizmos import build_gizmos
+from pv112demo.gpu.gizmos import build_gizmos, light_anchor
 from pv112demo.gpu.programs import load_source
 from pv112demo.gpu.renderer import Renderer
 from pv112demo.scene import Scene
+from pv112demo.shading import light_in_world
 from pv112demo.transforms import gl_bytes, perspective, view_matrix, world_view_matrix
 
 WORLD_BACKGROUND = (0.0, 0.0, 0.0)
-WORLD_NEAR, WORLD_FAR = 0.05, 500.0
+#: The world view's near plane, unless its far plane must be so far that depth precision
+#: needs a farther one (far / near is at most WORLD_DEPTH_RATIO).
+WORLD_NEAR = 0.05
+#: far / near of the world view: a 24-bit depth buffer still separates the gizmos cleanly.
+WORLD_DEPTH_RATIO = 1.0e4
+#: Every model lies within this distance of the origin (the cube [-1, 1]^3: files are
+#: unitized to extent 2, and so are the built-in shapes).
+MODEL_RADIUS = math.sqrt(3.0)
 
 
 class RenderTarget:
@@ -89,10 +97,31 @@ def screen_camera(scene: Scene, aspect: float) -> tuple[np.ndarray, np.ndarray]:
     return view_matrix(cam), perspective(cam.fovy, aspect, cam.near, cam.far)
 
 
+def world_clip(scene: Scene) -> tuple[float, float]:
+    """(near, far) of the outside camera, derived from what the scene draws.
+
+    The camera orbits the origin at ``world_view.distance``, so a point r from the origin is
+    at most distance + r away. The far plane is beyond the model always, and beyond the eye,
+    the centre, the eye's far plane and every light as drawn while far / near stays within
+    WORLD_DEPTH_RATIO of WORLD_NEAR; when the model alone needs more, the near plane moves
+    out (nothing is that close to a camera so far away).
+    """
+    d = scene.world_view.distance
+    cam = scene.camera
+    reach = [MODEL_RADIUS, float(np.linalg.norm(cam.center)),
+             float(np.linalg.norm(cam.eye)) + cam.far]
+    reach += [float(np.linalg.norm(light_anchor(light_in_world(light, scene).position)[0]))
+              for _, light in scene.enabled_lights()]
+    must = 1.01 * (d + MODEL_RADIUS)
+    far = min(1.01 * (d + max(reach)), WORLD_NEAR * WORLD_DEPTH_RATIO)
+    far = max(far, must)
+    return max(WORLD_NEAR, far / WORLD_DEPTH_RATIO), far
+
+
 def world_camera(scene: Scene, aspect: float) -> tuple[np.ndarray, np.ndarray]:
-    """(view, projection) of the outside camera."""
+    """(view, projection) of the outside camera (clip planes: :func:`world_clip`)."""
     wv = scene.world_view
-    return world_view_matrix(wv), perspective(wv.fovy, aspect, WORLD_NEAR, WORLD_FAR)
+    return world_view_matrix(wv), perspective(wv.fovy, aspect, *world_clip(scene))
 
 
 def _begin(target: RenderTarget, background: tuple[float, ...], alpha: float = 1.0) -> None:
