@@ -28,11 +28,12 @@ import numpy as np
 from pv112demo.gpu.headless import HeadlessRenderer
 from pv112demo.gpu.views import RenderTarget, render_screen_view
 from pv112demo.groundtruth import GroundTruth, ground_truth
+from pv112demo.resources import SCENES_DIR
 from pv112demo.scene import SHAPES, Light, Model, Scene, load_scene
 from pv112demo.shading import shade
 
 ROOT = Path(__file__).resolve().parents[1]
-BASE_SCENE = ROOT / "assets" / "scenes" / "light_material.toml"
+BASE_SCENE = SCENES_DIR / "light_material.toml"
 MODES = ("gouraud", "phong", "flat")
 FULL_TESSELLATION = (8, 16, 28, 48, 64, 96, 128, 192, 256, 384, 512)
 QUICK_TESSELLATION = (8, 28, 64, 128, 256)

@@ -10,7 +10,8 @@ from __future__ import annotations
 import csv
 from dataclasses import dataclass
 from functools import lru_cache
-from importlib import resources
+
+from pv112demo.resources import DATA_DIR
 
 RGBA = tuple[float, float, float, float]
 
@@ -48,7 +49,7 @@ def _rgba(row: dict[str, str], prefix: str) -> RGBA:
 @lru_cache(maxsize=1)
 def presets() -> dict[str, Preset]:
     """All presets by name, in table order (the tutor's 19 first)."""
-    text = resources.files("pv112demo").joinpath("data/materials.csv").read_text("utf-8")
+    text = (DATA_DIR / "materials.csv").read_text("utf-8")
     table: dict[str, Preset] = {}
     for row in csv.DictReader(text.splitlines()):
         table[row["name"]] = Preset(

@@ -19,10 +19,12 @@ from pathlib import Path
 import moderngl
 import numpy as np
 
+from pv112demo import resources
 from pv112demo.scene import Material, Scene
 from pv112demo.shading import light_in_world, viewer_direction
 
-SHADER_DIR = Path(__file__).resolve().parents[2] / "shaders"
+# The source tree's shaders/ in a checkout, the package's copy when installed.
+SHADER_DIR = resources.SHADER_DIR
 GLSL_VERSION = "#version 330 core"
 
 #: Programs that are not lit: their key ignores lights and materials.
