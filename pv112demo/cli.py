@@ -13,16 +13,18 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from pv112demo.kinds import printable
 from pv112demo.meshes import MeshError, mesh_for_model
+from pv112demo.resources import SCENES_DIR
 from pv112demo.scene import Scene, SceneError, load_scene
 from pv112demo.ui.state import UI_SCALE_RANGE, AppState
+from pv112demo.userfiles import UserFileError, display_path
 
 if TYPE_CHECKING:
     from pv112demo.ui.app import TutorApp
 
-ASSETS = Path(__file__).resolve().parents[1] / "assets"
-DEMOS = {"material": ASSETS / "scenes" / "light_material.toml",
-         "position": ASSETS / "scenes" / "light_position.toml"}
+DEMOS = {"material": SCENES_DIR / "light_material.toml",
+         "position": SCENES_DIR / "light_position.toml"}
 SCREENSHOT_VIEWS = ("screen", "world", "window")
 WINDOWS = ("glfw", "headless")
 WINDOW_SIZE = (1280, 720)
@@ -93,26 +95,27 @@ def _screenshot(args: argparse.Namespace, scene: Scene) -> int:
     from pv112demo.gpu.headless import HeadlessRenderer, save_png
 
     out: Path = args.screenshot
+    name = display_path(out)
     if out.suffix.lower() != ".png":
-        raise UsageError(f"{PROG}: --screenshot {out}: the file name must end in .png")
+        raise UsageError(f"{PROG}: --screenshot {name}: the file name must end in .png")
     if out.exists() and not args.overwrite:
-        raise UsageError(f"{PROG}: --screenshot {out}: file exists; not overwritten "
+        raise UsageError(f"{PROG}: --screenshot {name}: file exists; not overwritten "
                          "(add --overwrite to replace it)")
     if not out.parent.is_dir():
-        raise UsageError(f"{PROG}: --screenshot {out}: no such directory {out.parent}")
+        raise UsageError(f"{PROG}: --screenshot {name}: no such directory "
+                         f"{display_path(out.parent)}")
+    # The mesh first: a bad file is reported before any context is made (all three views).
+    mesh_for_model(scene.model, scene.shading.mode)
     if args.view == "window":
         from pv112demo.ui.app import screenshot_window
 
         image = screenshot_window(state_from_args(args, scene), size=args.size or WINDOW_SIZE)
     else:
-        renderer = HeadlessRenderer()
-        try:
-            image = renderer.render(scene, args.view, args.size or (640, 480))
-        except MeshError as e:
-            raise UsageError(str(e)) from None
-    tmp = out.with_name(f".{out.name}.tmp")
-    save_png(image, tmp)
-    os.replace(tmp, out)
+        image = HeadlessRenderer().render(scene, args.view, args.size or (640, 480))
+    try:
+        save_png(image, out, overwrite=args.overwrite)
+    except UserFileError as e:
+        raise UsageError(f"{PROG}: --screenshot {e}") from None
     return 0
 
 
@@ -161,6 +164,13 @@ def headless_app(argv: Sequence[str], size: tuple[int, int] = WINDOW_SIZE) -> Tu
     return create_app(state_from_args(args, scene_from_args(args)), "headless", size)
 
 
+def _is_context_error(e: Exception) -> bool:
+    # Imported only here: the command line does not load GL libraries before it needs them.
+    from pv112demo.gpu.headless import ContextError
+
+    return isinstance(e, ContextError)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     argv = list(sys.argv[1:] if argv is None else argv)
@@ -188,6 +198,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     except (UsageError, SceneError, MeshError) as e:
         print(str(e), file=sys.stderr)
+        return 2
+    except Exception as e:
+        # What the machine lacks (EGL, GL 3.3, a display a window can open on), in one line;
+        # anything else is a bug of ours and keeps its traceback.
+        if not _is_context_error(e):
+            raise
+        print(f"{PROG}: {printable(str(e), 300)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         return 130

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 import moderngl
@@ -11,11 +12,16 @@ from PIL import Image
 from pv112demo.gpu.renderer import Renderer
 from pv112demo.gpu.views import RenderTarget, WorldViewRenderer, render_screen_view
 from pv112demo.scene import Scene
+from pv112demo.userfiles import write_user_file
 
 VIEWS = ("screen", "world")
 
 
-class HeadlessError(RuntimeError):
+class ContextError(RuntimeError):
+    """No OpenGL context or window could be made on this machine; the message is one line."""
+
+
+class HeadlessError(ContextError):
     """No OpenGL 3.3 context could be made (no EGL / Mesa on this machine)."""
 
 
@@ -69,6 +75,17 @@ class HeadlessRenderer:
         self.renderer.release()
 
 
-def save_png(image: np.ndarray, path: str | Path) -> None:
-    """Write an RGBA image as an opaque RGB PNG (deterministic bytes)."""
-    Image.fromarray(np.ascontiguousarray(image[..., :3])).save(path, format="PNG")
+def png_bytes(image: np.ndarray) -> bytes:
+    """An RGBA image as the bytes of an opaque RGB PNG (deterministic)."""
+    out = io.BytesIO()
+    Image.fromarray(np.ascontiguousarray(image[..., :3])).save(out, format="PNG")
+    return out.getvalue()
+
+
+def save_png(image: np.ndarray, path: str | Path, overwrite: bool = False) -> Path:
+    """Write an RGBA image as an opaque RGB PNG, atomically (a user's file: see userfiles).
+
+    Raises:
+        UserFileError: the file exists (and ``overwrite`` is false), or cannot be written.
+    """
+    return write_user_file(path, png_bytes(image), "screenshot", overwrite=overwrite)

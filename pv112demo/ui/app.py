@@ -23,7 +23,7 @@ import moderngl_window as mglw
 import numpy as np
 from imgui_bundle import imgui
 
-from pv112demo.gpu.headless import save_png
+from pv112demo.gpu.headless import ContextError
 from pv112demo.ui import keys
 from pv112demo.ui.command_window import command_window_menu, draw_command_window
 from pv112demo.ui.commands import PAGE_TITLES, command_text
@@ -153,8 +153,7 @@ class TutorApp(mglw.WindowConfig):
         self.gui.render(imgui.get_draw_data())
         if self.window_shot is not None:
             path, self.window_shot = self.window_shot, None
-            save_png(self.read_window(), path)
-            self.state.message = f"saved {path}"
+            self.files.save_png(self.read_window(), path)  # a failure goes to the status line
             self.wake()
         if self.state.version != version:
             self.wake()  # the UI changed the scene: show the result, then settle
@@ -364,13 +363,18 @@ def create_app(state: AppState, window: str = "glfw", size: tuple[int, int] = WI
     """
     mglw.setup_basic_logging(TutorApp.log_level)
     window_cls = mglw.get_local_window_cls(window)
-    wnd = window_cls(
-        title=TutorApp.title, size=size, fullscreen=fullscreen, resizable=TutorApp.resizable,
-        visible=True, gl_version=TutorApp.gl_version, aspect_ratio=TutorApp.aspect_ratio,
-        vsync=TutorApp.vsync, samples=TutorApp.samples, cursor=True,
-        backend="egl" if window == "headless" else None,
-        context_creation_func=TutorApp.init_mgl_context,
-    )
+    try:
+        wnd = window_cls(
+            title=TutorApp.title, size=size, fullscreen=fullscreen,
+            resizable=TutorApp.resizable, visible=True, gl_version=TutorApp.gl_version,
+            aspect_ratio=TutorApp.aspect_ratio, vsync=TutorApp.vsync, samples=TutorApp.samples,
+            cursor=True, backend="egl" if window == "headless" else None,
+            context_creation_func=TutorApp.init_mgl_context,
+        )
+    except Exception as e:  # glfw, EGL and glcontext raise whatever they raise
+        reason = " ".join(str(e).split()) or type(e).__name__
+        raise ContextError(f"cannot open a {window} window with OpenGL "
+                           f"{'.'.join(map(str, TutorApp.gl_version))}: {reason}") from None
     mglw.activate_context(window=wnd)
     app = TutorApp(state, ctx=wnd.ctx, wnd=wnd, timer=mglw.timers.clock.Timer())
     wnd._config = weakref.ref(app)  # noqa: SLF001 - as moderngl-window does

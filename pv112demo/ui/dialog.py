@@ -44,13 +44,15 @@ class FileDialog:
     @staticmethod
     def candidates(path_text: str, suffixes: tuple[str, ...]) -> list[Path]:
         """Files with the right suffix in the folder the typed path points into."""
-        p = Path(path_text).expanduser()
-        folder = p if p.is_dir() else p.parent
-        try:
+        try:  # whatever is typed (a name too long, a NUL, a loop of links) lists nothing
+            p = Path(path_text).expanduser()
+            folder = p if p.is_dir() else p.parent
             entries = sorted(folder.iterdir())
-        except OSError:
+            # A name that is not UTF-8 cannot be shown or typed in ImGui: it is not offered.
+            return [e for e in entries if e.is_file() and e.suffix.lower() in suffixes
+                    and _utf8(e.name)][:200]
+        except (OSError, ValueError, RuntimeError):
             return []
-        return [e for e in entries if e.is_file() and e.suffix.lower() in suffixes][:200]
 
     def draw(self) -> None:
         """Draw the dialog if one is asked for."""
@@ -85,7 +87,7 @@ class FileDialog:
                                f"{target.name} exists. Replace it?")
         label = "Replace" if r.confirm else "OK"
         if imgui.button(label, imgui.ImVec2(120, 0)):
-            if r.saving and target.exists() and not r.confirm:
+            if r.saving and _exists(target) and not r.confirm:
                 r.confirm = True
             else:
                 error = r.on_ok(target)
@@ -100,3 +102,18 @@ class FileDialog:
             self.request = None
             imgui.close_current_popup()
         imgui.end_popup()
+
+
+def _exists(path: Path) -> bool:
+    try:
+        return path.exists()
+    except (OSError, ValueError):  # a name too long or with a NUL: the callback says why
+        return False
+
+
+def _utf8(name: str) -> bool:
+    try:
+        name.encode("utf-8")
+    except UnicodeEncodeError:
+        return False
+    return True

@@ -14,9 +14,11 @@ from imgui_bundle import imgui
 
 from pv112demo.gpu.headless import save_png
 from pv112demo.meshes import SUPPORTED_SUFFIXES, MeshError, mesh_for_model
+from pv112demo.resources import MODELS_DIR
 from pv112demo.scene import Model, SceneError, load_scene, save_scene
 from pv112demo.ui.dialog import FileDialog
 from pv112demo.ui.state import AppState
+from pv112demo.userfiles import UserFileError, display_path, stat_user_file
 
 SCREENSHOTS = (("screen view", "screen"), ("world view", "world"), ("whole window", "window"))
 
@@ -48,20 +50,20 @@ class FileActions:
 
     def ask_mesh(self) -> None:
         """The "open file..." dialog for a mesh."""
-        start = Path.cwd() / "assets" / "models"
-        self.dialog.ask("Open a mesh file", start if start.is_dir() else Path.cwd(),
+        self.dialog.ask("Open a mesh file", MODELS_DIR if MODELS_DIR.is_dir() else Path.cwd(),
                         SUPPORTED_SUFFIXES, self.open_mesh)
 
     def open_mesh(self, path: Path) -> str | None:
         """Use a mesh file as the model; returns an error message or None."""
-        model = Model(path=str(path.resolve()), normals="auto")
         try:
+            resolved, _ = stat_user_file(path, "mesh file")
+            model = Model(path=str(resolved), normals="auto")
             mesh_for_model(model)
-        except MeshError as e:
+        except (MeshError, UserFileError) as e:
             return str(e)
         self.state.scene.model = model
         self.state.changed()
-        self.state.message = f"model: {path}"
+        self.state.message = f"model: {display_path(path)}"
         return None
 
     def ask_save(self) -> None:
@@ -91,7 +93,7 @@ class FileActions:
         except SceneError as e:
             return str(e)
         self.state.scene_path = path
-        self.state.message = f"saved {path}"
+        self.state.message = f"saved {display_path(path)}"
         return None
 
     def load(self, path: Path) -> str | None:
@@ -104,7 +106,7 @@ class FileActions:
         st = self.state
         st.scene, st.initial, st.scene_path = scene.copy(), scene.copy(), path
         st.light_index = 0
-        st.message = f"loaded {path}"
+        st.message = f"loaded {display_path(path)}"
         st.changed()
         return None
 
@@ -113,12 +115,20 @@ class FileActions:
         if path.suffix.lower() != ".png":
             return "the file name must end in .png"
         if not path.parent.is_dir():
-            return f"no such folder: {path.parent}"
+            return f"no such folder: {display_path(path.parent)}"
         if what == "window":
             self.shoot_window(path)
             return None
-        save_png(self.read_view(what), path)
-        self.state.message = f"saved {path}"
+        return self.save_png(self.read_view(what), path)
+
+    def save_png(self, image: np.ndarray, path: Path) -> str | None:
+        """Write a screenshot (the dialog has already asked before replacing a file)."""
+        try:
+            written = save_png(image, path, overwrite=True)
+        except UserFileError as e:
+            self.state.message = str(e)
+            return str(e)
+        self.state.message = f"saved {display_path(written)}"
         return None
 
     def buttons(self) -> None:

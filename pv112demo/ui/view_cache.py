@@ -12,7 +12,6 @@ import moderngl
 from pv112demo.gpu.renderer import Renderer
 from pv112demo.gpu.views import RenderTarget, WorldViewRenderer, render_screen_view
 from pv112demo.meshes import MeshError
-from pv112demo.scene import Model
 from pv112demo.ui.imgui_renderer import ImguiRenderer
 from pv112demo.ui.state import AppState
 
@@ -43,8 +42,10 @@ class ViewCache:
                 screen_aspect: float) -> int:
         """The view's texture id for ImGui, rendered first if the scene, size or shape moved.
 
-        A model that cannot be built (an edited mesh file gone bad) is replaced by the torus
-        and the reason goes to the status line.
+        A model that cannot be built (an edited mesh file gone bad) is not drawn: the view
+        shows its background, the reason goes to the status line, and the scene keeps the
+        model (nothing the user chose is replaced behind their back; choosing another
+        model, or fixing the file, draws again).
         """
         target = self.targets[name]
         key = (state.version, pixels, round(screen_aspect, 4))
@@ -60,9 +61,9 @@ class ViewCache:
             else:
                 self.world_renderer.render(self.renderer, state.scene, target, screen_aspect)
         except MeshError as e:
-            state.message = str(e)
-            state.scene.model = Model()
-            state.changed()
+            state.message = f"{e} (the model is not drawn; choose another in the Model menu)"
+            background = state.scene.shading.background if name == "screen" else (0, 0, 0)
+            target.fbo.clear(*background[:3], 1.0, depth=1.0)
         self.renders[name] += 1
         self._drawn[name] = key
         return self.texture_ids[name]
