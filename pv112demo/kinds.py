@@ -63,7 +63,9 @@ def show(value: Any, limit: int = SHOW_LIMIT, _depth: int = 0) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, int) and abs(value) >= 10**SHOW_DIGITS:
-        digits = int(abs(value).bit_length() * math.log10(2)) + 1
+        # Counted without str(): at least e digits, e + 1 when it reaches 10^e.
+        digits = int((abs(value).bit_length() - 1) * math.log10(2)) + 1
+        digits += abs(value) >= 10**digits
         return f"<an integer of about {digits} digits>"
     if isinstance(value, str):
         quoted = value[: limit + 1].replace("\\", "\\\\").replace('"', '\\"')

@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import functools
 import io
+import json
 import os
 import struct
 from dataclasses import dataclass
@@ -749,6 +750,8 @@ def _reason(e: BaseException, kind: str) -> str:
     if isinstance(e, ImportError) or "No module named" in first:
         return (f"not a {kind} file it can read (trimesh wanted an optional module for it: "
                 f"{printable(first, 60)})")
+    if isinstance(e, json.JSONDecodeError):
+        return f"not a valid {kind} file (damaged JSON: {printable(first, 80)})"
     if isinstance(e, (IndexError, struct.error)) or "unpack" in first:
         return f"not a valid {kind} file (truncated or damaged?)"
     if isinstance(e, (FileNotFoundError, UserFileError)):

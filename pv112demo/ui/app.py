@@ -24,6 +24,7 @@ import numpy as np
 from imgui_bundle import imgui
 
 from pv112demo.gpu.headless import ContextError
+from pv112demo.meshes import MeshError
 from pv112demo.ui import keys
 from pv112demo.ui.command_window import command_window_menu, draw_command_window
 from pv112demo.ui.commands import PAGE_TITLES, command_text
@@ -279,7 +280,10 @@ class TutorApp(mglw.WindowConfig):
 
     def info(self) -> str:
         """What the renderer is doing, for the shading page."""
-        key = self.renderer.key_for(self.state.scene)
+        try:
+            key = self.renderer.key_for(self.state.scene)
+        except MeshError:  # the status line says why (ViewCache); the panel still draws
+            return "program: none (the model cannot be built)"
         return (f"program: {key.describe()}\n{self.renderer.programs.compiles} programs compiled"
                 f" so far; last frame {self.last_frame_ms:.1f} ms on "
                 f"{self.ctx.info['GL_RENDERER']}")
