@@ -15,6 +15,7 @@ import struct
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -208,33 +209,37 @@ def _toml(tmp: Path, text: str) -> Path:
     return p
 
 
+def _repeat(head: str, unit: str, count: int, tail: str) -> Callable[[], str]:
+    # Built when the test runs: the 50 MB string is not held for the whole session.
+    return lambda: head + unit * count + tail
+
+
+#: name -> (the TOML text, made on demand; what the message says).
 ABSURD_TOML = {
-    "nested_100000_deep": ("a = " + "[" * 100_000 + "]" * 100_000 + "\n",
-                           "nested too deeply"),
-    "integer_5000_digits": ("[camera]\nfovy = " + "9" * 5000 + "\n",
+    "nested_100000_deep": (lambda: "a = " + "[" * 100_000 + "]" * 100_000, "nested too deeply"),
+    "integer_5000_digits": (_repeat("[camera]\nfovy = ", "9", 5000, "\n"),
                             "line 2: a number of more than 1000 digits"),
-    "integer_400_digits": ("[camera]\nfovy = " + "9" * 400 + "\n",
+    "integer_400_digits": (_repeat("[camera]\nfovy = ", "9", 400, "\n"),
                            "camera.fovy = <an integer of about 400 digits>: too large"),
-    "integer_300_digits_in_a_list": ("[model]\ntessellation = [" + "7" * 300 + ", 3]\n",
+    "integer_300_digits_in_a_list": (_repeat("[model]\ntessellation = [", "7", 300, ", 3]"),
                                      "model.tessellation = [<an integer of about 300 digits>"),
-    "array_of_a_million": ("[camera]\neye = [" + "0," * 1_000_000 + "]\n",
+    "array_of_a_million": (_repeat("[camera]\neye = [", "0,", 1_000_000, "]"),
                            "is 1.91 MiB; a scene file may be at most 1 MiB"),
-    "array_of_300000": ("[camera]\neye = [" + "0," * 300_000 + "]\n",
-                        "has 300000 elements"),
-    "string_of_50_MB": ('[model]\npath = "' + "x" * 50_000_000 + '"\n',
+    "array_of_300000": (_repeat("[camera]\neye = [", "0,", 300_000, "]"), "has 300000 elements"),
+    "string_of_50_MB": (_repeat('[model]\npath = "', "x", 50_000_000, '"'),
                         "; a scene file may be at most 1 MiB"),
-    "string_of_500_kB": ('[model]\nshape = "' + "x" * 500_000 + '"\n',
+    "string_of_500_kB": (_repeat('[model]\nshape = "', "x", 500_000, '"'),
                          'model.shape = "xxxxxxxx'),
-    "control_characters": ('[model]\nshape = "tor\\u0007us\\nx\\u2028"\n',
+    "control_characters": (lambda: '[model]\nshape = "tor\\u0007us\\nx\\u2028"',
                            'model.shape = "tor\\x07us\\x0ax\\u2028": unknown'),
-    "control_characters_in_a_key": ('"a\\rb\\u0085" = 1\n', "unknown key 'a\\x0db\\x85'"),
+    "control_characters_in_a_key": (lambda: '"a\\rb\\u0085" = 1', "unknown key 'a\\x0db\\x85'"),
 }
 
 
 @pytest.mark.parametrize("case", list(ABSURD_TOML))
 def test_absurd_toml(capsys, tmp_path, case):
-    text, part = ABSURD_TOML[case]
-    line, elapsed = scene_error(capsys, _toml(tmp_path, text))
+    make, part = ABSURD_TOML[case]
+    line, elapsed = scene_error(capsys, _toml(tmp_path, make() + "\n"))
     assert part in line
     assert len(line) < 600, line  # a short prefix of a long value, never all of it
     assert elapsed < TOML_SECONDS
