@@ -322,6 +322,16 @@ def test_no_egl_is_one_line(tmp_path):
         assert not out.exists()
 
 
+def test_a_display_that_is_not_there_is_one_line():
+    # DISPLAY set, but no X server behind it (a stale ssh -X, a closed Xvfb): glfw's warnings
+    # and its failure become one line.
+    free = next(n for n in range(4000, 5000) if not Path(f"/tmp/.X11-unix/X{n}").exists())
+    p = subprocess.run([sys.executable, str(ROOT / "app.py")], capture_output=True, text=True,
+                       cwd=ROOT, env={**os.environ, "DISPLAY": f":{free}"}, timeout=120)
+    assert p.returncode == 2, p.stderr
+    assert "cannot open a glfw window" in one_line(p.stderr)
+
+
 def test_no_egl_in_process(capsys, monkeypatch, tmp_path):
     from pv112demo.gpu import headless
 

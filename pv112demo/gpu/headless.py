@@ -15,6 +15,8 @@ from pv112demo.scene import Scene
 from pv112demo.userfiles import write_user_file
 
 VIEWS = ("screen", "world")
+#: What a machine without EGL or GL 3.3 needs (Debian's package names, as README's).
+MESA_HINT = "(install Mesa: apt-get install libegl1 libgl1-mesa-dri)"
 
 
 class ContextError(RuntimeError):
@@ -35,7 +37,7 @@ def create_context() -> moderngl.Context:
         return moderngl.create_context(standalone=True, backend="egl", require=330)
     except Exception as e:  # glcontext raises plain Exceptions with a message
         raise HeadlessError(f"cannot create a headless OpenGL 3.3 context via EGL: {e} "
-                            "(install Mesa: apt-get install libegl1 libgl1-mesa-dri)") from None
+                            f"{MESA_HINT}") from None
 
 
 class HeadlessRenderer:

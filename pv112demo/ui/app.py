@@ -15,6 +15,7 @@ from __future__ import annotations
 import logging
 import os
 import time
+import warnings
 import weakref
 from collections.abc import Callable
 from pathlib import Path
@@ -23,7 +24,7 @@ import moderngl_window as mglw
 import numpy as np
 from imgui_bundle import imgui
 
-from pv112demo.gpu.headless import ContextError
+from pv112demo.gpu.headless import MESA_HINT, ContextError
 from pv112demo.meshes import MeshError
 from pv112demo.ui import keys
 from pv112demo.ui.command_window import command_window_menu, draw_command_window
@@ -364,21 +365,34 @@ def create_app(state: AppState, window: str = "glfw", size: tuple[int, int] = WI
 
     This is moderngl-window's ``create_window_config_instance`` without its command line:
     our own flags are parsed once, by :mod:`pv112demo.cli`.
+
+    Raises:
+        ContextError: the window or its OpenGL context cannot be made, in one line.
     """
     mglw.setup_basic_logging(TutorApp.log_level)
     window_cls = mglw.get_local_window_cls(window)
-    try:
-        wnd = window_cls(
-            title=TutorApp.title, size=size, fullscreen=fullscreen,
-            resizable=TutorApp.resizable, visible=True, gl_version=TutorApp.gl_version,
-            aspect_ratio=TutorApp.aspect_ratio, vsync=TutorApp.vsync, samples=TutorApp.samples,
-            cursor=True, backend="egl" if window == "headless" else None,
-            context_creation_func=TutorApp.init_mgl_context,
-        )
-    except Exception as e:  # glfw, EGL and glcontext raise whatever they raise
-        reason = " ".join(str(e).split()) or type(e).__name__
-        raise ContextError(f"cannot open a {window} window with OpenGL "
-                           f"{'.'.join(map(str, TutorApp.gl_version))}: {reason}") from None
+    # glfw says why it failed in warnings (lines of their own on stderr): kept until it is
+    # known whether the window opened, then put into the one line or passed on.
+    with warnings.catch_warnings(record=True) as said:
+        warnings.simplefilter("always")
+        try:
+            wnd = window_cls(
+                title=TutorApp.title, size=size, fullscreen=fullscreen,
+                resizable=TutorApp.resizable, visible=True, gl_version=TutorApp.gl_version,
+                aspect_ratio=TutorApp.aspect_ratio, vsync=TutorApp.vsync,
+                samples=TutorApp.samples, cursor=True,
+                backend="egl" if window == "headless" else None,
+                context_creation_func=TutorApp.init_mgl_context,
+            )
+        except Exception as e:  # glfw, EGL and glcontext raise whatever they raise
+            reasons = [str(w.message) for w in said] + [str(e) or type(e).__name__]
+            reason = " ".join(" ".join(reasons).split())
+            hint = f" {MESA_HINT}" if window == "headless" else ""
+            raise ContextError(f"cannot open a {window} window with OpenGL "
+                               f"{'.'.join(map(str, TutorApp.gl_version))}: {reason}{hint}"
+                               ) from None
+    for w in said:  # the window opened: its warnings are not ours to swallow
+        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
     mglw.activate_context(window=wnd)
     app = TutorApp(state, ctx=wnd.ctx, wnd=wnd, timer=mglw.timers.clock.Timer())
     wnd._config = weakref.ref(app)  # noqa: SLF001 - as moderngl-window does
