@@ -18,7 +18,7 @@ from pv112demo.meshes import MeshError, mesh_for_model
 from pv112demo.resources import SCENES_DIR
 from pv112demo.scene import Scene, SceneError, load_scene
 from pv112demo.ui.state import UI_SCALE_RANGE, AppState
-from pv112demo.userfiles import UserFileError, display_path
+from pv112demo.userfiles import UserFileError, display_path, os_problem, user_path
 
 if TYPE_CHECKING:
     from pv112demo.ui.app import TutorApp
@@ -94,14 +94,20 @@ def state_from_args(args: argparse.Namespace, scene: Scene) -> AppState:
 def _screenshot(args: argparse.Namespace, scene: Scene) -> int:
     from pv112demo.gpu.headless import HeadlessRenderer, save_png
 
-    out: Path = args.screenshot
-    name = display_path(out)
-    if out.suffix.lower() != ".png":
-        raise UsageError(f"{PROG}: --screenshot {name}: the file name must end in .png")
-    if out.exists() and not args.overwrite:
+    name = display_path(args.screenshot)
+    try:
+        out = user_path(args.screenshot)
+        if out.suffix.lower() != ".png":
+            raise UsageError(f"{PROG}: --screenshot {name}: the file name must end in .png")
+        exists, folder = out.exists(), out.parent.is_dir()
+    except UserFileError as e:
+        raise UsageError(f"{PROG}: --screenshot {e}") from None
+    except OSError as e:  # a name too long for the file system, a loop of links
+        raise UsageError(f"{PROG}: --screenshot {name}: {os_problem(e)}") from None
+    if exists and not args.overwrite:
         raise UsageError(f"{PROG}: --screenshot {name}: file exists; not overwritten "
                          "(add --overwrite to replace it)")
-    if not out.parent.is_dir():
+    if not folder:
         raise UsageError(f"{PROG}: --screenshot {name}: no such directory "
                          f"{display_path(out.parent)}")
     # The mesh first: a bad file is reported before any context is made (all three views).

@@ -149,6 +149,17 @@ def test_mesh_file_that_never_opens(tmp_path, case):
     one_line(str(info.value))
 
 
+@pytest.mark.parametrize(("name", "part"), [
+    ("x" * 5000 + ".png", "the name is too long for the file system"),
+    ("~no_such_user_pv112/x.png", "no user 'no_such_user_pv112'"),
+    ("a\0b.png", "the file name holds a NUL byte"),
+])
+def test_a_screenshot_name_that_cannot_be(capsys, tmp_path, name, part):
+    line, _ = cli_error(capsys, "--screenshot", str(tmp_path / name) if "~" not in name else name)
+    assert line.startswith("app.py: --screenshot ") and part in line
+    assert not list(tmp_path.iterdir())
+
+
 def test_a_fifo_scene_on_the_real_command_line(tmp_path):
     # The whole program, not just main(): nothing blocks, nothing else is printed.
     fifo = _fifo(tmp_path, "s.toml")
