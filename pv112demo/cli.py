@@ -16,17 +16,18 @@ from typing import TYPE_CHECKING
 
 from pv112demo import fields
 from pv112demo.compare import COMPONENTS, Compare, parse_compare
-from pv112demo.kinds import KindError
+from pv112demo.kinds import KindError, printable
 from pv112demo.meshes import MeshError, check_picked_vertex, mesh_for_model
+from pv112demo.resources import SCENES_DIR
 from pv112demo.scene import Scene, SceneError, load_scene
 from pv112demo.ui.state import UI_SCALE_RANGE, AppState
+from pv112demo.userfiles import UserFileError, display_path, os_problem, user_path
 
 if TYPE_CHECKING:
     from pv112demo.ui.app import TutorApp
 
-ASSETS = Path(__file__).resolve().parents[1] / "assets"
-DEMOS = {"material": ASSETS / "scenes" / "light_material.toml",
-         "position": ASSETS / "scenes" / "light_position.toml"}
+DEMOS = {"material": SCENES_DIR / "light_material.toml",
+         "position": SCENES_DIR / "light_position.toml"}
 SCREENSHOT_VIEWS = ("screen", "world", "window", "compare", "components")
 #: The size of a view image when --size is not given (--probe reads the same view).
 VIEW_SIZE = (640, 480)
@@ -159,14 +160,22 @@ def state_from_args(args: argparse.Namespace, scene: Scene) -> AppState:
 def _screenshot(args: argparse.Namespace, scene: Scene) -> int:
     from pv112demo.gpu.headless import HeadlessRenderer, save_png
 
-    out: Path = args.screenshot
-    if out.suffix.lower() != ".png":
-        raise UsageError(f"{PROG}: --screenshot {out}: the file name must end in .png")
-    if out.exists() and not args.overwrite:
-        raise UsageError(f"{PROG}: --screenshot {out}: file exists; not overwritten "
+    name = display_path(args.screenshot)
+    try:
+        out = user_path(args.screenshot)
+        if out.suffix.lower() != ".png":
+            raise UsageError(f"{PROG}: --screenshot {name}: the file name must end in .png")
+        exists, folder = out.exists(), out.parent.is_dir()
+    except UserFileError as e:
+        raise UsageError(f"{PROG}: --screenshot {e}") from None
+    except OSError as e:  # a name too long for the file system, a loop of links
+        raise UsageError(f"{PROG}: --screenshot {name}: {os_problem(e)}") from None
+    if exists and not args.overwrite:
+        raise UsageError(f"{PROG}: --screenshot {name}: file exists; not overwritten "
                          "(add --overwrite to replace it)")
-    if not out.parent.is_dir():
-        raise UsageError(f"{PROG}: --screenshot {out}: no such directory {out.parent}")
+    if not folder:
+        raise UsageError(f"{PROG}: --screenshot {name}: no such directory "
+                         f"{display_path(out.parent)}")
     if args.view == "compare" and args.compare is None:
         raise UsageError(f"{PROG}: --view compare needs --compare PATH=V1,V2,... "
                          "(e.g. --compare material.shininess=8,64,128)")
@@ -177,17 +186,15 @@ def _screenshot(args: argparse.Namespace, scene: Scene) -> int:
     else:
         renderer = HeadlessRenderer()
         size = args.size or VIEW_SIZE
-        try:
-            if args.view in ("compare", "components"):
-                compare = args.compare if args.view == "compare" else COMPONENTS
-                image = renderer.render_compare(compare.variants(scene), size)
-            else:
-                image = renderer.render(scene, args.view, size)
-        except MeshError as e:
-            raise UsageError(str(e)) from None
-    tmp = out.with_name(f".{out.name}.tmp")
-    save_png(image, tmp)
-    os.replace(tmp, out)
+        if args.view in ("compare", "components"):
+            compare = args.compare if args.view == "compare" else COMPONENTS
+            image = renderer.render_compare(compare.variants(scene), size)
+        else:
+            image = renderer.render(scene, args.view, size)
+    try:
+        save_png(image, out, overwrite=args.overwrite)
+    except UserFileError as e:
+        raise UsageError(f"{PROG}: --screenshot {e}") from None
     return 0
 
 
@@ -263,6 +270,13 @@ def headless_app(argv: Sequence[str], size: tuple[int, int] = WINDOW_SIZE) -> Tu
     return create_app(state_from_args(args, scene_from_args(args)), "headless", size)
 
 
+def _is_context_error(e: Exception) -> bool:
+    # Imported only here: the command line does not load GL libraries before it needs them.
+    from pv112demo.gpu.headless import ContextError
+
+    return isinstance(e, ContextError)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     argv = list(sys.argv[1:] if argv is None else argv)
@@ -294,6 +308,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     except (UsageError, SceneError, MeshError) as e:
         print(str(e), file=sys.stderr)
+        return 2
+    except Exception as e:
+        # What the machine lacks (EGL, GL 3.3, a display a window can open on), in one line;
+        # anything else is a bug of ours and keeps its traceback.
+        if not _is_context_error(e):
+            raise
+        print(f"{PROG}: {printable(str(e), 300)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         return 130

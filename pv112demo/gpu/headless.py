@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -15,13 +16,20 @@ from pv112demo.gpu.probe import Prober, explain_pixels
 from pv112demo.gpu.renderer import Renderer
 from pv112demo.gpu.views import RenderTarget, WorldViewRenderer, render_screen_view
 from pv112demo.scene import Scene
+from pv112demo.userfiles import write_user_file
 
 VIEWS = ("screen", "world")
 #: Height of the label strip above each compare panel, as a fraction of the panel's height.
 LABEL_HEIGHT = 0.08
+#: What a machine without EGL or GL 3.3 needs (Debian's package names, as README's).
+MESA_HINT = "(install Mesa: apt-get install libegl1 libgl1-mesa-dri)"
 
 
-class HeadlessError(RuntimeError):
+class ContextError(RuntimeError):
+    """No OpenGL context or window could be made on this machine; the message is one line."""
+
+
+class HeadlessError(ContextError):
     """No OpenGL 3.3 context could be made (no EGL / Mesa on this machine)."""
 
 
@@ -35,7 +43,7 @@ def create_context() -> moderngl.Context:
         return moderngl.create_context(standalone=True, backend="egl", require=330)
     except Exception as e:  # glcontext raises plain Exceptions with a message
         raise HeadlessError(f"cannot create a headless OpenGL 3.3 context via EGL: {e} "
-                            "(install Mesa: apt-get install libegl1 libgl1-mesa-dri)") from None
+                            f"{MESA_HINT}") from None
 
 
 class HeadlessRenderer:
@@ -118,6 +126,17 @@ def _label_font(pixels: int) -> ImageFont.ImageFont:
         return ImageFont.load_default()
 
 
-def save_png(image: np.ndarray, path: str | Path) -> None:
-    """Write an RGBA image as an opaque RGB PNG (deterministic bytes)."""
-    Image.fromarray(np.ascontiguousarray(image[..., :3])).save(path, format="PNG")
+def png_bytes(image: np.ndarray) -> bytes:
+    """An RGBA image as the bytes of an opaque RGB PNG (deterministic)."""
+    out = io.BytesIO()
+    Image.fromarray(np.ascontiguousarray(image[..., :3])).save(out, format="PNG")
+    return out.getvalue()
+
+
+def save_png(image: np.ndarray, path: str | Path, overwrite: bool = False) -> Path:
+    """Write an RGBA image as an opaque RGB PNG, atomically (a user's file: see userfiles).
+
+    Raises:
+        UserFileError: the file exists (and ``overwrite`` is false), or cannot be written.
+    """
+    return write_user_file(path, png_bytes(image), "screenshot", overwrite=overwrite)
