@@ -2,8 +2,10 @@
 
 ``material.shininess=8,64,128`` is slide 11's strip; ``model.normal_matrix=inverse_transpose,
 model`` the normal matrix right against wrong; :data:`COMPONENTS` is slide 6 (ambient, diffuse,
-specular and their sum, each a ``shading.terms`` subset). A :class:`Compare` names a field
-path and its values (each parsed and checked as a scene file would, by
+specular and their sum, each a ``shading.terms`` subset); ``material.preset=brass,bronze,...``
+is slide 18's table (a grid, one preset each: ``preset`` names a row of the material table, as
+a scene file's ``[material] preset`` does, rather than a field). A :class:`Compare` names a
+field path and its values (each parsed and checked as a scene file would, by
 :func:`pv112demo.fields.parse_value`) and makes one validated copy of the scene per value.
 The copies are derived from the current scene every time it changes, so every panel stays
 live while the sliders move.
@@ -16,11 +18,15 @@ from dataclasses import dataclass
 from typing import Any
 
 from pv112demo import fields
-from pv112demo.kinds import show
-from pv112demo.scene import Scene, SceneError, validate_scene
+from pv112demo.kinds import Choice, KindError, show
+from pv112demo.materials import presets
+from pv112demo.scene import Material, Scene, SceneError, validate_scene
 
-#: More panels than this would each be too small to read.
+#: More panels than this would each be too small to read (a row of them).
 MAX_VALUES = 8
+#: The paths that name a material preset (a row of the table) instead of a field: the whole
+#: material is set from it, as the tutor's materials menu does. A grid shows them all.
+PRESET_PATHS = ("material.preset", "back_material.preset")
 
 #: One-click comparisons of the lecture (the window's panel and view menu offer them):
 #: what a student should see side by side, as ``PATH=V1,V2,...``.
@@ -57,17 +63,25 @@ class Compare:
     labels: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
-        if not 1 <= len(self.values) <= MAX_VALUES:
+        most = len(presets()) if self.is_preset else MAX_VALUES
+        if not 1 <= len(self.values) <= most:
             raise SceneError(f"compare {self.path}: {len(self.values)} values "
-                             f"(allowed: 1 to {MAX_VALUES})")
+                             f"(allowed: 1 to {most})")
         if self.labels is not None and len(self.labels) != len(self.values):
             raise SceneError(f"compare {self.path}: {len(self.labels)} labels for "
                              f"{len(self.values)} values")
+
+    @property
+    def is_preset(self) -> bool:
+        """Whether the values are material presets (a table of materials: click one to take it)."""
+        return self.path in PRESET_PATHS
 
     def label(self, k: int) -> str:
         """The label of panel k."""
         if self.labels is not None:
             return self.labels[k]
+        if self.is_preset:
+            return presets()[self.values[k]].label
         name = self.path.rsplit(".", 1)[-1]
         return f"{name} = {_plain(self.values[k])}"
 
@@ -81,7 +95,10 @@ class Compare:
         out = []
         for k, value in enumerate(self.values):
             copy = scene.copy()
-            fields.assign(copy, self.path, value)
+            if self.is_preset:
+                setattr(copy, self.path.split(".")[0], Material.from_preset(value))
+            else:
+                fields.assign(copy, self.path, value)
             try:
                 copy = validate_scene(copy, f"compare {self.path} = {_plain(value)}")
             except SceneError as e:
@@ -140,9 +157,21 @@ def parse_compare(text: str, labels: Sequence[str] | None = None) -> Compare:
     if not sep or not path or not values.strip():
         raise SceneError(f"compare '{text}': expected PATH=V1,V2,... "
                          "(e.g. material.shininess=8,64,128)")
+    if path in PRESET_PATHS:
+        parsed = tuple(_preset(path, v) for v in split_values(values))
+        return Compare(path, parsed, tuple(labels) if labels is not None else None)
     try:
         fields.info(path)
     except fields.FieldPathError as e:
         raise SceneError(f"compare: {e}") from None
     parsed = tuple(fields.parse_value(path, v) for v in split_values(values))
     return Compare(path, parsed, tuple(labels) if labels is not None else None)
+
+
+def _preset(path: str, text: str) -> str:
+    """A preset's name (bare or quoted), checked against the material table."""
+    name = text.strip().strip("\"'")
+    try:
+        return Choice(tuple(presets())).parse(name)
+    except KindError as p:
+        raise SceneError(f"{path} = {show(name)}: {p.problem} (allowed: {p.allowed})") from None

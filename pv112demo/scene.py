@@ -500,10 +500,10 @@ class _Reader:
         mat, _ = self.table(Material, data, where, defaults, extra=("preset",))
         return mat
 
-    def scene(self, doc: dict[str, Any]) -> Scene:
+    def scene(self, doc: dict[str, Any], others: tuple[str, ...] = ()) -> Scene:
         for key in doc:
             if key not in _TOP_KEYS:
-                raise self.unknown(key, "", _TOP_KEYS)
+                raise self.unknown(key, "", (*_TOP_KEYS, *others))
         parts: dict[str, Any] = {}
         for key, cls in _TABLES.items():
             if key not in doc:
@@ -635,6 +635,62 @@ def loads_scene(text: str, name: str = "<scene>", base_dir: str | Path | None = 
     Raises:
         SceneError: with a one-line message naming the key, value and what is allowed.
     """
+    return scene_from_doc(parse_toml(text, name), name, base_dir)
+
+
+def scene_from_doc(doc: dict[str, Any], name: str = "<scene>",
+                   base_dir: str | Path | None = None, others: tuple[str, ...] = ()) -> Scene:
+    """A validated scene from a parsed TOML document (a lesson's step file minus its [step]).
+
+    Args:
+        doc: The document's tables.
+        name: What to call it in messages.
+        base_dir: Where a relative ``model.path`` is resolved from.
+        others: Tables the file may have beside the scene's (taken out of ``doc`` already),
+            named with the scene's when a key is unknown.
+
+    Raises:
+        SceneError: as :func:`loads_scene`.
+    """
+    return _Reader(name, Path(base_dir) if base_dir is not None else None).scene(doc, others)
+
+
+def table_from_doc(cls: type, data: Any, where: str, name: str) -> Any:
+    """A dataclass whose fields carry kinds (``_f``) from a TOML table, checked as a scene's.
+
+    Unknown keys are refused (with a "did you mean"); each value is parsed by its field's
+    kind. A lesson's ``[step]`` table is read this way.
+
+    Raises:
+        SceneError: one line: ``name: where.key = value: problem (allowed: ...)``.
+    """
+    return _Reader(name, None).table(cls, data, where)[0]
+
+
+def read_text_file(path: str | Path, what: str = "scene file") -> tuple[Path, str, str]:
+    """(the path, its name for messages, its text) of a user's UTF-8 TOML file.
+
+    Raises:
+        SceneError: a missing, unreadable, too large or non-UTF-8 file, in one line.
+    """
+    try:
+        path = user_path(path)
+        raw = read_user_file(path, what, SCENE_FILE_LIMIT)
+    except UserFileError as e:
+        raise SceneError(str(e)) from None
+    name = display_path(path)
+    try:
+        return path, name, raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise SceneError(f"{name}: not UTF-8 text (byte {e.start})") from None
+
+
+def parse_toml(text: str, name: str = "<scene>") -> dict[str, Any]:
+    """A scene-sized TOML document parsed, refusing what a scene never needs.
+
+    Raises:
+        SceneError: too long, a number of absurdly many digits, bad TOML, nesting too deep.
+    """
     if len(text) > SCENE_FILE_LIMIT:
         raise SceneError(f"{name}: {len(text)} characters; a scene is at most "
                          f"{size_text(SCENE_FILE_LIMIT)}")
@@ -653,7 +709,7 @@ def loads_scene(text: str, name: str = "<scene>", base_dir: str | Path | None = 
                          "(a scene nests at most 2 deep)") from None
     except (ValueError, MemoryError) as e:  # tomllib passes on int() / float() errors
         raise SceneError(f"{name}: cannot read the TOML: {printable(str(e))}") from None
-    return _Reader(name, Path(base_dir) if base_dir is not None else None).scene(doc)
+    return doc
 
 
 def load_scene(path: str | Path) -> Scene:
@@ -668,16 +724,7 @@ def load_scene(path: str | Path) -> Scene:
     Raises:
         SceneError: a missing or unreadable file, bad TOML, or any invalid value.
     """
-    try:
-        path = user_path(path)
-        raw = read_user_file(path, "scene file", SCENE_FILE_LIMIT)
-    except UserFileError as e:
-        raise SceneError(str(e)) from None
-    name = display_path(path)
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as e:
-        raise SceneError(f"{name}: not UTF-8 text (byte {e.start})") from None
+    path, name, text = read_text_file(path)
     return loads_scene(text, name, path.parent.resolve())
 
 

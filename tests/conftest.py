@@ -79,6 +79,28 @@ def headless(ctx):
     r.release()
 
 
+@pytest.fixture
+def app_factory():
+    """Whole windows, headless, from command-line flags (``app_factory("--demo", "position")``),
+    settled; closed after the test."""
+    from pv112demo.cli import headless_app
+    from pv112demo.ui.app import SETTLE_FRAMES
+
+    made = []
+
+    def make(*argv: str, size=(1280, 720)):
+        app = headless_app(list(argv), size)
+        made.append(app)
+        for _ in range(SETTLE_FRAMES):
+            app.render_frame()
+        return app
+
+    yield make
+    for app in made:
+        app.close()
+        app.wnd.destroy()
+
+
 def pytest_terminal_summary(terminalreporter: pytest.TerminalReporter) -> None:
     """Say how many cases the stress suite ran (its budget is --stress-budget)."""
     import sys
@@ -95,9 +117,11 @@ def pytest_terminal_summary(terminalreporter: pytest.TerminalReporter) -> None:
 
 #: Markers of the tests that need OpenGL (EGL) or a real window (Xvfb, xdotool).
 GL_MARKERS = ("gl", "xvfb")
-#: Fixtures that make an OpenGL context (conftest's and test_imgui_renderer's) or give the
-#: fixed-function oracle (test_oracle's ``gl``): a test using one is a GL test, marked or not.
-GL_FIXTURES = frozenset({"gl_context", "ctx", "headless", "gl", "headless_window"})
+#: Fixtures that make an OpenGL context (conftest's and test_imgui_renderer's), a headless
+#: window (``app_factory``) or give the fixed-function oracle (test_oracle's ``gl``): a test
+#: using one is a GL test, marked or not.
+GL_FIXTURES = frozenset({"gl_context", "ctx", "headless", "gl", "headless_window",
+                         "app_factory"})
 
 
 def in_ci() -> bool:

@@ -12,30 +12,11 @@ import numpy as np
 import pytest
 from test_screenshots import compare_with_reference
 
-from pv112demo.cli import headless_app
 from pv112demo.scene import load_scene
-from pv112demo.ui.app import SETTLE_FRAMES
 
 pytestmark = pytest.mark.gl
 ROOT = Path(__file__).resolve().parents[1]
 SIZE = (1280, 720)
-
-
-@pytest.fixture
-def app_factory():
-    made = []
-
-    def make(*argv: str, size=SIZE):
-        app = headless_app(list(argv), size)
-        made.append(app)
-        for _ in range(SETTLE_FRAMES):
-            app.render_frame()
-        return app
-
-    yield make
-    for app in made:
-        app.close()
-        app.wnd.destroy()
 
 
 def settle(app) -> None:

@@ -29,15 +29,19 @@ class Rect:
         return self.x <= px < self.x + self.w and self.y <= py < self.y + self.h
 
 
+def _with_panel(width: float, height: float, scale: float,
+                panel: bool) -> tuple[float, float, dict[str, Rect]]:
+    """(the gap, the width left of the panel, {"panel": its rectangle} if shown)."""
+    g = GAP * scale
+    pw = min(PANEL_WIDTH * scale, width * 0.45) if panel else 0.0
+    rects = {"panel": Rect(width - pw, 0.0, pw, height)} if panel else {}
+    return g, max(1.0, width - pw - (g if panel else 0.0)), rects
+
+
 def layout(demo: str, width: float, height: float, scale: float = 1.0,
            panel: bool = True, explain: bool = False) -> dict[str, Rect]:
     """The rectangles of "screen", "world", "commands" (or "explain") and (if shown) "panel"."""
-    g = GAP * scale
-    pw = min(PANEL_WIDTH * scale, width * 0.45) if panel else 0.0
-    left_w = max(1.0, width - pw - (g if panel else 0.0))
-    rects: dict[str, Rect] = {}
-    if panel:
-        rects["panel"] = Rect(width - pw, 0.0, pw, height)
+    g, left_w, rects = _with_panel(width, height, scale, panel)
     if demo == "position":
         view_w = (left_w - 3 * g) / 2
         view_h = min(view_w, (height - 3 * g) * 0.55)
@@ -58,16 +62,37 @@ def layout(demo: str, width: float, height: float, scale: float = 1.0,
 def compare_layout(count: int, width: float, height: float, scale: float = 1.0,
                    panel: bool = True) -> dict[str, Rect]:
     """The rectangles of "view0".."view{count-1}", "commands" and (if shown) "panel"."""
-    g = GAP * scale
-    pw = min(PANEL_WIDTH * scale, width * 0.45) if panel else 0.0
-    left_w = max(1.0, width - pw - (g if panel else 0.0))
-    rects: dict[str, Rect] = {}
-    if panel:
-        rects["panel"] = Rect(width - pw, 0.0, pw, height)
+    g, left_w, rects = _with_panel(width, height, scale, panel)
     view_w = max(1.0, (left_w - (count + 1) * g) / count)
     # Square-ish panels, but the command window keeps at least a quarter of the height.
     view_h = max(1.0, min(view_w * 1.1, (height - 3 * g) * 0.75))
     for k in range(count):
         rects[f"view{k}"] = Rect(g + k * (view_w + g), g, view_w, view_h)
     rects["commands"] = Rect(g, 2 * g + view_h, left_w - 2 * g, max(1.0, height - view_h - 3 * g))
+    return rects
+
+
+#: A comparison of more panels than this is laid out as a grid (slide 18's material table).
+ROW_MAX = 4
+
+
+def grid_layout(count: int, width: float, height: float, scale: float = 1.0,
+                panel: bool = True) -> dict[str, Rect]:
+    """The rectangles of "view0".."view{count-1}" in a grid and (if shown) "panel".
+
+    The grid's columns are chosen so that the cells are as large as they can be; there is
+    no command window (a cell shown alone is one click away).
+    """
+    g, left_w, rects = _with_panel(width, height, scale, panel)
+
+    def cell(cols: int) -> tuple[float, float]:
+        rows = -(-count // cols)
+        return (max(1.0, (left_w - (cols + 1) * g) / cols),
+                max(1.0, (height - (rows + 1) * g) / rows))
+
+    cols = max(range(1, count + 1), key=lambda c: min(cell(c)))
+    w, h = cell(cols)
+    for k in range(count):
+        row, col = divmod(k, cols)
+        rects[f"view{k}"] = Rect(g + col * (w + g), g + row * (h + g), w, h)
     return rects
