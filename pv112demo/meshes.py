@@ -72,7 +72,10 @@ MESH_FILE_LIMIT = 512 << 20
 SHAPE_NORMALS = SHAPE_NORMAL_MODES
 FILE_NORMALS = FILE_NORMAL_MODES
 
-SOCCER_WHITE = (1.0, 1.0, 1.0, 1.0)
+#: The soccer ball's patches (its Ka and Kd through GL_COLOR_MATERIAL). White is GL's default
+#: diffuse 0.8, not 1: with the tutor's light the ball's lit side then reads as the tutor's
+#: screenshot does (grey-white with a highlight, not a saturated white disc).
+SOCCER_WHITE = (0.8, 0.8, 0.8, 1.0)
 SOCCER_BLACK = (0.1, 0.1, 0.1, 1.0)
 #: Colour of the uncoloured parts of a file whose other parts have colours: GL's default
 #: diffuse material, so those parts look as they would without GL_COLOR_MATERIAL.

@@ -79,3 +79,30 @@ def test_reference_comparison_catches_a_change(headless, monkeypatch, tmp_path):
     with pytest.raises(pytest.fail.Exception, match="differ by more than"):
         compare_with_reference(image, "light_material_screen", regenerate=False)
     assert (tmp_path / "light_material_screen.diff.png").exists()
+
+
+def test_the_soccer_ball_starts_shiny_like_the_tutors(headless):
+    """Light Positioning at start-up against the tutor's screenshot (its screen view, 256 x 256,
+    tests/data): over the ball the grey levels differ by at most 0.06 RMS (the matte ball of
+    before, white 1.0 and no specular, differed by 0.10), and the white patches have a
+    highlight: the brightest of them is brighter than diffuse alone can make it."""
+    from pv112demo import fields
+
+    tutor = np.asarray(Image.open(HERE / "data/tutor_lightposition_screen.png")
+                       .convert("RGB")).astype(float).mean(axis=2) / 255
+    scene = load_scene(ROOT / "assets/scenes/light_position.toml")
+    ours = headless.render(scene, "screen", (256, 256))[..., :3].astype(float).mean(axis=2) / 255
+    flat = scene.copy()  # Ka alone, at full ambient: which patch is which
+    fields.assign(flat, "shading.terms", ("global_ambient",))
+    fields.assign(flat, "light_model.ambient", (1.0, 1.0, 1.0, 1.0))
+    patch = headless.render(flat, "screen", (256, 256))[..., :3].astype(float).mean(axis=2) / 255
+    white, black = patch > 0.5, (patch > 0.05) & (patch < 0.5)
+    ball = (white & (tutor > 0.2)) | (black & (tutor < 0.35))
+    assert np.sqrt(((ours - tutor)[ball] ** 2).mean()) < 0.06
+    no_specular = scene.copy()
+    fields.assign(no_specular, "shading.terms", ("emission", "global_ambient", "ambient",
+                                                 "diffuse"))
+    matte = headless.render(no_specular, "screen", (256, 256))[..., :3].astype(float)
+    lit = headless.render(scene, "screen", (256, 256))[..., :3].astype(float)
+    assert (lit - matte)[black].max() > 40  # a sheen on the black patches too
+    assert (lit - matte)[white].max() > 25  # the white saturates sooner
