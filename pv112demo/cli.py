@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 from pv112demo import fields
 from pv112demo.compare import COMPONENTS, Compare, parse_compare
 from pv112demo.kinds import KindError, printable
+from pv112demo.lessons import Lesson, LessonError, load_lesson, packaged_lessons
 from pv112demo.meshes import MeshError, check_picked_vertex, mesh_for_model
 from pv112demo.resources import SCENES_DIR
 from pv112demo.scene import Scene, SceneError, load_scene
@@ -119,14 +120,45 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--ui-scale", type=float, default=None, metavar="F",
                         help=f"scale the interface ({low:g}..{high:g}, e.g. 1.5 on a projector)")
     parser.add_argument("--fullscreen", action="store_true", help="open the window fullscreen")
+    parser.add_argument("--lesson", metavar="NAME|DIR",
+                        help="teach a lesson: a folder of step files, or one of the app's "
+                        f"({', '.join(packaged_lessons())}); Page Down / Page Up step")
+    parser.add_argument("--step", type=int, metavar="N",
+                        help="with --lesson: start at step N (1 is the first)")
+    parser.add_argument("--export", type=Path, metavar="DIR",
+                        help="with --lesson: write every step's window as DIR/STEP.png (DIR is "
+                        "made if missing; an existing image is never overwritten) and exit")
     parser.add_argument("--window", choices=WINDOWS, default="glfw",
                         help="glfw (a real window, default) or headless (offscreen, only with "
                         "--screenshot --view window)")
     return parser
 
 
-def scene_from_args(args: argparse.Namespace) -> Scene:
-    """The scene the flags ask for (a file, else the demo's; ``--terms`` applied)."""
+def lesson_from_args(args: argparse.Namespace) -> Lesson | None:
+    """The lesson ``--lesson`` names, every step checked (None without the flag).
+
+    Raises:
+        LessonError: a missing lesson or a broken step, in one line naming file and key.
+        UsageError: ``--step`` beyond the lesson's steps.
+    """
+    if args.lesson is None:
+        return None
+    lesson = load_lesson(args.lesson)
+    count = len(lesson.steps)
+    if args.step is not None and not 1 <= args.step <= count:
+        raise UsageError(f"{PROG}: --step {args.step}: lesson {lesson.name} has steps "
+                         f"1..{count}")
+    return lesson
+
+
+def _step_index(args: argparse.Namespace) -> int:
+    return args.step - 1 if args.step is not None else 0
+
+
+def scene_from_args(args: argparse.Namespace, lesson: Lesson | None = None) -> Scene:
+    """The scene the flags ask for (a lesson's step, a file, else the demo's; ``--terms``)."""
+    if lesson is not None:
+        return lesson.steps[_step_index(args)].scene.copy()
     scene = load_scene(args.scene if args.scene is not None else DEMOS[args.demo])
     if args.terms is not None:
         fields.assign(scene, "shading.terms", args.terms)
@@ -144,10 +176,15 @@ def check_mesh(scene: Scene, args: argparse.Namespace) -> None:
     check_picked_vertex(scene.model, mesh, str(args.scene or DEMOS[args.demo]))
 
 
-def state_from_args(args: argparse.Namespace, scene: Scene) -> AppState:
-    """The window's state for the flags and their (already loaded) scene."""
+def state_from_args(args: argparse.Namespace, scene: Scene,
+                    lesson: Lesson | None = None) -> AppState:
+    """The window's state for the flags and their (already loaded) scene or lesson."""
     state = AppState.create(scene, args.demo, scene_path=args.scene,
                             ui_scale=args.ui_scale or 1.0)
+    if lesson is not None:  # the step says the rest (parse refuses flags that would too)
+        state.lesson = lesson
+        state.show_step(_step_index(args))
+        return state
     if args.view == "components" and args.compare is None:
         state.set_compare(COMPONENTS)
     if args.compare is not None:
@@ -157,7 +194,43 @@ def state_from_args(args: argparse.Namespace, scene: Scene) -> AppState:
     return state
 
 
-def _screenshot(args: argparse.Namespace, scene: Scene) -> int:
+def _export(args: argparse.Namespace, scene: Scene, lesson: Lesson) -> int:
+    """``--lesson L --export DIR``: every step's window as DIR/STEP.png, nothing overwritten."""
+    from pv112demo.gpu.headless import save_png
+    from pv112demo.ui.app import window_shots
+
+    name = display_path(args.export)
+    try:
+        folder = user_path(args.export)
+        if folder.exists() and not folder.is_dir():
+            raise UsageError(f"{PROG}: --export {name}: is not a folder")
+        targets = [folder / f"{step.name}.png" for step in lesson.steps]
+        taken = [t for t in targets if t.exists() or t.is_symlink()]
+        if taken:
+            more = f" (and {len(taken) - 1} more)" if len(taken) > 1 else ""
+            raise UsageError(f"{PROG}: --export {name}: {display_path(taken[0].name)} exists"
+                             f"{more}; an export never overwrites (choose a new folder)")
+        if not folder.parent.is_dir():
+            raise UsageError(f"{PROG}: --export {name}: no such folder "
+                             f"{display_path(folder.parent)}")
+        folder.mkdir(exist_ok=True)
+    except UserFileError as e:
+        raise UsageError(f"{PROG}: --export {e}") from None
+    except OSError as e:
+        raise UsageError(f"{PROG}: --export {name}: {os_problem(e)}") from None
+    shots = window_shots(state_from_args(args, scene, lesson), args.size or WINDOW_SIZE,
+                         range(len(lesson.steps)))
+    for target, image in zip(targets, shots):
+        try:
+            save_png(image, target)  # no-replace: a file that appeared meanwhile is kept
+        except UserFileError as e:
+            shots.close()
+            raise UsageError(f"{PROG}: --export {e}") from None
+    print(f"{len(targets)} step images of lesson {lesson.name} in {name}")
+    return 0
+
+
+def _screenshot(args: argparse.Namespace, scene: Scene, lesson: Lesson | None = None) -> int:
     from pv112demo.gpu.headless import HeadlessRenderer, save_png
 
     name = display_path(args.screenshot)
@@ -176,18 +249,21 @@ def _screenshot(args: argparse.Namespace, scene: Scene) -> int:
     if not folder:
         raise UsageError(f"{PROG}: --screenshot {name}: no such directory "
                          f"{display_path(out.parent)}")
-    if args.view == "compare" and args.compare is None:
+    step = lesson.steps[_step_index(args)] if lesson is not None else None
+    given = args.compare or (step.compare_in("en") if step is not None else None)
+    if args.view == "compare" and given is None:
         raise UsageError(f"{PROG}: --view compare needs --compare PATH=V1,V2,... "
                          "(e.g. --compare material.shininess=8,64,128)")
     if args.view == "window":
         from pv112demo.ui.app import screenshot_window
 
-        image = screenshot_window(state_from_args(args, scene), size=args.size or WINDOW_SIZE)
+        image = screenshot_window(state_from_args(args, scene, lesson),
+                                  size=args.size or WINDOW_SIZE)
     else:
         renderer = HeadlessRenderer()
         size = args.size or VIEW_SIZE
         if args.view in ("compare", "components"):
-            compare = args.compare if args.view == "compare" else COMPONENTS
+            compare = given if args.view == "compare" else COMPONENTS
             image = renderer.render_compare(compare.variants(scene), size)
         else:
             image = renderer.render(scene, args.view, size)
@@ -259,6 +335,22 @@ def parse(argv: Sequence[str]) -> argparse.Namespace:
     if args.view == "components" and args.compare is not None:
         raise UsageError(f"{PROG}: --view components is a comparison of its own; leave out "
                          "--compare (or use --view compare)")
+    for flag, given in (("--step", args.step is not None), ("--export", args.export)):
+        if given and args.lesson is None:
+            raise UsageError(f"{PROG}: {flag} goes with --lesson NAME|DIR")
+    if args.lesson is not None:
+        for flag, given in (("--scene", args.scene), ("--compare", args.compare),
+                            ("--probe", args.probe), ("--terms", args.terms is not None)):
+            if given:
+                raise UsageError(f"{PROG}: {flag} with --lesson: each step of a lesson says "
+                                 "its scene, layout and probe (edit the step file instead)")
+    if args.export is not None:
+        for flag, given in (("--step", args.step is not None),
+                            ("--screenshot", args.screenshot), ("--print-shader",
+                                                                args.print_shader)):
+            if given:
+                raise UsageError(f"{PROG}: {flag} with --export: the export writes every "
+                                 "step's window (leave it out)")
     return args
 
 
@@ -267,7 +359,9 @@ def headless_app(argv: Sequence[str], size: tuple[int, int] = WINDOW_SIZE) -> Tu
     from pv112demo.ui.app import create_app
 
     args = parse(argv)
-    return create_app(state_from_args(args, scene_from_args(args)), "headless", size)
+    lesson = lesson_from_args(args)
+    return create_app(state_from_args(args, scene_from_args(args, lesson), lesson), "headless",
+                      size)
 
 
 def _is_context_error(e: Exception) -> bool:
@@ -284,16 +378,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = parse(argv)
         # The scene is loaded once, here; a bad scene or mesh file is reported in one line
         # before any window opens.
-        scene = scene_from_args(args)
+        lesson = lesson_from_args(args)  # every step checked before any window opens
+        scene = scene_from_args(args, lesson)
         if args.print_shader:
             return _print_shader(scene)
         check_mesh(scene, args)
+        if lesson is not None and args.export is not None:
+            return _export(args, scene, lesson)
         if args.probe is not None and (args.screenshot is None or args.view != "window"):
             _probe(args, scene)
             if args.screenshot is None:
                 return 0
         if args.screenshot is not None:
-            return _screenshot(args, scene)
+            return _screenshot(args, scene, lesson)
         if args.window == "headless":
             raise UsageError(f"{PROG}: --window headless draws nothing to look at; use it with "
                              "--screenshot OUT.png --view window")
@@ -303,10 +400,10 @@ def main(argv: Sequence[str] | None = None) -> int:
                              "[--view screen|world|window]")
         from pv112demo.ui.app import create_app, run_loop
 
-        run_loop(create_app(state_from_args(args, scene), "glfw", args.size or WINDOW_SIZE,
-                            fullscreen=args.fullscreen))
+        run_loop(create_app(state_from_args(args, scene, lesson), "glfw",
+                            args.size or WINDOW_SIZE, fullscreen=args.fullscreen))
         return 0
-    except (UsageError, SceneError, MeshError) as e:
+    except (UsageError, SceneError, MeshError, LessonError) as e:
         print(str(e), file=sys.stderr)
         return 2
     except Exception as e:

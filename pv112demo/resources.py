@@ -1,10 +1,10 @@
-"""Where the app's own files are: shaders, demo scenes, sample models, data (and lessons).
+"""Where the app's own files are: shaders, demo scenes, sample models, data and lessons.
 
 In a checkout (run from the source tree, or installed editable) they are the source tree's
-folders: ``shaders/``, ``assets/scenes/``, ``assets/models/`` beside the package, so an edit
-shows at once and each git worktree uses its own. An installed wheel carries copies inside the
-package (``pv112demo/shaders/`` ...), put there by ``setup.py``'s build step, which reads
-:data:`RESOURCES` too; they are found with :mod:`importlib.resources`.
+folders: ``shaders/``, ``assets/scenes/``, ``assets/models/``, ``assets/lessons/`` beside the
+package, so an edit shows at once and each git worktree uses its own. An installed wheel
+carries copies inside the package (``pv112demo/shaders/`` ...), put there by ``setup.py``'s
+build step, which reads :data:`RESOURCES` too; they are found with :mod:`importlib.resources`.
 
 This module imports nothing of pv112demo (``setup.py`` loads it on its own at build time).
 """
@@ -20,6 +20,7 @@ RESOURCES: dict[str, tuple[str, str]] = {
     "shaders": ("shaders", "shaders"),
     "scenes": ("assets/scenes", "assets/scenes"),
     "models": ("assets/models", "assets/models"),
+    "lessons": ("assets/lessons", "assets/lessons"),
     "data": ("pv112demo/data", "data"),
 }
 
@@ -58,3 +59,4 @@ SHADER_DIR = resource_dir("shaders")
 SCENES_DIR = resource_dir("scenes")
 MODELS_DIR = resource_dir("models")
 DATA_DIR = resource_dir("data")
+LESSONS_DIR = resource_dir("lessons")

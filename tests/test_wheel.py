@@ -73,10 +73,11 @@ def test_the_wheel_carries_the_resources(installed):
     wheel, _, _ = installed
     names = set(zipfile.ZipFile(wheel).namelist())
     for source, packaged in RESOURCES.values():
-        files = [p for p in (ROOT / source).iterdir() if p.is_file()]
+        files = [p for p in (ROOT / source).rglob("*") if p.is_file()
+                 and "__pycache__" not in p.parts]
         assert files, source
         for f in files:
-            assert f"pv112demo/{packaged}/{f.name}" in names, f
+            assert f"pv112demo/{packaged}/{f.relative_to(ROOT / source).as_posix()}" in names, f
 
 
 def test_the_installed_command_renders_a_screenshot(installed):
@@ -90,7 +91,9 @@ def test_the_installed_command_renders_a_screenshot(installed):
     assert where[1].startswith(str(bin_dir.parent)) and where[2] == "False", where
     for argv, name in ((["--size", "320x240"], "screen.png"),
                        (["--demo", "position", "--view", "world", "--size", "320x240"],
-                        "world.png")):
+                        "world.png"),
+                       (["--lesson", "pv112-05", "--step", "12", "--view", "window", "--size",
+                         "320x240"], "lesson.png")):
         run([str(bin_dir / "pv112demo"), "--screenshot", name, *argv], cwd=elsewhere, env=env,
             timeout=120)
         px = np.asarray(Image.open(elsewhere / name)).astype(int)

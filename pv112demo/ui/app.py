@@ -17,7 +17,7 @@ import os
 import time
 import warnings
 import weakref
-from collections.abc import Callable
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 
 import moderngl_window as mglw
@@ -40,7 +40,9 @@ from pv112demo.ui.explain_panel import (
 from pv112demo.ui.files import FileActions
 from pv112demo.ui.imgui_input import ImguiInput
 from pv112demo.ui.imgui_renderer import ImguiRenderer, image
-from pv112demo.ui.layout import Rect, compare_layout, layout
+from pv112demo.ui.layout import ROW_MAX, Rect, compare_layout, grid_layout, layout
+from pv112demo.ui.lesson_bar import TEXT as LESSON_TEXT
+from pv112demo.ui.lesson_bar import bar_height, draw_bar
 from pv112demo.ui.menus import compare_menu_items, models_menu_items
 from pv112demo.ui.panels import draw_panel
 from pv112demo.ui.state import AppState
@@ -135,6 +137,10 @@ class TutorApp(mglw.WindowConfig):
             "quit": self.wnd.close,
             "probe": state.toggle_probe_mode,
             "escape": self.escape,
+            "step_next": lambda: state.step_by(1),
+            "step_previous": lambda: state.step_by(-1),
+            "step_first": lambda: state.show_step(0),
+            "step_last": lambda: state.show_step(-1),
             **{f"term_{t}": (lambda t=t: state.toggle_term(t)) for t in TERMS},
         }
         self.frames = 0
@@ -231,9 +237,16 @@ class TutorApp(mglw.WindowConfig):
         # The image covers the window: no background to blend under it (pixels cost).
         view_flags = (flags | imgui.WindowFlags_.no_scrollbar
                       | imgui.WindowFlags_.no_scroll_with_mouse | imgui.WindowFlags_.no_background)
+        if self.wnd.title != (title := f"{TITLES[st.demo]} - PV112 lighting tutor"):
+            self.wnd.title = title  # a lesson's step may show the other tutor
+        bar = bar_height(st, w)
+        if bar:
+            draw_bar(st, Rect(0.0, h - bar, w, bar))
+            h = max(1.0, h - bar)
         variants = st.variants() if st.layout == "compare" else []
         if variants:
-            rects = compare_layout(len(variants), w, h, st.ui_scale, st.show_panel)
+            arrange = grid_layout if len(variants) > ROW_MAX else compare_layout
+            rects = arrange(len(variants), w, h, st.ui_scale, st.show_panel)
             for k, variant in enumerate(variants):
                 _window(rects[f"view{k}"], f"{variant.label}###view{k}", view_flags,
                         lambda k=k, v=variant: self.draw_view(f"view{k}", v.scene, "screen"))
@@ -247,7 +260,7 @@ class TutorApp(mglw.WindowConfig):
         if "explain" in rects:
             _window(rects["explain"], LABELS["explain"] + "###explain", flags,
                     lambda: draw_explain(st, self.probe, self.run))
-        else:
+        elif "commands" in rects:
             title = LABELS["commands"]
             if st.demo == "material":
                 pages = "/".join(keys.label(f"page_{p}", st.demo) for p in PAGE_TITLES)
@@ -286,12 +299,16 @@ class TutorApp(mglw.WindowConfig):
                                imgui.ButtonFlags_.mouse_button_left
                                | imgui.ButtonFlags_.mouse_button_right)
         io = imgui.get_io()
-        if (tutor_view and kind == "screen" and st.probe_mode and imgui.is_item_deactivated()
-                and io.mouse_drag_max_distance_sqr[0] <= CLICK_SLOP ** 2):
-            # a click, not a drag: probe the pixel under the cursor
+        clicked = (imgui.is_item_deactivated()
+                   and io.mouse_drag_max_distance_sqr[0] <= CLICK_SLOP ** 2)  # not a drag
+        if tutor_view and kind == "screen" and st.probe_mode and clicked:
+            # probe the pixel under the cursor
             st.probe_click = (int((io.mouse_pos.x - pos.x) * fb.x),
                               int((io.mouse_pos.y - pos.y) * fb.y))
             self.wake()
+        picking = not tutor_view and st.compare is not None and st.compare.is_preset
+        if picking and clicked:
+            st.take_variant(int(name.removeprefix("view")))
         if imgui.is_item_active() and imgui.is_mouse_dragging(0, 0.0):
             if kind == "screen":
                 st.drag_screen_view(io.mouse_delta.x, io.mouse_delta.y, size[1], io.key_shift,
@@ -303,7 +320,8 @@ class TutorApp(mglw.WindowConfig):
         if kind == "world" and imgui.is_item_hovered() and io.mouse_wheel != 0.0:
             st.zoom(io.mouse_wheel)
         if imgui.is_item_hovered() and not imgui.is_item_active():
-            imgui.set_tooltip(("click: explain this pixel; " if st.probe_mode else "")
+            imgui.set_tooltip((f"{LESSON_TEXT['take']}\n" if picking else "")
+                              + ("click: explain this pixel; " if st.probe_mode else "")
                               + (SCREEN_VIEW_TIP if kind == "screen"
                                  else "drag: orbit, wheel: zoom; right-click: menu"))
         if imgui.begin_popup_context_item(f"menu_{name}"):
@@ -481,16 +499,33 @@ def create_app(state: AppState, window: str = "glfw", size: tuple[int, int] = WI
     return app
 
 
-def screenshot_window(state: AppState, size: tuple[int, int] = WINDOW_SIZE) -> np.ndarray:
-    """The whole window rendered offscreen, (H, W, 4) uint8."""
+def window_shots(state: AppState, size: tuple[int, int] = WINDOW_SIZE,
+                 steps: Sequence[int] | None = None) -> Iterator[np.ndarray]:
+    """The whole window rendered offscreen, (H, W, 4) uint8: once, or once per lesson step.
+
+    Args:
+        state: What the window shows.
+        size: The window's size.
+        steps: The lesson's steps to show one after another in the one window (None: the
+            window as it is).
+    """
     app = create_app(state, "headless", size)
     try:
-        for _ in range(SETTLE_FRAMES):
-            app.render_frame()
-        return app.read_window()
+        for k in (steps if steps is not None else [None]):
+            if k is not None:
+                app.state.show_step(k)
+            for _ in range(SETTLE_FRAMES):
+                app.render_frame()
+            yield app.read_window()
     finally:
         app.close()
         app.wnd.destroy()
+
+
+def screenshot_window(state: AppState, size: tuple[int, int] = WINDOW_SIZE) -> np.ndarray:
+    """The whole window rendered offscreen, (H, W, 4) uint8."""
+    (image,) = window_shots(state, size)
+    return image
 
 
 def run_loop(app: TutorApp) -> None:
@@ -520,4 +555,4 @@ def run_loop(app: TutorApp) -> None:
     wnd.destroy()
 
 
-__all__ = ["TutorApp", "create_app", "run_loop", "screenshot_window"]
+__all__ = ["TutorApp", "create_app", "run_loop", "screenshot_window", "window_shots"]

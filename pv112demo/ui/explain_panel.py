@@ -60,6 +60,10 @@ class ProbeSession:
         if not state.probe_mode:
             self.explanation, self._key = None, None
             return
+        if state.probe_fraction is not None and state.probe_click is None:
+            # a lesson's point: where it is in the view as drawn now, at any window size
+            (fx, fy), (w, h) = state.probe_fraction, lit.size
+            state.probe_click, state.probe_fraction = (int(fx * (w - 1)), int(fy * (h - 1))), None
         key = (state.version, lit.size, state.probe)
         try:
             if state.probe_click is not None:

@@ -31,7 +31,7 @@ class Shortcut:
 
 
 SHORTCUTS: tuple[Shortcut, ...] = (
-    Shortcut("R", "r", "reset", "reset to the start-up values"),
+    Shortcut("R", "r", "reset", "reset to the start-up values (in a lesson: restore the step)"),
     Shortcut("S", "s", "swap", "swap gluLookAt and glLightfv (the light's space)", "position"),
     Shortcut("S", "s", "page_spot", "spotlight & attenuation page", "material"),
     Shortcut("M", "m", "page_material", "material page", "material"),
@@ -47,6 +47,13 @@ SHORTCUTS: tuple[Shortcut, ...] = (
     Shortcut("NUMBER_4", "4", "term_diffuse", "diffuse on/off"),
     Shortcut("NUMBER_5", "5", "term_specular", "specular on/off"),
     Shortcut("ESCAPE", "Esc", "escape", "leave probe mode, else quit"),
+    # A lesson's steps: presentation remotes send Page Down / Page Up (some Space, Backspace).
+    Shortcut("PAGE_DOWN", "PgDn", "step_next", "the lesson's next step"),
+    Shortcut("SPACE", "Space", "step_next", "the lesson's next step"),
+    Shortcut("PAGE_UP", "PgUp", "step_previous", "the lesson's previous step"),
+    Shortcut("BACKSPACE", "Backspace", "step_previous", "the lesson's previous step"),
+    Shortcut("HOME", "Home", "step_first", "the lesson's first step"),
+    Shortcut("END", "End", "step_last", "the lesson's last step"),
 )
 
 

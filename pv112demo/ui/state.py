@@ -16,6 +16,7 @@ import numpy as np
 from pv112demo import fields
 from pv112demo.compare import Compare, Variant, parse_compare
 from pv112demo.explain import TERM_LABELS, Anchor
+from pv112demo.lessons import Lesson
 from pv112demo.materials import presets
 from pv112demo.scene import (
     MAX_LIGHTS,
@@ -92,6 +93,11 @@ class AppState:
             or None.
         probe_click: A clicked screen-view pixel (column, row from the top) waiting to be
             probed on the next frame, or None.
+        probe_fraction: A point to probe given as fractions (across, down) of the screen
+            view, whatever its size (a lesson's step), waiting for the next frame, or None.
+        lang: The language of the words shown ("cs" or "en"): a lesson's captions.
+        lesson: The lesson being taught, or None.
+        step: The index of the lesson's step shown (0 is the first).
     """
 
     scene: Scene
@@ -117,6 +123,10 @@ class AppState:
     probe_mode: bool = False
     probe: Anchor | None = None
     probe_click: tuple[int, int] | None = None
+    probe_fraction: tuple[float, float] | None = None
+    lang: str = "en"
+    lesson: Lesson | None = None
+    step: int = 0
     _variants: tuple[int, list[Variant]] | None = field(default=None, repr=False, compare=False)
 
     @classmethod
@@ -133,7 +143,11 @@ class AppState:
         self.version += 1
 
     def reset(self) -> None:
-        """``r``: back to the start-up scene, page and light."""
+        """``r``: back to the start-up scene, page and light; in a lesson, the whole step."""
+        if self.lesson is not None:
+            self.show_step(self.step)
+            self.message = "the step restored"
+            return
         self.scene = self.initial.copy()
         self.page = "material"
         self.light_index = 0
@@ -142,6 +156,42 @@ class AppState:
         self.edit_text = None
         self.message = "reset to the start-up values"
         self.changed()
+
+    # -- a lesson's steps ----------------------------------------------------------------------
+
+    def show_step(self, k: int) -> None:
+        """Show step ``k`` of the lesson (-1: the last; clamped): its scene, layout and probe.
+
+        The scene becomes what ``r`` restores; whatever was moved in the step before is let
+        go, as is a comparison, a probe or an edit in progress.
+        """
+        if self.lesson is None:
+            self.message = "no lesson (start one with --lesson pv112-05)"
+            return
+        count = len(self.lesson.steps)
+        self.step = k = min(max(k + count if k < 0 else k, 0), count - 1)
+        step = self.lesson.steps[k]
+        table = step.table
+        self.scene, self.initial = step.scene.copy(), step.scene.copy()
+        self.demo, self.light_index = step.demo, 0
+        self.set_page(table.page)  # the panel's tab too: an open tab would set the page back
+        if self.demo == "position":
+            self.select_tab = "Light"  # Light Positioning has one page: the light's
+        self.held = self.editing = self.edit_text = None
+        self.smooth_mode = "gouraud" if self.scene.shading.mode == "flat" else \
+            self.scene.shading.mode
+        self.leave_probe_mode()
+        self.probe_mode = table.explain or table.probe is not None
+        self.probe_fraction = table.probe
+        self.show_panel = table.panel
+        self.set_compare(step.compare_in(self.lang))
+
+    def step_by(self, delta: int) -> None:
+        """Page Down / Space (+1), Page Up / Backspace (-1): the next or previous step."""
+        if self.lesson is None or 0 <= self.step + delta < len(self.lesson.steps):
+            self.show_step(self.step + delta)
+        else:
+            self.message = "the lesson's last step" if delta > 0 else "the lesson's first step"
 
     def set_page(self, page: str) -> None:
         """``m`` / ``s`` / ``l``: the Light & Material command window page."""
@@ -241,6 +291,16 @@ class AppState:
         self.set_compare(compare)
         self.message = f"comparing {text} (stop: the panel's Normals tab or the view's menu)"
         return True
+
+    def take_variant(self, k: int) -> None:
+        """A click on panel ``k`` of a material table: that material, in the tutor's views."""
+        variants = self.variants()
+        if self.compare is None or not self.compare.is_preset or not 0 <= k < len(variants):
+            return
+        table = self.compare.path.split(".")[0]
+        setattr(self.scene, table, dataclasses.replace(getattr(variants[k].scene, table)))
+        self.set_compare(None)
+        self.message = f"{table}: {variants[k].label} (r: back)"
 
     def variants(self) -> list[Variant]:
         """The compare layout's panels for the current scene (made once per scene version).
@@ -373,7 +433,7 @@ class AppState:
         """Esc or ``i`` in probe mode: back to the tutor's views, without a probe."""
         self.probe_mode = False
         self.probe = None
-        self.probe_click = None
+        self.probe_click = self.probe_fraction = None
         self.message = ""
 
     def probe_at(self, pixel: tuple[int, int]) -> None:
