@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from test_app import app_factory, center, drag, press, settle  # noqa: F401 - the fixture
+from test_app import center, drag, press, settle
 
 from pv112demo.explain import explain
 from pv112demo.gpu import overlays
