@@ -51,7 +51,8 @@ class HeadlessRenderer:
             size: (width, height) in pixels.
             screen_aspect: The screen view's aspect for the world view's frustum (default: 1,
                 as the tutors' square views).
-            **kwargs: ``mode`` / ``general`` for the screen view (tests, benchmarks).
+            **kwargs: ``mode`` / ``general`` / ``model_matrix`` for the screen view (tests,
+                benchmarks).
         """
         self.target.resize(size)
         if view == "screen":

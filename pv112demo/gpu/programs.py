@@ -210,8 +210,77 @@ class ProgramCache:
         self.programs.clear()
 
 
+# --------------------------------------------------------------------------------------------
+# Uniforms: what each key's program must read, and filling them
+# --------------------------------------------------------------------------------------------
+
+_LIGHT_FIELDS = ("position", "ambient", "diffuse", "specular", "spot_direction",
+                 "spot_exponent", "spot_cos_cutoff", "attenuation")
+_GENERAL_FLAGS = ("light_count", "light_positional", "light_spot", "light_attenuated",
+                  "light_specular", "two_side", "local_viewer", "emission_on", "specular_phong",
+                  "color_material")
+
+
+def _material_names(key: FeatureKey, fields: tuple[str, ...]) -> set[str]:
+    sides = ("front_material", "back_material") if key.two_side or key.general else \
+        ("front_material",)
+    return {f"{side}.{name}" for side in sides for name in fields}
+
+
+def required_uniforms(key: FeatureKey) -> frozenset[str]:
+    """The uniforms a program of ``key`` must use: the code its features compile in reads them.
+
+    The GLSL compiler drops every uniform a specialized program does not read, and
+    :func:`set_lighting_uniforms` skips what is not there. That is right for a feature the key
+    leaves out and a bug for one it keeps (``normal_matrix`` unused means the normals are not
+    transformed by it), so the tests hold every program to this list: a uniform optimized out
+    of a program that needs it fails by name instead of drawing wrong pictures quietly.
+    """
+    names = {"model", "view_projection"}
+    if key.mode == "constant":
+        return frozenset(names | {"constant_color"})
+    if key.mode == "gbuffer":
+        return frozenset(names | {"normal_matrix"})
+    lights = range(8) if key.general else range(len(key.lights))
+    if lights:
+        names.add("normal_matrix")  # every lit mode reads N (n.L) once there is a light
+    if key.general:
+        names |= {"light_count", "two_side", "color_material"}
+    if key.mode == "toon":
+        names |= {"toon_thresholds", "toon_colors"}
+        names |= {"lights[0].position"} if lights else set()
+        names |= set() if key.color_material else _material_names(key, ("diffuse",))
+        return frozenset(names)
+    names |= set(_GENERAL_FLAGS) if key.general else set()
+    names.add("global_ambient")
+    if not key.color_material:
+        names |= _material_names(key, ("ambient", "diffuse"))
+    if key.emission or key.general:
+        names |= _material_names(key, ("emission",))
+    specular = key.general or any(light.specular for light in key.lights)
+    if specular:
+        names |= _material_names(key, ("specular", "shininess"))
+        names |= {"eye_position", "viewer_direction"} if key.general else \
+            {"eye_position" if key.local_viewer else "viewer_direction"}
+    for i in lights:
+        lf = None if key.general else key.lights[i]
+        fields = {"position", "ambient", "diffuse"}
+        fields |= {"specular"} if lf is None or lf.specular else set()
+        fields |= {"spot_direction", "spot_exponent", "spot_cos_cutoff"} \
+            if lf is None or lf.spot else set()
+        fields |= {"attenuation"} if lf is None or lf.positional else set()
+        names |= {f"lights[{i}].{name}" for name in _LIGHT_FIELDS if name in fields}
+    return frozenset(names)
+
+
+def missing_uniforms(prog: moderngl.Program, key: FeatureKey) -> list[str]:
+    """The uniforms ``key`` needs that ``prog`` does not use (none, unless a shader is wrong)."""
+    return sorted(name for name in required_uniforms(key) if name not in prog)
+
+
 def _set(prog: moderngl.Program, name: str, value) -> None:
-    # The compiler drops uniforms a specialized program does not use; skip those.
+    # The compiler drops uniforms a specialized program does not use; skip those (the tests
+    # check with required_uniforms that none the key needs is among them).
     if name in prog:
         prog[name].value = value
 

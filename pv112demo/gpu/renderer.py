@@ -23,7 +23,8 @@ from pv112demo.gpu.programs import (
 from pv112demo.meshes import Mesh, mesh_for_model
 from pv112demo.normals import normal_matrix
 from pv112demo.scene import Model, Scene
-from pv112demo.transforms import gl_bytes, model_matrix
+from pv112demo.transforms import gl_bytes
+from pv112demo.transforms import model_matrix as scene_model_matrix
 
 #: Interleaved vertex layout: position, normal, colour (white where the mesh has none).
 VERTEX_FORMAT = "3f 3f 4f"
@@ -123,7 +124,8 @@ class Renderer:
 
     def draw_model(self, scene: Scene, view: np.ndarray, projection: np.ndarray,
                    mode: str | None = None, general: bool = False,
-                   constant_color: tuple[float, ...] = (1.0, 1.0, 1.0, 1.0)) -> FeatureKey:
+                   constant_color: tuple[float, ...] = (1.0, 1.0, 1.0, 1.0),
+                   model_matrix: np.ndarray | None = None) -> FeatureKey:
         """Draw the model into the bound framebuffer.
 
         Args:
@@ -133,6 +135,8 @@ class Renderer:
             mode: Override the shading mode ("gbuffer", "constant" for tests and benchmarks).
             general: Use the general program instead of the specialized one.
             constant_color: The colour of the "constant" mode.
+            model_matrix: A 4x4 object-to-world matrix drawn instead of the scene model's
+                (tests: shear, mirror, non-uniform scale); normals get its inverse transpose.
 
         Returns:
             The feature key that drew it.
@@ -140,7 +144,7 @@ class Renderer:
         mode = mode or scene.shading.mode
         key = self.key_for(scene, mode, general)
         prog = self.programs.get(key)
-        m = model_matrix(scene.model)
+        m = scene_model_matrix(scene.model) if model_matrix is None else np.asarray(model_matrix)
         prog["model"].write(gl_bytes(m))
         if "normal_matrix" in prog:
             prog["normal_matrix"].write(np.ascontiguousarray(normal_matrix(m).T, "f4").tobytes())

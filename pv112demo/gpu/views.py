@@ -106,15 +106,17 @@ def _begin(target: RenderTarget, background: tuple[float, ...], alpha: float = 1
 
 
 def render_screen_view(renderer: Renderer, scene: Scene, target: RenderTarget,
-                       mode: str | None = None, general: bool = False) -> None:
-    """Draw what the scene's eye sees into ``target``."""
+                       mode: str | None = None, general: bool = False,
+                       model_matrix: np.ndarray | None = None) -> None:
+    """Draw what the scene's eye sees into ``target`` (``model_matrix``: see ``draw_model``)."""
     if mode == "gbuffer":
         _begin(target, (0.0, 0.0, 0.0), alpha=0.0)  # alpha 0 marks uncovered pixels
     else:
         _begin(target, scene.shading.background)
     w, h = target.size
     view, proj = screen_camera(scene, w / h)
-    renderer.draw_model(scene, view, proj, mode=mode, general=general)
+    renderer.draw_model(scene, view, proj, mode=mode, general=general,
+                        model_matrix=model_matrix)
 
 
 class WorldViewRenderer:
