@@ -87,6 +87,9 @@ def pytest_terminal_summary(terminalreporter: pytest.TerminalReporter) -> None:
     if module is not None and module.CASES:
         parts = ", ".join(f"{n} {what}" for what, n in module.CASES.items())
         terminalreporter.write_line(f"stress suite: {parts}")
+    if module is not None and module.WORST:
+        parts = ", ".join(f"{what} {e:.3g}" for what, e in module.WORST.items())
+        terminalreporter.write_line(f"stress suite, worst error seen: {parts}")
 
 
 # --------------------------------------------------------------------------------------------

@@ -1,13 +1,17 @@
-"""GPU against the float64 core, per fragment, through a G-buffer.
+"""GPU against the float64 core: per fragment through a G-buffer, per vertex by feedback.
 
 The G-buffer pass rasterizes exactly what the lit pass does (the same vertex shader) and
 writes, per pixel, the world position, the interpolated normal, the facing and the
 interpolated vertex colour in float32. The core, evaluated on those inputs, predicts every
 covered pixel of the lit image: they may differ by float32 arithmetic and the 8-bit rounding
-of the framebuffer, and, at points lying on a discontinuity of the equation (the n.L = 0
-switch of the specular term, a spot cone's edge, a toon threshold), by which side float32
-and float64 land on. A pixel that disagrees there is excused and counted; every other pixel
-must be within 1/255.
+of the framebuffer (:data:`PIXEL_TOLERANCE`).
+
+At points on a step of the equation (the n.L = 0 switch of the specular term, a spot cone's
+edge, a toon threshold, x^s with s < 1 at x = 0) float32 and float64 may land on different
+sides. Such a point is not dropped: only the term of the light whose step it is on is
+loosened (:func:`allowed_colours`: that light's specular term, or its whole contribution at
+its cone's edge, may be anything from "off" to "on"); every other light is held to the
+tolerance at that point too. How many points needed the loosening is counted and capped.
 """
 
 from __future__ import annotations
@@ -16,12 +20,202 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from pv112demo.gpu.programs import program_sources, set_lighting_uniforms
 from pv112demo.gpu.views import RenderTarget, render_screen_view
 from pv112demo.scene import Scene
-from pv112demo.shading import Lighting, shade, spot_cos_cutoff
+from pv112demo.shading import Lighting, pow_gl, shade, spot_cos_cutoff
+from pv112demo.transforms import gl_bytes
+from pv112demo.transforms import model_matrix as scene_model_matrix
 
-#: How close (in cosine) to a discontinuity a point must be to be excluded.
+#: How close (in cosine) to a step a point must be for that light's term to be loosened.
 DISCONTINUITY_MARGIN = 1e-4
+#: Largest difference of a pixel from the core, in 1/255: the framebuffer rounds to the nearest
+#: 8-bit step (0.5) and float32 adds almost nothing to that: the worst pixel seen was 0.500007
+#: (test_gpu, and 100 scenes of ``-m stress --stress-budget 200``); 0.1 is margin.
+PIXEL_TOLERANCE = 0.6
+#: Largest difference of a Gouraud vertex colour from the core (unrounded float32 against
+#: float64): the worst seen was 1.36e-5 (200 stress scenes; an exponent of 128 multiplies a
+#: cosine's float32 rounding by 128), 6.9e-6 in test_gpu; 2e-5 leaves a third as margin.
+VERTEX_TOLERANCE = 2e-5
+
+
+# --------------------------------------------------------------------------------------------
+# What the core allows at each point, light by light
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass
+class Allowed:
+    """The colours the core allows at each point: ``exact`` within [low, high].
+
+    Attributes:
+        exact: (N, 4) the core's colour.
+        low: (N, 4) the lowest colour allowed (per channel).
+        high: (N, 4) the highest colour allowed.
+        loosened: (N,) whether some light's term was loosened at the point.
+    """
+
+    exact: np.ndarray
+    low: np.ndarray
+    high: np.ndarray
+    loosened: np.ndarray
+
+    def error(self, got: np.ndarray) -> np.ndarray:
+        """(N,) largest distance of a channel of ``got`` from its allowed interval."""
+        return np.maximum(np.maximum(self.low - got, got - self.high), 0.0).max(axis=1)
+
+    def exact_error(self, got: np.ndarray) -> np.ndarray:
+        """(N,) largest difference of a channel of ``got`` from the core's colour."""
+        return np.abs(got - self.exact).max(axis=1)
+
+
+def _side(lit: Lighting, scene: Scene, name: str) -> np.ndarray:
+    front = np.asarray(getattr(scene.material, name), dtype=np.float64)
+    back = np.asarray(getattr(scene.back_material, name), dtype=np.float64)
+    return np.where(lit.front[:, None] if front.ndim else lit.front, front, back)
+
+
+def allowed_colours(scene: Scene, lit: Lighting, margin: float = DISCONTINUITY_MARGIN,
+                    free_specular: dict[int, np.ndarray] | None = None) -> Allowed:
+    """The core's colours, each light's term loosened only at points on its own step.
+
+    For light i at a point with |n.L| < margin (or n.H near 0 with shininess below 1) its
+    specular term may be anything from 0 to its "on" value; at a point within margin of its
+    cone's edge its whole contribution may be anything from 0 to its "inside" value. For
+    toon shading a point within margin of a threshold may take either neighbouring band.
+
+    Args:
+        free_specular: Light index -> (N,) mask of further points where that light's
+            specular factor may be anything in [0, 1] (Mesa's deviations, test_oracle).
+    """
+    count = lit.color.shape[0]
+    loosened = np.zeros(count, dtype=bool)
+    if lit.toon_band is not None:
+        low, high = lit.color[:, :3].copy(), lit.color[:, :3].copy()
+        colors = np.asarray(scene.shading.toon_colors, dtype=np.float64)
+        for k, t in enumerate(scene.shading.toon_thresholds):
+            near = np.abs(lit.toon_intensity - t) < margin
+            for band in (k, k + 1):
+                low[near] = np.minimum(low[near], colors[band])
+                high[near] = np.maximum(high[near], colors[band])
+            loosened |= near
+    else:
+        low, high = lit.unclamped.copy(), lit.unclamped.copy()
+        shininess = _side(lit, scene, "shininess")
+        ks = _side(lit, scene, "specular")[:, :3]
+        for i, light in scene.enabled_lights():
+            extra = None if free_specular is None else free_specular.get(i)
+            with np.errstate(under="ignore"):  # tiny terms (x^s of small x): 0 is right
+                lo, hi, changed = _light_interval(i, light, lit, shininess, ks, margin, extra)
+                now = (lit.attenuation[i] * lit.spot[i])[:, None] * (
+                    lit.ambient[i] + lit.diffuse[i] + lit.specular[i])
+            low += lo - now
+            high += hi - now
+            loosened |= changed
+    alpha = lit.color[:, 3:]
+    return Allowed(lit.color, np.hstack([np.clip(low, 0, 1), alpha]),
+                   np.hstack([np.clip(high, 0, 1), alpha]), loosened)
+
+
+def _light_interval(i: int, light, lit: Lighting, shininess: np.ndarray, ks: np.ndarray,
+                    margin: float, extra: np.ndarray | None
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(low, high, loosened) of light i's contribution at each point."""
+    weight = lit.attenuation[i] * lit.spot[i]
+    base = lit.ambient[i] + lit.diffuse[i]
+    spec_now = lit.specular[i]
+    spec_high = spec_now
+    on = ks * np.asarray(light.specular[:3], dtype=np.float64)
+    free_spec = np.zeros(len(weight), dtype=bool)
+    if np.any(on > 0):
+        free_spec = np.abs(lit.n_dot_l[i]) < margin
+        free_spec |= ((shininess > 0) & (shininess < 1) & (lit.n_dot_l[i] > 0)
+                      & (np.abs(lit.spec_dot[i]) < margin))
+        factor = np.where(shininess >= 1, pow_gl(np.maximum(lit.spec_dot[i], 0), shininess), 1.0)
+        if extra is not None:
+            free_spec |= extra
+            factor = np.where(extra, 1.0, factor)
+        spec_high = np.where(free_spec[:, None], np.maximum(factor[:, None] * on, spec_now),
+                             spec_now)
+    lo = weight[:, None] * (base + np.where(free_spec[:, None], 0.0, spec_now))
+    hi = weight[:, None] * (base + spec_high)
+    changed = free_spec
+    if light.is_spot:
+        edge = np.abs(lit.spot_cos[i] - spot_cos_cutoff(light.spot_cutoff)) < margin
+        inside = pow_gl(np.maximum(lit.spot_cos[i], 0), light.spot_exponent)
+        hi_edge = (lit.attenuation[i] * inside)[:, None] * (base + spec_high)
+        lo = np.where(edge[:, None], 0.0, lo)
+        hi = np.where(edge[:, None], np.maximum(hi, hi_edge), hi)
+        changed = changed | edge
+    return lo, hi, changed
+
+
+# --------------------------------------------------------------------------------------------
+# Comparisons that say how much they compared
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass
+class Comparison:
+    """What a comparison of GPU values with the core found.
+
+    Attributes:
+        total: How many values could have been compared (pixels of the image, vertices).
+        compared: How many were (covered pixels; every vertex).
+        loosened: How many were beyond the tolerance of the core's exact colour and within
+            it only with a light's term loosened (on its step).
+        max_error: Largest distance from what the core allows (1/255 for pixels).
+        tolerance: The largest ``max_error`` allowed.
+        worst: Index of the worst value ((row, col) for a pixel), or None.
+        finite: Whether the core's inputs and results were all finite.
+        what: "px" or "vertices", for messages.
+    """
+
+    total: int
+    compared: int
+    loosened: int
+    max_error: float
+    tolerance: float
+    worst: tuple[int, ...] | None
+    finite: bool
+    what: str = "px"
+
+    def __str__(self) -> str:
+        return (f"{self.compared} {self.what} compared (of {self.total}), {self.loosened} "
+                f"with a light's term loosened on its step, max error {self.max_error:.3g}"
+                f"{'/255' if self.what == 'px' else ''} at {self.worst}")
+
+    def check(self, min_share: float, loosened_share: float = 0.005) -> None:
+        """Assert: finite, at least ``min_share`` of ``total`` compared, few loosened, close.
+
+        ``loosened_share`` is of the compared values, plus 2 (a pixel or two on a step).
+        """
+        assert self.finite, f"non-finite values: {self}"
+        assert self.compared >= min_share * self.total and self.compared > 0, (
+            f"compared too little: {self} (want at least {min_share:.0%} of {self.total})")
+        assert self.loosened <= loosened_share * self.compared + 2, (
+            f"too many values needed a loosened term: {self} (at most {loosened_share:.1%})")
+        assert self.max_error <= self.tolerance, f"{self} (tolerance {self.tolerance:g})"
+
+
+def compare_values(got: np.ndarray, scene: Scene, lit: Lighting,
+                   tolerance: float = VERTEX_TOLERANCE, scale: float = 1.0,
+                   total: int | None = None, what: str = "vertices") -> tuple[Comparison,
+                                                                                np.ndarray]:
+    """``got`` (N, 4) against what the core allows; errors are multiplied by ``scale``.
+
+    Returns:
+        (the comparison, the (N,) errors).
+    """
+    allowed = allowed_colours(scene, lit)
+    err = allowed.error(got) * scale
+    exact = allowed.exact_error(got) * scale
+    worst = (int(np.argmax(err)),) if len(err) else None
+    c = Comparison(len(got) if total is None else total, len(got),
+                   int(np.sum(allowed.loosened & (exact > tolerance))),
+                   float(err.max(initial=0.0)), tolerance, worst,
+                   bool(np.isfinite(lit.color).all() and np.isfinite(got).all()), what)
+    return c, err
 
 
 @dataclass
@@ -33,24 +227,12 @@ class GBuffer:
     covered: np.ndarray    # (H, W) bool
 
 
-@dataclass
-class Comparison:
-    covered: int
-    compared: int
-    excluded: int
-    max_error: float       # in 1/255 units
-    worst_pixel: tuple[int, int] | None
-    finite: bool
-
-    def __str__(self) -> str:
-        return (f"{self.compared} px compared, {self.excluded} differing on a discontinuity "
-                f"(of {self.covered} covered), max error {self.max_error:.3f}/255")
-
-
-def gbuffer(headless, scene: Scene, size: tuple[int, int]) -> GBuffer:
+def gbuffer(headless, scene: Scene, size: tuple[int, int],
+            model_matrix: np.ndarray | None = None) -> GBuffer:
     target = RenderTarget(headless.ctx, size, color_format="f4", attachments=3)
     try:
-        render_screen_view(headless.renderer, scene, target, mode="gbuffer")
+        render_screen_view(headless.renderer, scene, target, mode="gbuffer",
+                           model_matrix=model_matrix)
         pos, nrm, col = (target.read(i) for i in range(3))
     finally:
         target.release()
@@ -59,55 +241,46 @@ def gbuffer(headless, scene: Scene, size: tuple[int, int]) -> GBuffer:
                    pos[..., 3] > 0.0, col.astype(np.float64), covered)
 
 
-def near_discontinuity(scene: Scene, lit: Lighting, margin: float = DISCONTINUITY_MARGIN):
-    """Points where float32 and float64 may land on different sides of a step."""
-    bad = np.zeros(lit.color.shape[0], dtype=bool)
-    for i, light in scene.enabled_lights():
-        bad |= np.abs(lit.n_dot_l[i]) < margin
-        if light.is_spot:
-            bad |= np.abs(lit.spot_cos[i] - spot_cos_cutoff(light.spot_cutoff)) < margin
-    if lit.toon_intensity is not None:
-        for t in scene.shading.toon_thresholds:
-            bad |= np.abs(lit.toon_intensity - t) < margin
-    return bad
-
-
 def compare_with_core(headless, scene: Scene, size: tuple[int, int] = (160, 120),
-                      general: bool = False) -> Comparison:
-    """Render the scene lit and as a G-buffer; compare every covered pixel with the core."""
-    image = headless.render(scene, "screen", size, general=general)
-    gb = gbuffer(headless, scene, size)
+                      general: bool = False, model_matrix: np.ndarray | None = None,
+                      normals=None) -> Comparison:
+    """Render the scene lit and as a G-buffer; compare every covered pixel with the core.
+
+    Args:
+        normals: A function (G-buffer) -> (covered pixels, 3) normals to give the core instead
+            of the G-buffer's (tests whose expected normals are worked out independently).
+    """
+    image = headless.render(scene, "screen", size, general=general, model_matrix=model_matrix)
+    gb = gbuffer(headless, scene, size, model_matrix)
     mask = gb.covered
     mesh_colors = headless.renderer.gpu_mesh(scene).has_colors and scene.model.vertex_colors
     with np.errstate(under="ignore"):
-        lit = shade(scene, gb.position[mask], gb.normal[mask], gb.front[mask],
-                    colors=gb.color[mask] if mesh_colors else None)
-    got = image[mask].astype(np.float64) / 255.0
-    err = np.abs(got - lit.color).max(axis=1) * 255.0
-    # Only a pixel that disagrees *and* lies on a discontinuity is excused; one that agrees
-    # counts as compared wherever it is.
-    skip = near_discontinuity(scene, lit) & (err > 1.0)
-    ok = ~skip
-    worst = None
-    if ok.any():
-        idx = np.flatnonzero(mask)[np.flatnonzero(ok)[np.argmax(err[ok])]]
-        worst = divmod(int(idx), size[0])
-    return Comparison(int(mask.sum()), int(ok.sum()), int(skip.sum()),
-                      float(err[ok].max(initial=0.0)), worst,
-                      bool(np.isfinite(lit.color).all() and np.isfinite(gb.position).all()))
+        lit = shade(scene, gb.position[mask], gb.normal[mask] if normals is None else normals(gb),
+                    gb.front[mask], colors=gb.color[mask] if mesh_colors else None)
+        c, _ = compare_values(image[mask].astype(np.float64) / 255.0, scene, lit,
+                              PIXEL_TOLERANCE, 255.0, size[0] * size[1], "px")
+    if c.worst is not None:
+        c.worst = divmod(int(np.flatnonzero(mask)[c.worst[0]]), size[0])
+    c.finite = c.finite and bool(np.isfinite(gb.position).all())
+    return c
 
 
-def gouraud_vertex_colors(headless, scene: Scene, general: bool = False):
+# --------------------------------------------------------------------------------------------
+# Per vertex: the Gouraud vertex shader by transform feedback
+# --------------------------------------------------------------------------------------------
+
+
+def gouraud_vertex_colors(headless, scene: Scene, general: bool = False,
+                          model_matrix: np.ndarray | None = None):
     """Per-vertex (front, back) colours of the Gouraud vertex shader, by transform feedback.
+
+    The expected world-space normals are the mesh's mapped by numpy's inverse transpose of
+    the model matrix (not by the renderer's ``normal_matrix``, which is under test).
 
     Returns:
         (front (V, 4), back (V, 4), world positions (V, 3), world normals (V, 3), colors).
     """
     import moderngl
-
-    from pv112demo.gpu.programs import program_sources, set_lighting_uniforms
-    from pv112demo.normals import normal_matrix
-    from pv112demo.transforms import gl_bytes, model_matrix
 
     ctx = headless.ctx
     r = headless.renderer
@@ -116,10 +289,11 @@ def gouraud_vertex_colors(headless, scene: Scene, general: bool = False):
     prog = ctx.program(vertex_shader=vs, varyings=["v_front_color", "v_back_color"])
     gm = r.gpu_mesh(scene)
     mesh = gm.mesh
-    m = model_matrix(scene.model)
-    nm = normal_matrix(m)
+    m = scene_model_matrix(scene.model) if model_matrix is None else np.asarray(model_matrix)
+    nm = np.linalg.inv(m[:3, :3]).T
     prog["model"].write(gl_bytes(m))
-    prog["normal_matrix"].write(np.ascontiguousarray(nm.T, "f4").tobytes())
+    if "normal_matrix" in prog:  # a shader that lost it is caught by the numbers (and by name)
+        prog["normal_matrix"].write(np.ascontiguousarray(nm.T, "f4").tobytes())
     if "view_projection" in prog:
         prog["view_projection"].write(gl_bytes(np.eye(4)))
     set_lighting_uniforms(prog, scene, key)
@@ -135,3 +309,20 @@ def gouraud_vertex_colors(headless, scene: Scene, general: bool = False):
     positions = mesh.vertices @ m[:3, :3].T + m[:3, 3]
     normals = mesh.normals @ nm.T
     return data[:, :4], data[:, 4:], positions, normals, mesh.colors
+
+
+def compare_vertices(headless, scene: Scene, general: bool = False,
+                     model_matrix: np.ndarray | None = None) -> list[Comparison]:
+    """The Gouraud vertex colours against the core: front faces, and back ones if two-sided."""
+    front, back, positions, normals, colors = gouraud_vertex_colors(headless, scene, general,
+                                                                    model_matrix)
+    use = colors if (colors is not None and scene.model.vertex_colors) else None
+    sides = [(front, None)]
+    if scene.light_model.two_side:
+        sides.append((back, np.zeros(len(positions), dtype=bool)))
+    out = []
+    with np.errstate(under="ignore"):
+        for got, facing in sides:
+            lit = shade(scene, positions, normals, facing, use)
+            out.append(compare_values(got, scene, lit)[0])
+    return out

@@ -1,4 +1,8 @@
-"""The GPU draws what the core computes: per fragment, per vertex, against fixed-function GL."""
+"""The GPU draws what the core computes: per fragment, per vertex, against fixed-function GL.
+
+Every comparison says how much it compared (``Comparison.check``: a minimum share of the
+image or of the vertices) and how many values needed a light's term loosened on its step.
+"""
 
 from __future__ import annotations
 
@@ -7,15 +11,31 @@ import itertools
 
 import numpy as np
 import pytest
-from gpucheck import compare_with_core, gouraud_vertex_colors, near_discontinuity
+from gpucheck import compare_vertices, compare_with_core, gbuffer
 from scenegen import random_scene
 
-from pv112demo.gpu.programs import FeatureKey, LightFeatures, defines, feature_key
+from pv112demo.gpu.programs import (
+    FeatureKey,
+    LightFeatures,
+    defines,
+    feature_key,
+    missing_uniforms,
+    required_uniforms,
+)
 from pv112demo.meshes import Mesh, mesh_for_model
-from pv112demo.normals import normal_matrix
-from pv112demo.scene import SHAPES, Light, Material, Model, load_scene
-from pv112demo.shading import shade
-from pv112demo.transforms import model_matrix
+from pv112demo.scene import (
+    SHAPES,
+    Camera,
+    Light,
+    LightModel,
+    Material,
+    Model,
+    Scene,
+    Shading,
+    load_scene,
+)
+from pv112demo.shading import safe_normalize
+from pv112demo.transforms import axis_angle_quaternion, gl_bytes, model_matrix, quaternion_matrix
 
 pytestmark = pytest.mark.gl
 
@@ -36,18 +56,15 @@ def test_default_scenes_per_fragment_match_the_core(headless, name, mode):
     scene = demo(name)
     scene.shading.mode = mode
     c = compare_with_core(headless, scene, (200, 150))
-    assert c.finite and c.covered > 4000
-    assert c.excluded <= 0.001 * c.covered
-    assert c.max_error <= 1.0, str(c)
+    # the torus covers 15% of the view, the soccer ball 40%
+    c.check(min_share=0.12, loosened_share=0.001)
 
 
 @pytest.mark.parametrize("seed", range(24))
 def test_random_scenes_per_fragment_match_the_core(headless, seed):
     scene = random_scene(np.random.default_rng([3, seed]), modes=PER_FRAGMENT)
     c = compare_with_core(headless, scene, (128, 96))
-    assert c.finite
-    assert c.excluded <= 0.005 * c.covered + 2
-    assert c.max_error <= 1.0, f"{str(c)}; worst pixel (row, col) {c.worst_pixel}"
+    c.check(min_share=0.02)
 
 
 def test_random_scenes_cover_every_feature():
@@ -70,8 +87,7 @@ def test_color_material_per_fragment(headless):
     scene = demo("light_position")
     scene.shading.mode = "phong"
     assert headless.renderer.key_for(scene).color_material
-    c = compare_with_core(headless, scene, (160, 160))
-    assert c.max_error <= 1.0, str(c)
+    compare_with_core(headless, scene, (160, 160)).check(min_share=0.3)
 
 
 # --- per vertex: the Gouraud vertex shader against the core ---------------------------------
@@ -81,31 +97,196 @@ def test_color_material_per_fragment(headless):
 @pytest.mark.parametrize("general", [False, True])
 def test_gouraud_vertex_colours_match_the_core(headless, seed, general):
     scene = random_scene(np.random.default_rng([5, seed]), modes=("gouraud",))
-    front, back, positions, normals, colors = gouraud_vertex_colors(headless, scene, general)
-    use_colors = colors if (colors is not None and scene.model.vertex_colors) else None
-    want_front = shade(scene, positions, normals, None, use_colors)
-    ok = ~near_discontinuity(scene, want_front)
-    assert np.abs(front - want_front.color).max(axis=1)[ok].max() <= 2e-5
-    if scene.light_model.two_side:
-        want_back = shade(scene, positions, normals, np.zeros(len(positions), bool), use_colors)
-        ok = ~near_discontinuity(scene, want_back)
-        assert np.abs(back - want_back.color).max(axis=1)[ok].max() <= 2e-5
+    sides = compare_vertices(headless, scene, general)
+    assert len(sides) == (2 if scene.light_model.two_side else 1)
+    for c in sides:
+        c.check(min_share=1.0)
+
+
+# --- non-rigid model matrices: normals by the inverse transpose ------------------------------
+
+
+def _rotation(axis, degrees) -> np.ndarray:
+    m = np.eye(4)
+    m[:3, :3] = quaternion_matrix(axis_angle_quaternion(axis, degrees))
+    return m
+
+
+def _linear(rows) -> np.ndarray:
+    m = np.eye(4)
+    m[:3, :3] = rows
+    return m
+
+
+#: Model matrices that are not rotations, each after a tilt (an axis-aligned face normal is an
+#: eigenvector of a diagonal scale, which would hide M in place of its inverse transpose).
+NON_RIGID = {
+    "non-uniform scale": _linear(np.diag([1.35, 0.5, 0.9])) @ _rotation((1, 2, 0.5), 35),
+    "shear": _linear([[1.0, 0.7, 0.0], [0.0, 1.0, 0.0], [0.4, 0.0, 1.0]])
+    @ _rotation((0.3, 1, 0.2), 50),
+    "mirror": _linear(np.diag([-1.2, 0.8, 1.0])) @ _rotation((1, -1, 0.4), 40),
+}
+
+
+def non_rigid_scene(shape: str, mode: str) -> Scene:
+    """Shiny, lit from two sides: a normal that is off moves the highlights and the shading."""
+    return Scene(
+        camera=Camera(eye=(0.8, 1.0, 4.2), center=(0.0, 0.0, 0.0)),
+        light_model=LightModel(ambient=(0.1, 0.1, 0.1, 1.0)),
+        lights=[Light(position=(-2.0, 2.5, 3.0, 1.0)),
+                Light(position=(2.0, -0.5, 1.0, 0.0), diffuse=(0.4, 0.5, 0.9, 1.0),
+                      specular=(0.6, 0.6, 0.6, 1.0))],
+        material=Material((0.2, 0.15, 0.1, 1.0), (0.7, 0.5, 0.3, 1.0), (0.8, 0.8, 0.8, 1.0),
+                          (0.0, 0.0, 0.0, 1.0), 40.0),
+        model=Model(shape=shape),
+        shading=Shading(mode=mode))
+
+
+def cube_face_normals(gb, m: np.ndarray) -> np.ndarray:
+    """The object-space face normal at each covered pixel of a unit cube drawn with ``m``.
+
+    The face is read off the object-space point: its coordinate of largest size is +-1.
+    """
+    inverse = np.linalg.inv(m)
+    p = gb.position[gb.covered] @ inverse[:3, :3].T + inverse[:3, 3]
+    k = np.argmax(np.abs(p), axis=1)
+    n = np.zeros_like(p)
+    n[np.arange(len(p)), k] = np.sign(p[np.arange(len(p)), k])
+    return n
+
+
+def cube_normals(m: np.ndarray):
+    """World normals of the cube's covered pixels: inv(M)^T n, written out with numpy."""
+    return lambda gb: cube_face_normals(gb, m) @ np.linalg.inv(m[:3, :3])  # rows: (inv(M)^T n)^T
+
+
+@pytest.mark.parametrize("case", sorted(NON_RIGID))
+def test_normals_under_a_non_rigid_model_matrix_are_its_inverse_transpose(headless, case):
+    m = NON_RIGID[case]
+    scene = non_rigid_scene("cube", "phong")
+    gb = gbuffer(headless, scene, (128, 128), m)
+    assert gb.covered.mean() > 0.15
+    got = safe_normalize(gb.normal[gb.covered])
+    want = safe_normalize(cube_normals(m)(gb))
+    error = np.abs(got - want).max(axis=1)
+    # float32: a matrix-vector product and the interpolation of one vector (3e-7 seen)
+    assert error.max() <= 1e-5, f"{case}: normals off by up to {error.max():.3g}"
+    wrong = safe_normalize(cube_face_normals(gb, m) @ m[:3, :3].T)  # M itself in place of it
+    assert np.abs(wrong - want).max(axis=1).mean() > 0.05  # the case tells the two apart
+
+
+@pytest.mark.parametrize("case", sorted(NON_RIGID))
+def test_lighting_under_a_non_rigid_model_matrix_uses_inverse_transpose_normals(headless, case):
+    m = NON_RIGID[case]
+    scene = non_rigid_scene("cube", "phong")
+    c = compare_with_core(headless, scene, (128, 128), model_matrix=m, normals=cube_normals(m))
+    c.check(min_share=0.15)
+
+
+@pytest.mark.parametrize("case", sorted(NON_RIGID))
+def test_gouraud_under_a_non_rigid_model_matrix_uses_inverse_transpose_normals(headless, case):
+    scene = non_rigid_scene("torus", "gouraud")
+    (c,) = compare_vertices(headless, scene, model_matrix=NON_RIGID[case])
+    c.check(min_share=1.0)
+
+
+@pytest.mark.parametrize("case", sorted(NON_RIGID))
+def test_gouraud_under_a_non_rigid_model_matrix_equals_fixed_function_gl(headless, ctx, case):
+    """GL is given the mesh in world space, its normals mapped by inv(M)^T written here."""
+    scene = non_rigid_scene("torus", "gouraud")
+    m = NON_RIGID[case]
+    theirs = ffgl_image(scene, (160, 160), m)
+    ctx.__enter__()
+    ours = headless.render(scene, "screen", (160, 160), model_matrix=m)
+    assert_images_agree(ours, theirs, scene, min_share=0.05)
+
+
+# --- the uniforms each program must use -------------------------------------------------------
+
+#: What goes wrong when a uniform a feature needs is optimized out (the shader ignores it).
+UNUSED_MEANS = {
+    "normal_matrix": "normals are not mapped by the inverse transpose of the model matrix "
+                     "(wrong under non-uniform scale, shear and mirror)",
+    "model": "vertices are not mapped to the world",
+}
+
+
+def test_every_program_uses_the_uniforms_its_features_need(headless):
+    problems = []
+    for key in covering_keys():
+        prog = headless.renderer.programs.get(key)
+        for name in missing_uniforms(prog, key):
+            why = UNUSED_MEANS.get(name, "the value the CPU computes for it has no effect")
+            problems.append(f"{key.describe()}: '{name}' is not used: {why}")
+    assert not problems, f"{len(problems)} unused uniforms, e.g. " + "; ".join(problems[:3])
+
+
+def test_required_uniforms_follow_the_key():
+    point = LightFeatures(True, False, False, True)
+    spot = LightFeatures(True, True, True, False)
+    need = required_uniforms(FeatureKey("phong", (point, spot)))
+    assert {"normal_matrix", "lights[0].specular", "lights[1].spot_cos_cutoff",
+            "lights[1].attenuation", "viewer_direction"} <= need
+    assert "lights[1].specular" not in need and "back_material.diffuse" not in need
+    assert "eye_position" in required_uniforms(FeatureKey("phong", (point,), local_viewer=True))
+    assert "normal_matrix" not in required_uniforms(FeatureKey("phong"))  # no light: no N
+    assert required_uniforms(FeatureKey("constant")) == {"model", "view_projection",
+                                                         "constant_color"}
 
 
 # --- Gouraud against fixed-function OpenGL ---------------------------------------------------
 
 
-def ffgl_image(scene, size):
+def ffgl_image(scene, size, m: np.ndarray | None = None):
+    """The scene's mesh drawn by fixed-function GL: in world space, normals by inv(M)^T."""
     ffgl = pytest.importorskip("ffgl")
     reason = ffgl.unavailable_reason()
     if reason:
         pytest.skip(reason)
     mesh = mesh_for_model(scene.model)
-    m = model_matrix(scene.model)
+    m = model_matrix(scene.model) if m is None else m
     vertices = mesh.vertices @ m[:3, :3].T + m[:3, 3]
-    normals = mesh.normals @ normal_matrix(m).T
+    normals = mesh.normals @ np.linalg.inv(m[:3, :3])  # rows: (inv(M)^T n)^T
     colors = mesh.colors if scene.model.vertex_colors else None
     return ffgl.render_gouraud(scene, vertices, normals, mesh.faces, *size, colors=colors)
+
+
+#: Gouraud pictures against Mesa's fixed-function pipeline: the two interpolate colours
+#: computed in float32 by different code, and their vertices reach the rasterizer by
+#: different matrix products, so a silhouette or shared-edge pixel may be covered by a
+#: neighbouring triangle. Worst seen over the tests here: 0.09% of the covered pixels beyond
+#: 1/255 (none beyond 1/255 inside the model), a silhouette pixel 38/255.
+GOURAUD_OUTLIERS = 0.002
+
+
+def assert_images_agree(ours, theirs, scene, min_share: float) -> None:
+    """Every pixel covered in either within 1/255, but for a few silhouette pixels."""
+    background = np.round(np.asarray(scene.shading.background) * 255).astype(int)
+    ours, theirs = ours[..., :3].astype(int), theirs[..., :3].astype(int)
+    covered = (ours != background).any(axis=2) | (theirs != background).any(axis=2)
+    diff = np.abs(ours - theirs).max(axis=2)
+    assert covered.mean() >= min_share, f"only {covered.mean():.1%} of the picture covered"
+    outliers = (diff > 1) & covered
+    share = outliers.sum() / covered.sum()
+    assert share <= GOURAUD_OUTLIERS, f"{outliers.sum()} px of {covered.sum()} over 1/255 " \
+        f"({share:.2%}), max {diff.max()}"
+    # An outlier is a coverage question: a pixel whose 3x3 neighbourhood is all model is
+    # inside a triangle in both pictures and must agree.
+    inner = covered.copy()
+    for dy, dx in itertools.product((-1, 0, 1), repeat=2):
+        inner &= np.roll(covered, (dy, dx), axis=(0, 1))
+    assert diff[inner].max(initial=0) <= 1, f"inside the model: max {diff[inner].max()}"
+    assert diff[~covered].max(initial=0) == 0
+
+
+@pytest.mark.parametrize("name", ["light_material", "light_position"])
+def test_gouraud_default_scenes_equal_fixed_function_gl(headless, ctx, name):
+    scene = demo(name)
+    size = (256, 256)
+    theirs = ffgl_image(scene, size)
+    ctx.__enter__()
+    ours = headless.render(scene, "screen", size)
+    assert_images_agree(ours, theirs, scene, min_share=0.15)
 
 
 def gl_comparable(scene):
@@ -122,26 +303,14 @@ def gl_comparable(scene):
     return scene
 
 
-@pytest.mark.parametrize("name", ["light_material", "light_position"])
-def test_gouraud_default_scenes_equal_fixed_function_gl(headless, ctx, name):
-    scene = demo(name)
-    size = (256, 256)
-    theirs = ffgl_image(scene, size).astype(int)
-    ctx.__enter__()
-    ours = headless.render(scene, "screen", size).astype(int)
-    diff = np.abs(ours - theirs)[..., :3].max(axis=2)
-    assert (diff <= 1).mean() >= 0.999, f"max {diff.max()}"
-
-
 @pytest.mark.parametrize("seed", range(8))
 def test_gouraud_random_scenes_equal_fixed_function_gl(headless, ctx, seed):
     scene = gl_comparable(random_scene(np.random.default_rng([7, seed]), modes=("gouraud",)))
     size = (160, 120)
-    theirs = ffgl_image(scene, size).astype(int)
+    theirs = ffgl_image(scene, size)
     ctx.__enter__()
-    ours = headless.render(scene, "screen", size).astype(int)
-    diff = np.abs(ours - theirs)[..., :3].max(axis=2)
-    assert (diff <= 1).mean() >= 0.998, f"max {diff.max()}, {(diff > 1).sum()} px over 1/255"
+    ours = headless.render(scene, "screen", size)
+    assert_images_agree(ours, theirs, scene, min_share=0.02)
 
 
 # --- specialized against general ------------------------------------------------------------
@@ -153,6 +322,8 @@ def test_specialized_and_general_programs_draw_the_same_image(headless, seed):
     size = (128, 96)
     a = headless.render(scene, "screen", size).astype(int)
     b = headless.render(scene, "screen", size, general=True).astype(int)
+    background = np.round(np.asarray(scene.shading.background) * 255).astype(int)
+    assert (a[..., :3] != background).any(axis=2).mean() > 0.02  # the model is in the picture
     assert np.abs(a - b).max() <= 1
     assert headless.renderer.key_for(scene).general is False
 
@@ -178,14 +349,26 @@ def covering_keys() -> list[FeatureKey]:
 
 
 def test_every_feature_key_compiles_and_draws(headless, ctx):
+    """Each key's program puts the model where every other does, and writes its pixels."""
     keys = covering_keys()
     assert len(keys) > 150
     mesh = headless.renderer.gpu_mesh(demo("light_material"))
-    headless.target.resize((8, 8))
-    headless.target.fbo.use()
+    target = headless.target
+    target.resize((24, 24))
+    sentinel = (0.25, 0.5, 0.75, 1.0)  # no program writes this with all-zero uniforms
+    footprint = None
     for key in keys:
         prog = headless.renderer.programs.get(key)
+        prog["model"].write(gl_bytes(np.eye(4)))
+        prog["view_projection"].write(gl_bytes(np.diag([0.6, 0.6, 0.6, 1.0])))
+        target.fbo.use()
+        target.fbo.clear(*sentinel, depth=1.0)
         mesh.vao(prog).render()
+        drawn = (target.read() != np.round(np.array(sentinel) * 255)).any(axis=2)
+        if footprint is None:
+            footprint = drawn
+            assert 0.2 < footprint.mean() < 0.9  # a torus, not nothing or everything
+        assert np.array_equal(drawn, footprint), f"{key.describe()} draws elsewhere"
     assert ctx.error == "GL_NO_ERROR"
     assert headless.renderer.programs.compiles >= len(keys)
 
@@ -211,12 +394,19 @@ def test_feature_key_skips_what_the_scene_does_not_need():
     assert not feature_key(scene).lights[0].attenuated  # constant: 1/Kc, no distance
     scene.lights[0] = dataclasses.replace(scene.lights[0], attenuation=(1.0, 0.1, 0.0))
     assert feature_key(scene).lights[0].attenuated
+    scene.lights[0] = dataclasses.replace(scene.lights[0], attenuation=(1.0, 0.0, 0.1))
+    assert feature_key(scene).lights[0].attenuated  # quadratic alone too
     scene.lights[0] = dataclasses.replace(scene.lights[0], position=(1, 1, 1, 0))
     assert not feature_key(scene).lights[0].attenuated  # directional: never
     scene.lights.append(Light(enabled=False))
     assert len(feature_key(scene).lights) == 1  # disabled lights cost nothing
+    scene.lights[0] = dataclasses.replace(scene.lights[0], specular=(1, 1, 1, 1))
+    assert feature_key(scene).lights[0].specular
     scene.material = dataclasses.replace(scene.material, specular=(0, 0, 0, 1))
-    assert not any(lf.specular for lf in feature_key(scene).lights)
+    assert not any(lf.specular for lf in feature_key(scene).lights)  # black Ks: no term
+    scene.light_model.two_side = True  # ... unless the back material is shiny
+    scene.back_material = dataclasses.replace(scene.back_material, specular=(1, 1, 1, 1))
+    assert all(lf.specular for lf in feature_key(scene).lights)
     scene.material = dataclasses.replace(scene.material, emission=(0.1, 0, 0, 1))
     assert feature_key(scene).emission
 
@@ -246,7 +436,8 @@ def test_moving_a_slider_compiles_nothing(headless):
 def extreme_scenes():
     base = demo("light_material")
     plane = dataclasses.replace(base.model, shape="plane", tessellation=(32, 32))
-    shiny = Material((0.1, 0.1, 0.1, 1), (0.6, 0.6, 0.6, 1), (1, 1, 1, 1), (0, 0, 0, 1), 128.0)
+    # Kd's alpha 0.6: the picture's alpha tells the model's pixels from the background's.
+    shiny = Material((0.1, 0.1, 0.1, 1), (0.6, 0.6, 0.6, 0.6), (1, 1, 1, 1), (0, 0, 0, 1), 128.0)
     cases = {
         "w 1e-30": [Light(position=(-2.0, 2.0, 2.0, 1e-30))],
         "w 1e-30 attenuated": [Light(position=(-2.0, 2.0, 2.0, 1e-30), attenuation=(1, 1, 1))],
@@ -269,21 +460,25 @@ def extreme_scenes():
         yield name, s
 
 
+#: Extreme scenes whose every point is on a step of the equation: the light lies in the
+#: plane (n.L = 0 everywhere, the specular term may go either way).
+IN_PLANE = {"light on the surface"}
+
+
 @pytest.mark.parametrize("mode", ["phong", "gouraud"])
 @pytest.mark.parametrize("name,scene", list(extreme_scenes()), ids=lambda v: str(v)[:30])
 def test_extreme_scenes_have_no_nan_or_garbage(headless, name, scene, mode):
     scene.shading.mode = mode
     image = headless.render(scene, "screen", (128, 128))
-    assert image[..., 3].min() == 255 or mode == "gouraud"  # alpha is Kd's (1)
+    alpha = image[..., 3]
+    model = alpha != 255  # the background's alpha is 1
+    assert model.mean() > 0.3 and (alpha[model] == round(0.6 * 255)).all()  # Kd's alpha
+    loosened = 1.0 if name in IN_PLANE else 0.005
     if mode == "phong":
-        c = compare_with_core(headless, scene, (128, 128))
-        assert c.finite and c.max_error <= 1.0, f"{name}: {c}"
+        compare_with_core(headless, scene, (128, 128)).check(0.3, loosened)
     else:
-        front, _, positions, normals, _ = gouraud_vertex_colors(headless, scene)
-        want = shade(scene, positions, normals)
-        assert np.isfinite(front).all()
-        ok = ~near_discontinuity(scene, want)
-        assert np.abs(front - want.color).max(axis=1)[ok].max(initial=0.0) <= 2e-5
+        (c,) = compare_vertices(headless, scene)
+        c.check(1.0, loosened)
 
 
 def test_zero_area_triangles_render_cleanly(headless, tmp_path):
@@ -295,12 +490,10 @@ def test_zero_area_triangles_render_cleanly(headless, tmp_path):
     scene.model = Model(path=str(obj), normals="average")
     for mode in ("phong", "flat"):
         scene.shading.mode = mode
-        c = compare_with_core(headless, scene, (96, 96))
-        assert c.covered > 1000 and c.max_error <= 1.0, f"{mode}: {c}"
+        compare_with_core(headless, scene, (96, 96)).check(min_share=0.1)
     scene.shading.mode = "gouraud"
-    front, _, positions, normals, _ = gouraud_vertex_colors(headless, scene)
-    assert np.isfinite(front).all()
-    assert np.abs(front - shade(scene, positions, normals).color).max() <= 2e-5
+    (c,) = compare_vertices(headless, scene)
+    c.check(min_share=1.0)
 
 
 @pytest.mark.parametrize("shape", sorted(SHAPES))
@@ -308,8 +501,7 @@ def test_every_built_in_shape_draws(headless, shape):
     scene = demo("light_material")
     scene.model = Model(shape=shape)
     scene.shading.mode = "phong"
-    c = compare_with_core(headless, scene, (96, 96))
-    assert c.covered > 500 and c.max_error <= 1.0, f"{shape}: {c}"
+    compare_with_core(headless, scene, (96, 96)).check(min_share=0.05)
 
 
 def test_mesh_is_uploaded_once_per_model(headless):

@@ -14,9 +14,10 @@ Measured on Mesa 22.3.6 llvmpipe (GL 4.5 compatibility), see the report printed 
   pass 1e-5 (3 of 1.17 million samples in a longer run, at most 1.2e-5); there the tolerance
   is 4 x a first-order float32 error bound (``_float32_bound``), never below 1e-5 (the worst
   error / tolerance seen was 0.3).
-* Points within 1e-4 of a discontinuity (n.L = 0, the spot cone's edge, n.H = 0 with
-  shininess < 1) are left out, ~0.05 %; none of them differed beyond the tolerance in that
-  run except where the shininess-0 deviations below also applied.
+* Every sample is compared. At one within 1e-4 of a discontinuity of a light's term (n.L = 0,
+  the spot cone's edge, n.H = 0 with shininess < 1), or where Mesa's shininess-0 deviation
+  applies, only that light's term is loosened (``gpucheck.allowed_colours``), the other
+  lights are held to the tolerance (``STEP_SHARE``).
 * Mesa differs from the core (and in two cases from the spec) in these corners, each pinned
   by a test below: directional lights with a spot cone (core bug: GL and Mesa apply the cone);
   shininess 0 (Mesa's ``(n.L)^(n.L)`` and ``pow(0, 0) = 0``); spot cosine exactly at the
@@ -32,9 +33,10 @@ import math
 import ffgl
 import numpy as np
 import pytest
+from gpucheck import allowed_colours
 
 from pv112demo.scene import Camera, Light, LightModel, Material, Scene, Shading
-from pv112demo.shading import shade, spot_cos_cutoff
+from pv112demo.shading import shade
 
 pytestmark = pytest.mark.gl
 
@@ -161,42 +163,27 @@ def _attenuated_in_mesa(light: Light) -> bool:
         light.position[3] != 0.0 and tuple(light.attenuation) != (1.0, 0.0, 0.0))
 
 
-def excluded_points(scene: Scene, lit) -> dict[str, np.ndarray]:
-    """Points not compared, by reason (boolean masks over the samples).
+def mesa_shininess_zero(scene: Scene, lit) -> dict[int, np.ndarray]:
+    """Per light, the points where Mesa's specular factor departs from the spec's 1.
 
-    * ``mesa_shininess_0``: the side's shininess is exactly 0, the light is in front
-      (n.L > 0), and Mesa deviates: with its "shininess is zero" program, a light with a spot
-      or distance attenuation gets the specular factor (n.L)^(n.L) instead of 1 (the program
-      replicates n.L into the exponent's slot); with the general program (two-sided, the
-      other side shiny) it computes pow(0, 0) = 0 where n.H <= 0. Both pinned in
-      ``test_shininess_zero_in_mesa``; the spec (and the core) say 1.
-    * ``n_dot_l``: |n.L| < MARGIN for a light with a specular term: f (specular on/off)
-      jumps there, so float32 rounding may land on either side.
-    * ``spot_edge``: |spot cosine - cos(cutoff)| < MARGIN for a spot light: the cone's edge is
-      a jump of cos^exponent.
-    * ``n_dot_h``: 0 < shininess < 1 and |n.H| < MARGIN with the light in front: x^s with
-      s < 1 has an infinite slope at 0 (pow(1e-7, 0.01) = 0.85), so rounding is unbounded.
+    The side's shininess is exactly 0 and the light is in front (n.L > 0). With Mesa's
+    "shininess is zero" program, a light with a spot or distance attenuation gets the factor
+    (n.L)^(n.L) instead of 1 (the program replicates n.L into the exponent's slot); with the
+    general program (two-sided, the other side shiny) it computes pow(0, 0) = 0 where
+    n.H <= 0. Both pinned in ``test_shininess_zero_in_mesa``. At these points only that
+    light's specular factor is loosened (to anything in [0, 1]); the rest is compared.
     """
-    count = lit.color.shape[0]
     shininess = _shininess_used(scene, lit)
     zero_program = _mesa_zero_shininess_program(scene)
-    reasons = {k: np.zeros(count, dtype=bool)
-               for k in ("mesa_shininess_0", "n_dot_l", "spot_edge", "n_dot_h")}
+    out = {}
     for i, light in scene.enabled_lights():
-        in_front = lit.n_dot_l[i] > 0
+        in_front = (lit.n_dot_l[i] > 0) & (shininess == 0.0)
         if zero_program:
             if _attenuated_in_mesa(light):
-                reasons["mesa_shininess_0"] |= in_front & (shininess == 0.0)
+                out[i] = in_front
         else:
-            reasons["mesa_shininess_0"] |= in_front & (shininess == 0.0) & (lit.spec_dot[i] <= 0)
-        if np.any(np.asarray(light.specular[:3]) > 0):
-            reasons["n_dot_l"] |= np.abs(lit.n_dot_l[i]) < MARGIN
-        if light.spot_cutoff != 180.0:
-            edge = np.abs(lit.spot_cos[i] - spot_cos_cutoff(light.spot_cutoff)) < MARGIN
-            reasons["spot_edge"] |= edge
-        reasons["n_dot_h"] |= (in_front & (shininess > 0) & (shininess < 1)
-                               & (np.abs(lit.spec_dot[i]) < MARGIN))
-    return reasons
+            out[i] = in_front & (lit.spec_dot[i] <= 0)
+    return out
 
 
 def _float32_bound(scene: Scene, lit) -> np.ndarray:
@@ -231,20 +218,19 @@ def _add_light_bound(bound: np.ndarray, i: int, light: Light, lit,
 @dataclasses.dataclass
 class Stats:
     compared: int = 0
-    excluded: dict[str, int] = dataclasses.field(default_factory=dict)
+    loosened: dict[str, int] = dataclasses.field(default_factory=dict)
     errors: list[np.ndarray] = dataclasses.field(default_factory=list)
     relaxed: int = 0
     worst_ratio: float = 0.0
 
-    def add(self, error: np.ndarray, tolerance: np.ndarray, reasons: dict[str, np.ndarray],
-            keep: np.ndarray) -> None:
-        self.compared += int(keep.sum())
-        for k, mask in reasons.items():
-            self.excluded[k] = self.excluded.get(k, 0) + int(mask.sum())
-        self.errors.append(error[keep])
-        self.relaxed += int(np.sum(tolerance[keep] > TOLERANCE))
-        if keep.any():
-            self.worst_ratio = max(self.worst_ratio, float(np.max(error[keep] / tolerance[keep])))
+    def add(self, error: np.ndarray, tolerance: np.ndarray, loosened: dict[str, int]) -> None:
+        self.compared += len(error)
+        for k, n in loosened.items():
+            self.loosened[k] = self.loosened.get(k, 0) + n
+        self.errors.append(error)
+        self.relaxed += int(np.sum(tolerance > TOLERANCE))
+        if len(error):
+            self.worst_ratio = max(self.worst_ratio, float(np.max(error / tolerance)))
 
     def report(self, title: str) -> str:
         e = np.concatenate(self.errors) if self.errors else np.zeros(1)
@@ -253,30 +239,53 @@ class Stats:
                 f"(median {q[0]:.2g}, 99% {q[1]:.2g}, 99.9% {q[2]:.2g}); "
                 f"{int(np.sum(e > TOLERANCE))} above {TOLERANCE:g}, "
                 f"{self.relaxed} with a float32 bound above it; "
-                f"worst error / tolerance {self.worst_ratio:.2f}; excluded {self.excluded}")
+                f"worst error / tolerance {self.worst_ratio:.2f}; agreeing only with a "
+                f"light's term loosened: {self.loosened}")
+
+
+#: Share of a call's samples that may agree only with a light's term loosened on a step of
+#: the equation (n.L = 0, a cone's edge, n.H = 0 with shininess < 1): none of the 180 000
+#: random samples needed it (points on a step agree anyway, or the float32 bound covers
+#: them); the cap is 0.2% + 2. Mesa's shininess-0 deviations are counted apart (~2%).
+STEP_SHARE = 0.002
 
 
 def compare_with_core(gl, scene, positions, normals, front, colors, stats: Stats,
-                      label: str, adjust=None) -> None:
-    """GL's colours against the core's (or ``adjust(scene, lit)``'s) within the tolerance."""
+                      label: str, adjust=None) -> int:
+    """GL's colours against the core's (or ``adjust(scene, lit)``'s) within the tolerance.
+
+    Every sample is compared; at a sample on a step of the equation (or where Mesa departs
+    from the spec) only the term of the light concerned is loosened, light by light.
+
+    Returns:
+        How many samples were compared.
+    """
     lit = shade(scene, positions, normals, front, colors)
     if adjust is not None:
         lit = adjust(scene, lit)
     got = gl.lit_vertex_colors(scene, positions, normals, front, colors)
-    error = np.max(np.abs(got - lit.color), axis=1)
-    reasons = excluded_points(scene, lit)
-    keep = ~np.logical_or.reduce(list(reasons.values()))
+    mesa = mesa_shininess_zero(scene, lit)
+    steps = allowed_colours(scene, lit, MARGIN)
+    allowed = allowed_colours(scene, lit, MARGIN, free_specular=mesa)
+    error = allowed.error(got)
     # Strict 1e-5, except where float32 itself cannot promise it (a high exponent on a
     # rounded cosine): there 4 x the first-order float32 bound (measured ratio <= ~3).
     tolerance = np.maximum(TOLERANCE, 4.0 * _float32_bound(scene, lit))
-    stats.add(error, tolerance, reasons, keep)
-    bad = np.flatnonzero(keep & (error > tolerance))
+    beyond = allowed.exact_error(got) > tolerance
+    on_mesa = np.logical_or.reduce([np.zeros(len(got), bool), *mesa.values()])
+    loosened = {"step": int(np.sum(beyond & steps.loosened & ~on_mesa)),
+                "mesa_shininess_0": int(np.sum(beyond & on_mesa))}
+    stats.add(error, tolerance, loosened)
+    bad = np.flatnonzero(error > tolerance)
     if bad.size:
         k = bad[np.argmax(error[bad])]
         raise AssertionError(f"{label}: {bad.size} samples differ; worst #{k}: GL {got[k]} core "
                     f"{lit.color[k]} (error {error[k]:.3g}, tolerance {tolerance[k]:.3g}), "
                     f"n.L {lit.n_dot_l[:, k]}, n.H {lit.spec_dot[:, k]}, "
                     f"spot cos {lit.spot_cos[:, k]}\nscene: {scene}")
+    assert len(got) == len(positions) > 0
+    assert loosened["step"] <= STEP_SHARE * len(got) + 2, f"{label}: {loosened}"
+    return len(got)
 
 
 RANDOM_SCENES = 36
@@ -295,7 +304,7 @@ def test_random_scenes_match_core(gl):
         compare_with_core(gl, scene, positions, normals, front, colors, stats,
                           f"scene seed {seed}")
     print("\n" + stats.report("random scenes vs fixed-function GL"))
-    assert stats.compared > 0.9 * RANDOM_SCENES * SAMPLES_PER_SCENE
+    assert stats.compared == RANDOM_SCENES * SAMPLES_PER_SCENE
 
 
 def test_many_samples_in_batches(gl):
@@ -305,7 +314,8 @@ def test_many_samples_in_batches(gl):
     count = 2 * ffgl._BATCH + 123
     positions, normals, front = random_samples(rng, count)
     stats = Stats()
-    compare_with_core(gl, scene, positions, normals, front, None, stats, "batched")
+    assert compare_with_core(gl, scene, positions, normals, front, None, stats,
+                             "batched") == count
     print("\n" + stats.report("batched"))
 
 
@@ -369,9 +379,11 @@ def test_color_material(gl):
     positions, normals, front = random_samples(rng, 300)
     colors = rng.uniform(0, 1, (300, 4))
     stats = Stats()
-    compare_with_core(gl, scene, positions, normals, front, colors, stats, "color material")
+    assert compare_with_core(gl, scene, positions, normals, front, colors, stats,
+                             "color material") == 300
     # The next call without colours must not keep the last glColor as the material.
-    compare_with_core(gl, scene, positions, normals, front, None, stats, "after it")
+    assert compare_with_core(gl, scene, positions, normals, front, None, stats,
+                             "after it") == 300
     got = gl.lit_vertex_colors(scene, positions[:1], normals[:1], front[:1], colors[:1])
     assert got[0, 3] == pytest.approx(colors[0, 3], abs=1e-7)  # alpha: the colour's
 
@@ -449,7 +461,9 @@ def test_directional_spot_matches_core(gl):
         rng = np.random.default_rng([77, seed])
         scene = random_scene(rng, directional_spots=True)
         positions, normals, front = random_samples(rng, 500)
-        compare_with_core(gl, scene, positions, normals, front, None, stats, f"seed {seed}")
+        assert compare_with_core(gl, scene, positions, normals, front, None, stats,
+                                 f"seed {seed}") == 500
+    assert stats.compared == 6 * 500
 
 
 def test_spot_cutoff_edges_in_mesa(gl):

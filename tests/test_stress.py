@@ -12,8 +12,9 @@ import dataclasses
 
 import numpy as np
 import pytest
-from gpucheck import compare_with_core, gouraud_vertex_colors, near_discontinuity
+from gpucheck import compare_vertices, compare_with_core
 from scenegen import random_scene
+from test_shading import assert_lighting_is_sane
 
 from pv112demo.meshes import clear_cache, mesh_for_model
 from pv112demo.scene import (
@@ -29,12 +30,16 @@ from pv112demo.scene import (
     Shading,
     validate_scene,
 )
-from pv112demo.shading import shade
+from pv112demo.shading import light_in_world, shade
+from pv112demo.transforms import quaternion_matrix
 
 pytestmark = pytest.mark.stress
 
 #: Cases per test: (default in the normal run, multiplier of --stress-budget).
 CASES: dict[str, int] = {}
+#: The worst error each GPU test saw, reported with the cases at the end of the session
+#: (what the tolerances in gpucheck are measured from).
+WORST: dict[str, float] = {}
 
 
 def budget(request, default: int, per_unit: int = 1) -> int:
@@ -44,6 +49,11 @@ def budget(request, default: int, per_unit: int = 1) -> int:
 
 def count(name: str, n: int = 1) -> None:
     CASES[name] = CASES.get(name, 0) + n
+
+
+def worst(name: str, error: float) -> None:
+    """Record the largest error seen (a measurement for the tolerances, not a check)."""
+    WORST[name] = max(WORST.get(name, 0.0), error)
 
 
 def pick(rng, corners, low=None, high=None, p_corner=0.5):
@@ -112,9 +122,7 @@ def test_core_over_the_whole_parameter_space(request):
         for _ in range(n):
             scene = corner_scene(rng)
             positions, normals, front = corner_points(rng)
-            lit = shade(scene, positions, normals, front)
-            assert np.isfinite(lit.color).all() and np.isfinite(lit.unclamped).all()
-            assert (lit.color >= 0).all() and (lit.color <= 1).all()
+            assert_lighting_is_sane(scene, shade(scene, positions, normals, front))
             count("core scenes")
             count("core points", len(positions))
 
@@ -147,20 +155,43 @@ def extreme(scene: Scene, rng) -> Scene:
     return validate_scene(scene)
 
 
+def light_in_flat_model(scene: Scene) -> bool:
+    """Whether a positional light lies in the plane of a flat model (the plane shape).
+
+    Then every point of the model is on the n.L = 0 step of that light's specular term, and
+    float32 may take either side at any pixel: ``extreme`` makes this case on purpose.
+    """
+    if scene.model.shape != "plane":
+        return False
+    normal = quaternion_matrix(scene.model.orientation) @ np.array([0.0, 0.0, 1.0])
+    for _, light in scene.enabled_lights():
+        p = light_in_world(light, scene).position
+        if p[3] != 0.0 and abs(normal @ p[:3]) <= 1e-6 * max(abs(p[3]), 1e-300):
+            return True
+    return False
+
+
+#: Share of a scene's pixels or vertices that may need a light's term loosened on its step.
+#: Measured (``--stress-budget 200``: 100 scenes per fragment, 200 per vertex): none at all,
+#: except with a light in a flat model's plane, where every point is on that light's step:
+#: 8.9% of the vertices (no pixel). Elsewhere the default of ``Comparison.check`` (0.5% + 2).
+LOOSENED_SHARE_IN_PLANE = 0.15
+
+
+def loosened_share(scene: Scene) -> float:
+    return LOOSENED_SHARE_IN_PLANE if light_in_flat_model(scene) else 0.005
+
+
 @pytest.mark.gl
 def test_gpu_against_the_core_in_the_corners(headless, request):
     rng = np.random.default_rng(777)
     n = budget(request, 10)
-    worst = 0.0
     for _ in range(n):
         scene = extreme(random_scene(rng, modes=("phong", "flat", "toon")), rng)
         c = compare_with_core(headless, scene, (96, 72))
-        assert c.finite, scene
-        # A light placed in a flat model's plane (one of the corners) puts every point on the
-        # n.L = 0 step of the specular term: those pixels may go either way, and are excused.
-        assert c.excluded <= 0.05 * c.covered + 2, str(c)
-        assert c.max_error <= 1.0, f"{c}; {scene}"
-        worst = max(worst, c.max_error)
+        # a random camera: the smallest model seen covered 0.8% of the picture
+        c.check(min_share=0.005, loosened_share=loosened_share(scene))
+        worst("GPU pixel (1/255)", c.max_error)
         count("GPU scenes (per fragment)")
         count("GPU pixels compared", c.compared)
 
@@ -171,14 +202,12 @@ def test_gouraud_vertices_against_the_core_in_the_corners(headless, request):
     n = budget(request, 10)
     for _ in range(n):
         scene = extreme(random_scene(rng, modes=("gouraud",)), rng)
-        front, _, positions, normals, colors = gouraud_vertex_colors(headless, scene)
-        assert np.isfinite(front).all()
-        use = colors if colors is not None and scene.model.vertex_colors else None
-        with np.errstate(under="ignore"):
-            want = shade(scene, positions, normals, None, use)
-        ok = ~near_discontinuity(scene, want)
-        # float32 against float64: exponents up to 128 multiply a cosine's rounding by 128
-        assert np.abs(front - want.color).max(axis=1)[ok].max(initial=0.0) <= 1e-4
+        # float32 against float64 (VERTEX_TOLERANCE): exponents up to 128 multiply a
+        # cosine's rounding by 128
+        for c in compare_vertices(headless, scene):
+            c.check(min_share=1.0, loosened_share=loosened_share(scene))
+            worst("GPU vertex", c.max_error)
+            count("GPU vertices compared", c.compared)
         count("GPU scenes (per vertex)")
 
 
@@ -229,8 +258,7 @@ def test_degenerate_meshes_at_any_scale(headless, tmp_path, scale, offset, norma
     assert np.isfinite(mesh.vertices).all() and np.isfinite(mesh.normals).all()
     assert np.abs(mesh.vertices).max() == pytest.approx(1.0, rel=1e-6)  # unitized
     assert np.linalg.norm(mesh.normals, axis=1) == pytest.approx(np.ones(len(mesh.normals)))
-    c = compare_with_core(headless, scene, (96, 96))
-    assert c.finite and c.covered > 1000 and c.max_error <= 1.0, str(c)
+    compare_with_core(headless, scene, (96, 96)).check(min_share=0.1)
     count("degenerate meshes")
 
 
@@ -242,8 +270,7 @@ def test_w_to_zero_on_the_gpu(headless):
     for k in [0, 1, 2, 4, 8, 16, 30, 38, 45, 100, 300]:
         scene = base.copy()
         scene.lights = [dataclasses.replace(base.lights[0], position=(-2.0, 2.0, 2.0, 10.0**-k))]
-        c = compare_with_core(headless, scene, (96, 96))
-        assert c.finite and c.max_error <= 1.0, f"w = 1e-{k}: {c}"
+        compare_with_core(headless, scene, (96, 96)).check(min_share=0.1)
         if k >= 8:  # as close to w = 0 as float32 can tell: the directional picture
             image = headless.render(scene, "screen", (96, 96)).astype(int)
             assert np.abs(image - directional).max() <= 1, f"w = 1e-{k}"
