@@ -9,6 +9,7 @@ import pytest
 from hypothesis import given
 from strategies import scenes
 
+from pv112demo import fields
 from pv112demo.materials import presets
 from pv112demo.scene import (
     Light,
@@ -196,6 +197,26 @@ def test_wrong_length():
     msg = error_of("[[lights]]\nposition = [1, 2, 3]\n")
     assert "lights[0].position = [1, 2, 3]: has 3 elements" in msg
     assert "allowed: 4 numbers (x, y, z, w)" in msg
+
+
+@pytest.mark.parametrize("side", ["material", "back_material"])
+@pytest.mark.parametrize("value", ["128.0001", "129", "-1", "-0.0001", "1e+300"])
+def test_shininess_beyond_0_128_is_refused(side, value):
+    """GL_SHININESS is 0..128 (spec 2.14.1): a file, a typed value and a scene say so."""
+    msg = error_of(f"[{side}]\nshininess = {value}\n")
+    assert f"{side}.shininess = {value}: out of range (allowed: 0..128)" in msg
+    with pytest.raises(SceneError, match=rf"{side}\.shininess = .*out of range"):
+        fields.parse_value(f"{side}.shininess", value)
+    scene = Scene()
+    setattr(scene, side, dataclasses.replace(Material(), shininess=float(value)))
+    with pytest.raises(SceneError, match=rf"{side}\.shininess"):
+        validate_scene(scene)
+
+
+@pytest.mark.parametrize("value", [0.0, 1e-3, 127.9999, 128.0])
+def test_shininess_from_0_to_128_is_accepted(value):
+    assert loads_scene(f"[material]\nshininess = {value!r}\n").material.shininess == value
+    assert fields.parse_value("material.shininess", repr(value)) == value
 
 
 def test_values_out_of_range():

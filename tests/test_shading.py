@@ -60,6 +60,68 @@ def test_directional_diffuse_is_lambert():
     assert behind.color[0, :3] == pytest.approx([0.0] * 3)  # max(., 0): no negative light
 
 
+def test_diffuse_term_is_zero_behind_the_light():
+    # With ambient light in the scene a negative diffuse term would darken the point below
+    # its ambient colour: the clamp to [0, 1] cannot hide it here.
+    light = Light(position=(0.0, 0.0, 1.0, 0.0), ambient=(0.2, 0.2, 0.2, 1.0))
+    mat = dataclasses.replace(matte(kd=0.8, ks=1.0, shininess=5.0), ambient=(0.5, 0.5, 0.5, 1.0))
+    scene = Scene(light_model=LightModel(ambient=(0.3, 0.3, 0.3, 1.0)), lights=[light],
+                  material=mat)
+    angles = np.radians([100.0, 120.0, 150.0, 180.0])  # from the light: n.L < 0
+    n = np.stack([np.sin(angles), np.zeros(4), np.cos(angles)], axis=1)
+    r = shade(scene, np.zeros((4, 3)), n)
+    assert (r.n_dot_l[0] < 0).all()
+    assert (r.diffuse[0] == 0.0).all() and (r.specular[0] == 0.0).all()
+    # global ambient 0.3 * 0.5 + the light's ambient 0.2 * 0.5, and nothing taken away
+    assert r.color[:, :3] == pytest.approx(np.full((4, 3), 0.25))
+
+
+def test_phong_specular_at_many_points_follows_the_angles():
+    """(R.E)^s against spherical trigonometry, not the vectors the core computes.
+
+    On a plane, a light at polar angle tL and azimuth pL from the normal reflects to polar tL
+    and azimuth pL + 180; the cosine between R and the direction to the eye (tE, pE) is
+    cos tL cos tE - sin tL sin tE cos(pL - pE). A local viewer makes tE, pE differ at every
+    point; lights below the horizon (tL > 90) give no specular however R.E comes out.
+    """
+    rng = np.random.default_rng(12)
+    polar = np.radians([10.0, 25.0, 40.0, 55.0, 70.0, 85.0, 100.0, 130.0])
+    azimuth = rng.uniform(0, 2 * np.pi, len(polar))
+    # A random frame: the plane's normal, and two axes in it.
+    frame = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+    tangent, bitangent, normal = frame.T
+    to_world = np.stack([tangent, bitangent, normal], axis=1)
+
+    def direction(t, p):
+        return to_world @ np.array([np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t)])
+
+    lights = [Light(position=(*direction(t, p), 0.0), diffuse=BLACK)
+              for t, p in zip(polar, azimuth)]
+    eye_local = np.array([0.4, -0.3, 2.5])
+    camera = Camera(eye=tuple(to_world @ eye_local), center=(0.0, 0.0, 0.0),
+                    up=tuple(tangent))
+    shininess = 7.0
+    scene = dataclasses.replace(lit(lights, matte(kd=0.0, ks=1.0, shininess=shininess),
+                                    specular="phong"), camera=camera)
+    scene.light_model.local_viewer = True
+    u, v = np.meshgrid(np.linspace(-2, 2, 25), np.linspace(-2, 2, 25))
+    local = np.stack([u.ravel(), v.ravel(), np.zeros(u.size)], axis=1)
+    r = shade(scene, local @ to_world.T, np.tile(normal, (len(local), 1)))
+
+    to_eye = eye_local - local
+    t_eye = np.arccos(to_eye[:, 2] / np.linalg.norm(to_eye, axis=1))
+    p_eye = np.arctan2(to_eye[:, 1], to_eye[:, 0])
+    checked = 0
+    for i, (t, p) in enumerate(zip(polar, azimuth)):
+        r_dot_e = np.cos(t) * np.cos(t_eye) - np.sin(t) * np.sin(t_eye) * np.cos(p - p_eye)
+        assert r.spec_dot[i] == pytest.approx(r_dot_e, abs=1e-12)
+        want = np.maximum(r_dot_e, 0) ** shininess if t < np.pi / 2 else np.zeros(len(local))
+        assert r.specular[i][:, 0] == pytest.approx(want, abs=1e-12)
+        checked += int(np.sum(want > 1e-3))
+    assert checked > 1000  # most of the 625 x 6 lit points carry a visible highlight
+    assert r.color[:, :3] == pytest.approx(np.clip(r.specular.sum(axis=0), 0, 1), abs=1e-12)
+
+
 def test_directional_light_ignores_distance_and_the_w_scale():
     scene = lit([Light(position=(0.0, 0.0, 5.0, 0.0))])
     far = shade(scene, np.array([[0.0, 0.0, -1000.0]]), UP_Z)
@@ -371,14 +433,33 @@ def test_float32_agrees_with_float64():
 # --- properties over the whole valid parameter space ---------------------------------------
 
 
-@given(scenes(), surface_points())
-def test_any_valid_scene_gives_finite_colours_in_0_1(scene, points):
-    positions, normals, front = points
-    r = shade(scene, positions, normals, front)
-    assert np.isfinite(r.color).all()
-    assert (r.color >= 0).all() and (r.color <= 1).all()
-    for term in (r.ambient, r.diffuse, r.specular, r.attenuation, r.spot, r.unclamped):
+def assert_lighting_is_sane(scene: Scene, r) -> None:
+    """What holds for every valid scene, beyond what the final clamp guarantees anyway.
+
+    Every term is finite and none is negative (light never takes light away), the factors are
+    in range, a light behind the surface adds no diffuse and no specular, the sum before the
+    clamp is at least the emission and global ambient, and the alpha is Kd's of the side.
+    """
+    for term in (r.ambient, r.diffuse, r.specular, r.attenuation, r.spot, r.unclamped,
+                 r.color):
         assert np.isfinite(term).all()
+    for name in ("ambient", "diffuse", "specular"):
+        assert (getattr(r, name) >= 0).all(), f"a negative {name} term"
+    assert ((r.spot >= 0) & (r.spot <= 1)).all()
+    assert ((r.attenuation >= 0) & (r.attenuation <= ATTENUATION_MAX)).all()
+    behind = r.n_dot_l <= 0
+    assert (r.diffuse[behind] == 0).all() and (r.specular[behind] == 0).all()
+    assert (r.unclamped >= r.emission + r.global_ambient).all()
+    if scene.shading.mode != "toon":
+        assert (r.color[:, :3] == np.clip(r.unclamped, 0, 1)).all()
+    kd_alpha = np.where(r.front, scene.material.diffuse[3], scene.back_material.diffuse[3])
+    assert (r.color[:, 3] == kd_alpha).all()
+
+
+@given(scenes(), surface_points())
+def test_any_valid_scene_lights_sanely(scene, points):
+    positions, normals, front = points
+    assert_lighting_is_sane(scene, shade(scene, positions, normals, front))
 
 
 def random_rotation(rng: np.random.Generator) -> np.ndarray:
