@@ -104,3 +104,13 @@ def test_light_marker_is_drawn_at_its_projected_pixel(headless):
     patch = image[row - 2:row + 3, col - 2:col + 3, :3].astype(int)
     red = (patch[..., 0] > 200) & (patch[..., 1] < 60) & (patch[..., 2] < 60)
     assert red.any(), f"no red marker around ({col}, {row})"
+
+
+@pytest.mark.gl
+def test_world_view_stays_opaque_under_the_translucent_near_plane(headless):
+    """The window draws the view blended over its background: its alpha must stay 1."""
+    scene = load_scene("assets/scenes/light_material.toml")
+    image = headless.render(scene, "world", (128, 128))
+    bare = headless.render(dataclasses.replace(scene, lights=[]), "world", (128, 128))
+    assert (image[..., :3] != bare[..., :3]).any()  # the picture has something in it
+    assert (image[..., 3] == 255).all(), f"{(image[..., 3] != 255).sum()} px not opaque"

@@ -159,7 +159,10 @@ class WorldViewRenderer:
         self._draw(g.array("triangles"), moderngl.TRIANGLES)
         self._draw(g.array("lines"), moderngl.LINES)
         ctx.enable(moderngl.BLEND)
-        ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
+        # The view stays opaque (alpha 1): the window draws it blended over its background,
+        # so a translucent gizmo must blend its colour, not lower the target's alpha.
+        ctx.blend_func = (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA, moderngl.ZERO,
+                          moderngl.ONE)
         target.fbo.depth_mask = False
         self._draw(g.array("translucent"), moderngl.TRIANGLES)
         target.fbo.depth_mask = True
