@@ -8,6 +8,9 @@ Two entry points, both taking a :class:`pv112demo.scene.Scene` and world-space g
 * :func:`render_gouraud` -- a triangle mesh drawn with fixed-function Gouraud lighting into an
   RGBA8 framebuffer object, read back as a (H, W, 4) uint8 image, rows top to bottom.
 
+And :func:`render_vertex_colors`, the same drawing unlit with given vertex colours and any
+camera (the world view's model: colours lit for the scene's eye, seen from outside).
+
 The scene is given to GL the way the tutors do it: ``glLoadIdentity``, the eye-space lights'
 ``GL_POSITION`` / ``GL_SPOT_DIRECTION``, ``glLoadMatrixd(view)``, the world-space lights',
 then every other light, light-model and material parameter; vertices are passed in world
@@ -53,6 +56,7 @@ __all__ = [
     "lit_vertex_colors",
     "make_current",
     "render_gouraud",
+    "render_vertex_colors",
     "unavailable_reason",
 ]
 
@@ -601,12 +605,52 @@ def render_gouraud(scene: Scene, vertices: np.ndarray, normals: np.ndarray, face
     cam = scene.camera
     view = view_matrix(cam)
     projection = perspective(cam.fovy, width / height, cam.near, cam.far)
+    return _draw(scene, V, Nn, C, F, view, projection, width, height, scene.shading.background)
 
+
+def render_vertex_colors(vertices: np.ndarray, colors: np.ndarray, faces: np.ndarray,
+                         view: np.ndarray, projection: np.ndarray, width: int, height: int,
+                         background: tuple[float, ...] = (0.0, 0.0, 0.0)) -> np.ndarray:
+    """Draw a mesh unlit, its vertex colours interpolated (``GL_SMOOTH``); read back RGBA8.
+
+    With colours from :func:`lit_vertex_colors` this is a Gouraud picture seen by another
+    camera than the one that lit it (the world view shows the colours the scene's eye sees).
+
+    Args:
+        vertices: (V, 3) world-space positions.
+        colors: (V, 4) vertex colours.
+        faces: (F, 3) vertex indices.
+        view: 4x4 world-to-eye matrix (the modelview).
+        projection: 4x4 projection matrix.
+        width: Picture width in pixels.
+        height: Picture height in pixels.
+        background: The clear colour (alpha 1).
+
+    Returns:
+        (height, width, 4) uint8, row 0 at the top.
+    """
+    V = np.ascontiguousarray(np.asarray(vertices, dtype=np.float64).reshape(-1, 3),
+                             dtype=np.float32)
+    C = np.ascontiguousarray(np.asarray(colors).reshape(-1, 4), dtype=np.float32)
+    F = np.ascontiguousarray(np.asarray(faces).reshape(-1, 3), dtype=np.uint32)
+    if C.shape[0] != V.shape[0] or (F.size and int(F.max()) >= V.shape[0]):
+        raise ValueError("vertices, colors and faces do not fit together")
+    return _draw(None, V, np.zeros_like(V), C, F, view, projection, int(width), int(height),
+                 background)
+
+
+def _draw(scene: Scene | None, V: np.ndarray, Nn: np.ndarray, C: np.ndarray | None,
+          F: np.ndarray, view: np.ndarray, projection: np.ndarray, width: int, height: int,
+          background: tuple[float, ...]) -> np.ndarray:
+    """Draw the triangles lit by ``scene`` (None: unlit, vertex colours); read back RGBA8."""
     ctx = _get()
     GL = ctx.GL
     with ctx.current():
         ctx.framebuffer(width, height)
-        _load_scene(GL, scene, view, C is not None)
+        # Every state set as for a lit scene; unlit, lighting is then simply turned off.
+        _load_scene(GL, scene or Scene(), view, C is not None and scene is not None)
+        if scene is None:
+            GL.glDisable(GL.GL_LIGHTING)
         GL.glViewport(0, 0, width, height)
         GL.glDepthRange(0.0, 1.0)
         GL.glMatrixMode(GL.GL_PROJECTION)
@@ -615,8 +659,7 @@ def render_gouraud(scene: Scene, vertices: np.ndarray, normals: np.ndarray, face
         GL.glEnable(GL.GL_DEPTH_TEST)
         GL.glDepthFunc(GL.GL_LESS)
         GL.glDepthMask(True)
-        bg = scene.shading.background
-        GL.glClearColor(float(bg[0]), float(bg[1]), float(bg[2]), 1.0)
+        GL.glClearColor(float(background[0]), float(background[1]), float(background[2]), 1.0)
         GL.glClearDepth(1.0)
         GL.glClear(GL.GL_COLOR_BUFFER_BIT | GL.GL_DEPTH_BUFFER_BIT)
         try:

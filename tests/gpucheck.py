@@ -16,12 +16,15 @@ tolerance at that point too. How many points needed the loosening is counted and
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
+import moderngl
 import numpy as np
 
 from pv112demo.gpu.programs import program_sources, set_lighting_uniforms
 from pv112demo.gpu.views import RenderTarget, render_screen_view
+from pv112demo.meshes import mesh_for_model
 from pv112demo.scene import Scene
 from pv112demo.shading import Lighting, pow_gl, shade, spot_cos_cutoff
 from pv112demo.transforms import gl_bytes
@@ -61,12 +64,14 @@ class Allowed:
     loosened: np.ndarray
 
     def error(self, got: np.ndarray) -> np.ndarray:
-        """(N,) largest distance of a channel of ``got`` from its allowed interval."""
-        return np.maximum(np.maximum(self.low - got, got - self.high), 0.0).max(axis=1)
+        """(N,) largest distance of a channel of ``got`` (RGBA, or RGB) from its interval."""
+        c = got.shape[1]
+        return np.maximum(np.maximum(self.low[:, :c] - got, got - self.high[:, :c]),
+                          0.0).max(axis=1)
 
     def exact_error(self, got: np.ndarray) -> np.ndarray:
         """(N,) largest difference of a channel of ``got`` from the core's colour."""
-        return np.abs(got - self.exact).max(axis=1)
+        return np.abs(got - self.exact[:, :got.shape[1]]).max(axis=1)
 
 
 def _side(lit: Lighting, scene: Scene, name: str) -> np.ndarray:
@@ -228,11 +233,22 @@ class GBuffer:
 
 
 def gbuffer(headless, scene: Scene, size: tuple[int, int],
-            model_matrix: np.ndarray | None = None) -> GBuffer:
+            model_matrix: np.ndarray | None = None,
+            camera: tuple[np.ndarray, np.ndarray] | None = None) -> GBuffer:
+    """The G-buffer of the screen view, or of another (view, projection) ``camera``."""
     target = RenderTarget(headless.ctx, size, color_format="f4", attachments=3)
     try:
-        render_screen_view(headless.renderer, scene, target, mode="gbuffer",
-                           model_matrix=model_matrix)
+        if camera is None:
+            render_screen_view(headless.renderer, scene, target, mode="gbuffer",
+                               model_matrix=model_matrix)
+        else:
+            ctx = headless.ctx
+            target.fbo.use()
+            ctx.viewport = (0, 0, *size)
+            ctx.enable_only(moderngl.DEPTH_TEST)
+            target.fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)  # alpha 0: uncovered
+            headless.renderer.draw_model(scene, *camera, mode="gbuffer",
+                                         model_matrix=model_matrix)
         pos, nrm, col = (target.read(i) for i in range(3))
     finally:
         target.release()
@@ -243,19 +259,28 @@ def gbuffer(headless, scene: Scene, size: tuple[int, int],
 
 def compare_with_core(headless, scene: Scene, size: tuple[int, int] = (160, 120),
                       general: bool = False, model_matrix: np.ndarray | None = None,
-                      normals=None) -> Comparison:
+                      normals=None, image: np.ndarray | None = None, camera=None,
+                      only: np.ndarray | None = None) -> Comparison:
     """Render the scene lit and as a G-buffer; compare every covered pixel with the core.
 
     Args:
         normals: A function (G-buffer) -> (covered pixels, 3) normals to give the core instead
             of the G-buffer's (tests whose expected normals are worked out independently).
+        image: (H, W, 3 or 4) a picture to check instead of rendering the screen view (a
+            reference screenshot).
+        camera: (view, projection) the picture was drawn with, if not the scene camera's.
+        only: (H, W) bool: compare only these of the covered pixels (where gizmos do not
+            cover the model).
     """
-    image = headless.render(scene, "screen", size, general=general, model_matrix=model_matrix)
-    gb = gbuffer(headless, scene, size, model_matrix)
-    mask = gb.covered
+    if image is None:
+        image = headless.render(scene, "screen", size, general=general,
+                                model_matrix=model_matrix)
+    gb = gbuffer(headless, scene, size, model_matrix, camera)
+    mask = gb.covered if only is None else gb.covered & only
     mesh_colors = headless.renderer.gpu_mesh(scene).has_colors and scene.model.vertex_colors
     with np.errstate(under="ignore"):
-        lit = shade(scene, gb.position[mask], gb.normal[mask] if normals is None else normals(gb),
+        lit = shade(scene, gb.position[mask],
+                    gb.normal[mask] if normals is None else normals(gb)[mask[gb.covered]],
                     gb.front[mask], colors=gb.color[mask] if mesh_colors else None)
         c, _ = compare_values(image[mask].astype(np.float64) / 255.0, scene, lit,
                               PIXEL_TOLERANCE, 255.0, size[0] * size[1], "px")
@@ -280,8 +305,6 @@ def gouraud_vertex_colors(headless, scene: Scene, general: bool = False,
     Returns:
         (front (V, 4), back (V, 4), world positions (V, 3), world normals (V, 3), colors).
     """
-    import moderngl
-
     ctx = headless.ctx
     r = headless.renderer
     key = r.key_for(scene, "gouraud", general)
@@ -326,3 +349,77 @@ def compare_vertices(headless, scene: Scene, general: bool = False,
             lit = shade(scene, positions, normals, facing, use)
             out.append(compare_values(got, scene, lit)[0])
     return out
+
+
+# --------------------------------------------------------------------------------------------
+# Gouraud pictures against fixed-function GL (Mesa)
+# --------------------------------------------------------------------------------------------
+
+
+def ffgl_image(scene, size, m: np.ndarray | None = None):
+    """The scene's mesh drawn by fixed-function GL: in world space, normals by inv(M)^T."""
+    import pytest
+
+    ffgl = pytest.importorskip("ffgl")
+    reason = ffgl.unavailable_reason()
+    if reason:
+        pytest.skip(reason)
+    mesh = mesh_for_model(scene.model)
+    m = scene_model_matrix(scene.model) if m is None else m
+    vertices = mesh.vertices @ m[:3, :3].T + m[:3, 3]
+    normals = mesh.normals @ np.linalg.inv(m[:3, :3])  # rows: (inv(M)^T n)^T
+    colors = mesh.colors if scene.model.vertex_colors else None
+    return ffgl.render_gouraud(scene, vertices, normals, mesh.faces, *size, colors=colors)
+
+
+#: Gouraud pictures against Mesa's fixed-function pipeline: both interpolate colours computed
+#: in float32 by different code, and their vertices reach the rasterizer by different matrix
+#: products, so a silhouette pixel could be covered by a neighbouring triangle in one of them.
+#: Seen in every test here: no pixel beyond 1/255 at all; allowed: 0.1% of the covered pixels
+#: beyond 1/255 (never inside the model), none beyond 8/255.
+GOURAUD_OUTLIERS = 0.001
+GOURAUD_OUTLIER_CAP = 8
+
+
+@dataclass
+class ImageComparison:
+    """Two pictures compared: covered pixels, outliers beyond 1/255, largest differences."""
+
+    covered: int
+    outliers: int
+    max_diff: int
+    max_inner: int
+
+
+def assert_images_agree(ours, theirs, scene, min_share: float,
+                        background: tuple[float, ...] | None = None,
+                        only: np.ndarray | None = None) -> ImageComparison:
+    """Every pixel covered in either within 1/255, but for a few silhouette pixels.
+
+    Args:
+        background: The clear colour (default: the scene's screen-view background).
+        only: (H, W) bool: pixels to compare at all (where gizmos do not cover the model).
+    """
+    bg = scene.shading.background if background is None else background
+    background = np.round(np.asarray(bg[:3]) * 255).astype(int)
+    ours, theirs = ours[..., :3].astype(int), theirs[..., :3].astype(int)
+    covered = (ours != background).any(axis=2) | (theirs != background).any(axis=2)
+    if only is not None:
+        covered &= only
+    diff = np.abs(ours - theirs).max(axis=2)
+    assert covered.mean() >= min_share, f"only {covered.mean():.1%} of the picture covered"
+    outliers = (diff > 1) & covered
+    share = outliers.sum() / covered.sum()
+    assert share <= GOURAUD_OUTLIERS, f"{outliers.sum()} px of {covered.sum()} over 1/255 " \
+        f"({share:.2%}), max {diff.max()}"
+    assert diff[covered].max(initial=0) <= GOURAUD_OUTLIER_CAP, f"max {diff[covered].max()}"
+    # An outlier is a coverage question: a pixel whose 3x3 neighbourhood is all model is
+    # inside a triangle in both pictures and must agree.
+    inner = covered.copy()
+    for dy, dx in itertools.product((-1, 0, 1), repeat=2):
+        inner &= np.roll(covered, (dy, dx), axis=(0, 1))
+    assert diff[inner].max(initial=0) <= 1, f"inside the model: max {diff[inner].max()}"
+    if only is None:
+        assert diff[~covered].max(initial=0) == 0  # the background is the background
+    return ImageComparison(int(covered.sum()), int(outliers.sum()), int(diff[covered].max(
+        initial=0)), int(diff[inner].max(initial=0)))

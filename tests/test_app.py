@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from refcheck import check_window
 from test_screenshots import compare_with_reference
 
 from pv112demo.cli import headless_app
@@ -179,10 +180,12 @@ def test_views_render_at_their_on_screen_size(app_factory):
 
 
 @pytest.mark.parametrize("demo", ["material", "position"])
-def test_reference_window_screenshot(app_factory, request, demo):
+def test_reference_window_screenshot(app_factory, headless, request, demo):
     app = app_factory("--demo", demo)
-    compare_with_reference(app.read_window(), f"window_{demo}",
-                           request.config.getoption("--regenerate"))
+    scene, rects, aspect = app.state.scene.copy(), dict(app.state.rects), app.views.screen_aspect()
+    image = app.read_window()
+    compare_with_reference(image, f"window_{demo}", request.config.getoption("--regenerate"),
+                           lambda rgb: check_window(headless, scene, rgb, rects, aspect))
 
 
 @pytest.mark.xvfb
@@ -199,6 +202,8 @@ def test_real_window_under_xvfb(tmp_path, demo):
     assert result["returncode"] == 0, result["stderr"]
     assert result["std"] > 10  # a picture, not a blank screen
     # frames: the start-up ones and a few after the mouse and Esc; none while idle
+    assert result["frames_at_idle_start"] is not None and result["frames_at_idle_start"] > 0
+    assert result["frames_at_idle_end"] == result["frames_at_idle_start"], result
     assert result["frames"] is not None and result["frames"] < 40, result
 
 

@@ -10,6 +10,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PIL import Image
+from refcheck import gizmo_samples, gizmo_samples_found
+
+from pv112demo.scene import load_scene
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -55,8 +58,13 @@ def test_world_view_screenshot_of_a_demo(tmp_path):
     p = run("--demo", "position", "--screenshot", str(out), "--view", "world", "--size",
             "256x256")
     assert p.returncode == 0, p.stderr
-    px = np.asarray(Image.open(out))
-    assert (px[..., 1] > 200).any()  # the green frustum edges
+    px = np.asarray(Image.open(out).convert("RGB"))
+    # The frustum's four edges, green (0, 255, 0) where their geometry projects: 3 points
+    # on each, those inside the picture (white, or another colour with G > 200, is not green).
+    scene = load_scene(ROOT / "assets/scenes/light_position.toml")
+    edges = [(p, c) for p, c in gizmo_samples(scene, 1.0) if c == (0, 255, 0)]
+    found, checked = gizmo_samples_found(scene, px, 1.0, np.zeros(px.shape[:2], bool), edges)
+    assert checked >= 6 and found >= checked - 1, f"{found} of {checked} edge points green"
 
 
 @pytest.mark.gl

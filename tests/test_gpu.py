@@ -11,7 +11,7 @@ import itertools
 
 import numpy as np
 import pytest
-from gpucheck import compare_vertices, compare_with_core, gbuffer
+from gpucheck import assert_images_agree, compare_vertices, compare_with_core, ffgl_image, gbuffer
 from scenegen import random_scene
 
 from pv112demo.gpu.programs import (
@@ -22,7 +22,7 @@ from pv112demo.gpu.programs import (
     missing_uniforms,
     required_uniforms,
 )
-from pv112demo.meshes import Mesh, mesh_for_model
+from pv112demo.meshes import Mesh
 from pv112demo.scene import (
     SHAPES,
     Camera,
@@ -35,7 +35,7 @@ from pv112demo.scene import (
     load_scene,
 )
 from pv112demo.shading import safe_normalize
-from pv112demo.transforms import axis_angle_quaternion, gl_bytes, model_matrix, quaternion_matrix
+from pv112demo.transforms import axis_angle_quaternion, gl_bytes, quaternion_matrix
 
 pytestmark = pytest.mark.gl
 
@@ -235,48 +235,6 @@ def test_required_uniforms_follow_the_key():
 
 
 # --- Gouraud against fixed-function OpenGL ---------------------------------------------------
-
-
-def ffgl_image(scene, size, m: np.ndarray | None = None):
-    """The scene's mesh drawn by fixed-function GL: in world space, normals by inv(M)^T."""
-    ffgl = pytest.importorskip("ffgl")
-    reason = ffgl.unavailable_reason()
-    if reason:
-        pytest.skip(reason)
-    mesh = mesh_for_model(scene.model)
-    m = model_matrix(scene.model) if m is None else m
-    vertices = mesh.vertices @ m[:3, :3].T + m[:3, 3]
-    normals = mesh.normals @ np.linalg.inv(m[:3, :3])  # rows: (inv(M)^T n)^T
-    colors = mesh.colors if scene.model.vertex_colors else None
-    return ffgl.render_gouraud(scene, vertices, normals, mesh.faces, *size, colors=colors)
-
-
-#: Gouraud pictures against Mesa's fixed-function pipeline: the two interpolate colours
-#: computed in float32 by different code, and their vertices reach the rasterizer by
-#: different matrix products, so a silhouette or shared-edge pixel may be covered by a
-#: neighbouring triangle. Worst seen over the tests here: 0.09% of the covered pixels beyond
-#: 1/255 (none beyond 1/255 inside the model), a silhouette pixel 38/255.
-GOURAUD_OUTLIERS = 0.002
-
-
-def assert_images_agree(ours, theirs, scene, min_share: float) -> None:
-    """Every pixel covered in either within 1/255, but for a few silhouette pixels."""
-    background = np.round(np.asarray(scene.shading.background) * 255).astype(int)
-    ours, theirs = ours[..., :3].astype(int), theirs[..., :3].astype(int)
-    covered = (ours != background).any(axis=2) | (theirs != background).any(axis=2)
-    diff = np.abs(ours - theirs).max(axis=2)
-    assert covered.mean() >= min_share, f"only {covered.mean():.1%} of the picture covered"
-    outliers = (diff > 1) & covered
-    share = outliers.sum() / covered.sum()
-    assert share <= GOURAUD_OUTLIERS, f"{outliers.sum()} px of {covered.sum()} over 1/255 " \
-        f"({share:.2%}), max {diff.max()}"
-    # An outlier is a coverage question: a pixel whose 3x3 neighbourhood is all model is
-    # inside a triangle in both pictures and must agree.
-    inner = covered.copy()
-    for dy, dx in itertools.product((-1, 0, 1), repeat=2):
-        inner &= np.roll(covered, (dy, dx), axis=(0, 1))
-    assert diff[inner].max(initial=0) <= 1, f"inside the model: max {diff[inner].max()}"
-    assert diff[~covered].max(initial=0) == 0
 
 
 @pytest.mark.parametrize("name", ["light_material", "light_position"])
