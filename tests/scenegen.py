@@ -13,6 +13,7 @@ from pv112demo.scene import (
     Material,
     Model,
     Scene,
+    SceneError,
     Shading,
     validate_scene,
 )
@@ -100,5 +101,8 @@ def random_scene(rng: np.random.Generator, modes: tuple[str, ...] = SHADING_MODE
         )
         try:
             return validate_scene(scene)
-        except Exception:  # a degenerate random camera: draw again
-            continue
+        except SceneError as e:
+            # A degenerate random camera (up along the view): draw again. Anything else is a
+            # value this generator should never make.
+            if not str(e).startswith("scene: camera."):
+                raise

@@ -1,7 +1,8 @@
 """Run inside ``xvfb-run``: start the app in a real window, let it draw, screenshot, press Esc.
 
 Prints one JSON line: the app's exit code, whether the window appeared, the screenshot's
-path and statistics, and how many frames the app drew (PV112DEMO_FRAME_LOG).
+path and statistics, and how many frames the app had drawn (PV112DEMO_FRAME_LOG) when it
+went idle, two seconds later, and in all.
 """
 
 from __future__ import annotations
@@ -24,6 +25,12 @@ def xdotool(*args: str) -> str:
                           timeout=20).stdout.strip()
 
 
+def frames_drawn(frame_log: Path) -> int | None:
+    """How many frames the app says it has drawn (it rewrites the log after each)."""
+    text = frame_log.read_text() if frame_log.exists() else ""
+    return int(text) if text.strip() else None
+
+
 def main(out_dir: str, demo: str) -> None:
     out = Path(out_dir)
     frame_log = out / f"frames-{demo}.txt"
@@ -43,12 +50,12 @@ def main(out_dir: str, demo: str) -> None:
         img.save(shot)
         px = np.asarray(img.convert("RGB")).astype(float)
         result.update(screenshot=str(shot), std=float(px.std()), size=list(img.size))
-        idle_start = frame_log.exists()
+        result["frames_at_idle_start"] = frames_drawn(frame_log)
         time.sleep(2.0)  # idle: nothing should be drawn now
+        result["frames_at_idle_end"] = frames_drawn(frame_log)
         xdotool("mousemove", "400", "300")
         xdotool("windowactivate", "--sync", window)
         xdotool("key", "--window", window, "Escape")
-        result["idle_log_written_early"] = idle_start
     try:
         _, err = proc.communicate(timeout=30)
     except subprocess.TimeoutExpired:
@@ -57,7 +64,7 @@ def main(out_dir: str, demo: str) -> None:
         result["killed"] = True
     result["returncode"] = proc.returncode
     result["stderr"] = err[-2000:]
-    result["frames"] = int(frame_log.read_text()) if frame_log.exists() else None
+    result["frames"] = frames_drawn(frame_log)
     print(json.dumps(result))
 
 

@@ -402,6 +402,8 @@ def run_loop(app: TutorApp) -> None:
         glfw.set_window_refresh_callback(wnd._window, lambda _w: app.wake())  # noqa: SLF001
     timer = mglw.timers.clock.Timer()
     timer.start()
+    # For the real-window test: how many frames have been drawn so far, rewritten after each
+    # one, so that it can tell that an idle window draws none.
     log = os.environ.get("PV112DEMO_FRAME_LOG")
     while not wnd.is_closing:
         if app.wants_frame() or wait is None:
@@ -410,9 +412,11 @@ def run_loop(app: TutorApp) -> None:
             wnd.render(t, dt)
             if not wnd.is_closing:
                 wnd.swap_buffers()  # also polls events
+            if log:
+                Path(log).write_text(f"{app.frames}\n")
         else:
             wait(0.5)
-    if log:  # for the real-window test: how many frames were drawn in all
+    if log:
         Path(log).write_text(f"{app.frames}\n")
     app.close()
     wnd.destroy()
