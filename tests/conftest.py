@@ -18,7 +18,7 @@ if "OpenGL" not in sys.modules:
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
-from hypothesis import HealthCheck, settings  # noqa: E402
+from hypothesis import HealthCheck, Phase, settings  # noqa: E402
 
 # Every overflow, invalid operation or division by zero in the code under test is a bug.
 np.seterr(all="raise")
@@ -28,6 +28,12 @@ settings.register_profile(
     suppress_health_check=[HealthCheck.too_slow],
 )
 settings.register_profile("thorough", max_examples=5000, deadline=None)
+# tests/mutations.py: a planted bug only has to be found, not shrunk to its smallest example
+settings.register_profile(
+    "mutations", max_examples=200, deadline=None, derandomize=True,
+    phases=[Phase.explicit, Phase.reuse, Phase.generate],
+    suppress_health_check=[HealthCheck.too_slow],
+)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 
 

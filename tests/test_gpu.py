@@ -27,7 +27,6 @@ from pv112demo.scene import (
     SHAPES,
     Camera,
     Light,
-    LightModel,
     Material,
     Model,
     Scene,
@@ -130,9 +129,8 @@ NON_RIGID = {
 
 def non_rigid_scene(shape: str, mode: str) -> Scene:
     """Shiny, lit from two sides: a normal that is off moves the highlights and the shading."""
-    return Scene(
+    scene = Scene(
         camera=Camera(eye=(0.8, 1.0, 4.2), center=(0.0, 0.0, 0.0)),
-        light_model=LightModel(ambient=(0.1, 0.1, 0.1, 1.0)),
         lights=[Light(position=(-2.0, 2.5, 3.0, 1.0)),
                 Light(position=(2.0, -0.5, 1.0, 0.0), diffuse=(0.4, 0.5, 0.9, 1.0),
                       specular=(0.6, 0.6, 0.6, 1.0))],
@@ -140,6 +138,8 @@ def non_rigid_scene(shape: str, mode: str) -> Scene:
                           (0.0, 0.0, 0.0, 1.0), 40.0),
         model=Model(shape=shape),
         shading=Shading(mode=mode))
+    scene.light_model.ambient = (0.1, 0.1, 0.1, 1.0)
+    return scene
 
 
 def cube_face_normals(gb, m: np.ndarray) -> np.ndarray:
@@ -212,13 +212,17 @@ UNUSED_MEANS = {
 
 
 def test_every_program_uses_the_uniforms_its_features_need(headless):
-    problems = []
+    """A uniform the compiler dropped from a program whose features need it is a bug."""
+    dropped: dict[str, list[FeatureKey]] = {}
     for key in covering_keys():
         prog = headless.renderer.programs.get(key)
         for name in missing_uniforms(prog, key):
-            why = UNUSED_MEANS.get(name, "the value the CPU computes for it has no effect")
-            problems.append(f"{key.describe()}: '{name}' is not used: {why}")
-    assert not problems, f"{len(problems)} unused uniforms, e.g. " + "; ".join(problems[:3])
+            dropped.setdefault(name, []).append(key)
+    assert not dropped, "; ".join(
+        f"'{name}' is optimized out of {len(keys)} programs that need it (e.g. "
+        f"{keys[0].describe()}): "
+        f"{UNUSED_MEANS.get(name, 'the value the CPU computes for it has no effect')}"
+        for name, keys in dropped.items())
 
 
 def test_required_uniforms_follow_the_key():
@@ -437,6 +441,51 @@ def test_extreme_scenes_have_no_nan_or_garbage(headless, name, scene, mode):
     else:
         (c,) = compare_vertices(headless, scene)
         c.check(1.0, loosened)
+
+
+@pytest.mark.parametrize("mode", ["gouraud", "phong"])
+def test_a_point_exactly_on_the_spot_cone_edge_is_lit(headless, mode):
+    """Spec 2.14.1: inside the cone means cos >= cos(cutoff), the edge included.
+
+    A spot with cutoff 90 lying in a plane, aimed along its normal: every point of the plane
+    is exactly on the cone's edge (cosine 0 = cos 90, exactly, in float32 too), so the light's
+    ambient reaches all of it: 0.2 * 0.4 + 0.5 * 0.4 = 0.28, i.e. 71/255. (Mesa's own
+    fixed-function pipeline says > and leaves the plane at 0.08: see test_oracle.)
+    """
+    spot = Light(position=(0.0, 0.0, 0.0, 1.0), ambient=(0.5, 0.5, 0.5, 1.0),
+                 diffuse=(1.0, 1.0, 1.0, 1.0), spot_direction=(0.0, 0.0, -1.0),
+                 spot_cutoff=90.0)
+    scene = Scene(camera=Camera(eye=(0.0, -2.0, 2.5), center=(0.0, 0.0, 0.0)),
+                  lights=[spot],
+                  material=Material((0.4, 0.4, 0.4, 1.0), (0.8, 0.8, 0.8, 1.0),
+                                    (0.0, 0.0, 0.0, 1.0), (0.0, 0.0, 0.0, 1.0), 0.0),
+                  model=Model(shape="plane"), shading=Shading(mode=mode))
+    scene.light_model.ambient = (0.2, 0.2, 0.2, 1.0)  # GL's default, said here
+    image = headless.render(scene, "screen", (96, 96))[..., :3].astype(int)
+    plane = (image != round(0.2 * 255)).any(axis=2)  # not the background
+    assert plane.mean() > 0.2
+    assert (np.abs(image[plane] - 71) <= 1).all(), np.unique(image[plane])
+
+
+@pytest.mark.parametrize("mode", ["gouraud", "phong"])
+def test_shininess_zero_is_the_full_specular_even_where_r_dot_e_is_negative(headless, mode):
+    """pow(0, 0) = 1 (spec 2.1.1): with shininess 0 the specular term is Ks * Is wherever the
+    light is in front, also where the reflected ray points away from the eye (R.E < 0).
+
+    The light comes from 45 degrees over +x, the eye sits low over +x: R.E < 0 on the whole
+    plane, and its colour is Ks * Is = 0.5 (128/255), nothing else being lit.
+    """
+    black = (0.0, 0.0, 0.0, 1.0)
+    light = Light(position=(1.0, 0.0, 1.0, 0.0), diffuse=black)
+    scene = Scene(camera=Camera(eye=(2.5, 0.0, 1.0), center=(0.0, 0.0, 0.0), up=(0, 0, 1)),
+                  lights=[light],
+                  material=Material(black, black, (0.5, 0.5, 0.5, 1.0), black, 0.0),
+                  model=Model(shape="plane"), shading=Shading(mode=mode, specular="phong"))
+    scene.light_model.ambient = black
+    image = headless.render(scene, "screen", (96, 96))[..., :3].astype(int)
+    plane = (image != round(0.2 * 255)).any(axis=2)
+    assert plane.mean() > 0.2
+    assert (np.abs(image[plane] - 128) <= 1).all(), np.unique(image[plane])
 
 
 def test_zero_area_triangles_render_cleanly(headless, tmp_path):

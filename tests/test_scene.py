@@ -271,6 +271,8 @@ def test_degenerate_camera():
     assert "camera.up = [0.0, 0.0, 2.0]: is parallel to the view direction" in error_of(
         "[camera]\nup = [0, 0, 2]\n")
     assert "camera.far = 0.4: is not beyond near (0.5)" in error_of("[camera]\nfar = 0.4\n")
+    # far == near: a projection of zero depth (gluPerspective divides by near - far)
+    assert "camera.far = 0.5: is not beyond near (0.5)" in error_of("[camera]\nfar = 0.5\n")
 
 
 def test_model_rules(tmp_path):

@@ -1,0 +1,375 @@
+"""Plant known one-line bugs, one at a time, in a scratch copy; report which tests catch each.
+
+Not part of the test run (pytest collects only ``test_*.py``). From the repository root::
+
+    python tests/mutations.py                  # every mutation, each with its test subset
+    python tests/mutations.py -k glsl -k core  # only those whose name contains a word
+    python tests/mutations.py --list           # the mutations and their subsets
+    python tests/mutations.py --output mutations.md --jobs 2
+
+The working tree (tracked and untracked files that git does not ignore) is copied to a
+temporary directory once per job; each mutation replaces one exact line fragment there (it
+must occur exactly once, so the list breaks loudly when the code moves on), runs the pytest
+subset named for it with a timeout, and puts the file back. First the union of all subsets
+runs unmutated: it must pass, or no result would mean anything. The report is a table:
+each planted bug and the tests that failed with it; a bug no test caught is a blind spot
+(exit status 1).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import xml.etree.ElementTree as ET
+from collections import Counter
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+# --------------------------------------------------------------------------------------------
+# Test subsets (pytest arguments): small and aimed, so that a mutation runs in seconds
+# --------------------------------------------------------------------------------------------
+
+#: The core's hand-worked values and invariants, and the fixed-function oracle (the slow
+#: hypothesis monotonicity and rigid-motion properties are left out: minutes under shrinking).
+CORE = ("tests/test_shading.py", "tests/test_oracle.py",
+        "--deselect", "tests/test_shading.py::test_more_diffuse_reflectance_never_darkens",
+        "--deselect", "tests/test_shading.py::test_brighter_lights_and_ambient_never_darken",
+        "--deselect", "tests/test_shading.py::test_more_attenuation_never_brightens",
+        "--deselect", "tests/test_shading.py::test_unchanged_when_everything_moves_rigidly")
+#: The GPU against the core and Mesa, the stress corners, the reference screenshots.
+GPU = ("tests/test_gpu.py", "tests/test_screenshots.py",
+       "tests/test_stress.py::test_gpu_against_the_core_in_the_corners",
+       "tests/test_stress.py::test_gouraud_vertices_against_the_core_in_the_corners")
+#: Scene files, typed values, command-window cells.
+SCENE = ("tests/test_scene.py", "tests/test_fields.py", "tests/test_commands.py")
+#: Normals and model matrices.
+NORMALS = ("tests/test_normals.py", "tests/test_gpu.py::"
+           "test_normals_under_a_non_rigid_model_matrix_are_its_inverse_transpose",
+           "tests/test_gpu.py::"
+           "test_lighting_under_a_non_rigid_model_matrix_uses_inverse_transpose_normals",
+           "tests/test_gpu.py::test_gouraud_under_a_non_rigid_model_matrix_equals_fixed_function_gl")
+#: The world view's gizmos.
+GIZMOS = ("tests/test_gizmos.py", "tests/test_screenshots.py",
+          "tests/test_cli.py::test_world_view_screenshot_of_a_demo")
+#: The window, headless and under Xvfb.
+WINDOW = ("tests/test_app.py",)
+
+
+@dataclass(frozen=True)
+class Mutation:
+    """One planted bug: in ``path``, the fragment ``old`` (exactly once) becomes ``new``."""
+
+    name: str
+    path: str
+    old: str
+    new: str
+    tests: tuple[str, ...]
+
+
+SHADING = "pv112demo/shading.py"
+GLSL = "shaders/lighting.glsl"
+PROGRAMS = "pv112demo/gpu/programs.py"
+
+MUTATIONS: tuple[Mutation, ...] = (
+    # --- the model matrix and the normals --------------------------------------------------
+    Mutation("renderer: M instead of its inverse transpose as normal_matrix",
+             "pv112demo/gpu/renderer.py", "normal_matrix(m).T, \"f4\"", "m[:3, :3].T, \"f4\"",
+             NORMALS + ("tests/test_screenshots.py",)),
+    Mutation("surface.vert: mat3(model) instead of normal_matrix", "shaders/surface.vert",
+             "vec3 N = normal_matrix * in_normal;", "vec3 N = mat3(model) * in_normal;",
+             NORMALS + ("tests/test_gpu.py::test_every_program_uses_the_uniforms_its_features_need",
+                        "tests/test_gpu.py::"
+                        "test_gouraud_under_a_non_rigid_model_matrix_uses_inverse_transpose_normals")),
+    Mutation("normals.py: normal_matrix returns M itself", "pv112demo/normals.py",
+             "return to_numpy(glm.inverseTranspose(glm.dmat3(m / s))) / s", "return m",
+             NORMALS),
+    # --- allowed ranges ----------------------------------------------------------------------
+    Mutation("scene: shininess allowed up to 200", "pv112demo/scene.py",
+             "SHININESS = Real(0.0, 128.0)", "SHININESS = Real(0.0, 200.0)", SCENE),
+    Mutation("scene: spot exponent allowed up to 1000", "pv112demo/scene.py",
+             "spot_exponent: float = _f(0.0, Real(0.0, 128.0),",
+             "spot_exponent: float = _f(0.0, Real(0.0, 1000.0),", SCENE),
+    Mutation("scene: far equal to near accepted", "pv112demo/scene.py",
+             "if cam.far <= cam.near:", "if cam.far < cam.near:", SCENE),
+    # --- the core (shading.py) ---------------------------------------------------------------
+    Mutation("core: diffuse without max(n.L, 0)", SHADING,
+             "diffuse = np.maximum(n_dot_l, 0)[:, None] * Kd[:, :3]",
+             "diffuse = n_dot_l[:, None] * Kd[:, :3]", CORE),
+    Mutation("core: specular also where the light is behind (f = 1)", SHADING,
+             "f = np.where(n_dot_l > 0, dtype(1), dtype(0))",
+             "f = np.where(n_dot_l > -2, dtype(1), dtype(0))", CORE),
+    Mutation("core: Phong R = (n.L) N - L (factor 2 lost)", SHADING,
+             "R = 2 * n_dot_l[:, None] * N - L", "R = n_dot_l[:, None] * N - L", CORE),
+    Mutation("core: Blinn H = normalize(L - E)", SHADING,
+             "H = safe_normalize(L + E)", "H = safe_normalize(L - E)", CORE),
+    Mutation("core: attenuation without the distance (Kc + Kl + Kq d)", SHADING,
+             "den = k[0] + d * inner", "den = k[0] + inner", CORE),
+    Mutation("core: quadratic attenuation linear in d", SHADING,
+             "inner = k[1] + (k[2] * d if k[2] > 0 else 0)",
+             "inner = k[1] + (k[2] if k[2] > 0 else 0)", CORE),
+    Mutation("core: spot cone edge excluded (> instead of >=)", SHADING,
+             "spot = np.where(spot_cos >= dtype(lw.spot_cos_cutoff),",
+             "spot = np.where(spot_cos > dtype(lw.spot_cos_cutoff),", CORE),
+    Mutation("core: spot cosine of the wrong sign", SHADING,
+             "spot_cos = -dot(L, lw.spot_direction.astype(dtype))",
+             "spot_cos = dot(L, lw.spot_direction.astype(dtype))", CORE),
+    Mutation("core: spot exponent ignored", SHADING,
+             "pow_gl(np.maximum(spot_cos, 0), dtype(light.spot_exponent))",
+             "pow_gl(np.maximum(spot_cos, 0), dtype(1))", CORE),
+    Mutation("core: global ambient reflected by Kd", SHADING,
+             "global_ambient = np.asarray(lm.ambient[:3], dtype=dtype) * Ka[:, :3]",
+             "global_ambient = np.asarray(lm.ambient[:3], dtype=dtype) * Kd[:, :3]", CORE),
+    Mutation("core: light ambient reflected by Kd", SHADING,
+             "ambient = Ka[:, :3] * np.asarray(light.ambient[:3], dtype=dtype)",
+             "ambient = Kd[:, :3] * np.asarray(light.ambient[:3], dtype=dtype)", CORE),
+    Mutation("core: emission dropped", SHADING,
+             "total = emission + global_ambient", "total = global_ambient + 0 * emission", CORE),
+    Mutation("core: local viewer looks the wrong way", SHADING,
+             "E = safe_normalize(np.asarray(scene.camera.eye, dtype=dtype) - V)",
+             "E = safe_normalize(V - np.asarray(scene.camera.eye, dtype=dtype))", CORE),
+    Mutation("core: two-sided lighting does not flip the normal", SHADING,
+             "N = np.where(front[:, None], N, -N)", "N = np.where(front[:, None], N, N)", CORE),
+    Mutation("core: eye-space lights not mapped to the world", SHADING,
+             "p = to_world @ p  # w is preserved", "p = p  # w is preserved", CORE),
+    Mutation("core: pow(0, 0) = 0", SHADING,
+             "zero_power = np.where(np.asarray(s) == 0, 1, 0)",
+             "zero_power = np.where(np.asarray(s) == 0, 0, 0)", CORE),
+    Mutation("core: alpha from Ka instead of Kd", SHADING,
+             "color[:, 3] = np.clip(Kd[:, 3], 0, 1)", "color[:, 3] = np.clip(Ka[:, 3], 0, 1)",
+             CORE),
+    Mutation("core: w ignored in the light direction", SHADING,
+             "L_vec = P[:3] - P[3] * V", "L_vec = P[:3] - V", CORE),
+    Mutation("core: cos(90 degrees) = 6e-17, not 0", SHADING,
+             "    if cutoff == 90.0:\n        return 0.0",
+             "    if cutoff == 90.0:\n        return math.cos(math.radians(cutoff))", CORE),
+    # --- the shaders (lighting.glsl) ---------------------------------------------------------
+    Mutation("glsl: diffuse without max(n.L, 0)", GLSL,
+             "vec3 diffuse = max(n_dot_l, 0.0) * Kd", "vec3 diffuse = n_dot_l * Kd", GPU),
+    Mutation("glsl: specular also where the light is behind (f = 1)", GLSL,
+             "float f = n_dot_l > 0.0 ? 1.0 : 0.0;", "float f = 1.0;", GPU),
+    Mutation("glsl: attenuation distance not divided by w", GLSL,
+             "float d = length(L_vec) / P.w;", "float d = length(L_vec);", GPU),
+    Mutation("glsl: Phong R = (n.L) N - L (factor 2 lost)", GLSL,
+             "vec3 R = 2.0 * n_dot_l * N - L;", "vec3 R = n_dot_l * N - L;", GPU),
+    Mutation("glsl: spot cone edge excluded (> instead of >=)", GLSL,
+             "spot = spot_cos >= lights[i].spot_cos_cutoff",
+             "spot = spot_cos > lights[i].spot_cos_cutoff", GPU),
+    Mutation("glsl: two-sided lighting does not flip the normal", GLSL,
+             "    N = front ? N : -N;\n    vec4 Ka", "    N = front ? N : N;\n    vec4 Ka", GPU),
+    Mutation("glsl: back faces get the front diffuse", GLSL,
+             "vec4 Kd = front ? front_material.diffuse : back_material.diffuse;",
+             "vec4 Kd = front_material.diffuse;", GPU),
+    Mutation("glsl: local viewer looks the wrong way", GLSL,
+             "safe_normalize(eye_position - V)", "safe_normalize(V - eye_position)", GPU),
+    Mutation("glsl: toon's first threshold is the second's", GLSL,
+             "intensity > toon_thresholds.x ? toon_colors[0]",
+             "intensity > toon_thresholds.y ? toon_colors[0]", GPU),
+    Mutation("glsl: safe_normalize does not normalize", GLSL,
+             "return u * inversesqrt(dot(u, u));", "return u;", GPU),
+    Mutation("glsl: emission dropped", GLSL,
+             "vec3 emission = EMISSION_ON ? Ke : vec3(0.0);", "vec3 emission = vec3(0.0);", GPU),
+    Mutation("glsl: pow(0, 0) = 0", GLSL,
+             "return x > 0.0 ? pow(x, s) : (s == 0.0 ? 1.0 : 0.0);",
+             "return x > 0.0 ? pow(x, s) : 0.0;", GPU),
+    # --- specialization and uniforms (programs.py) -------------------------------------------
+    Mutation("programs: quadratic attenuation alone compiles no attenuation", PROGRAMS,
+             "or light.attenuation[2] > 0.0)", "or False)", GPU),
+    Mutation("programs: the back material's specular forgotten", PROGRAMS,
+             "material_specular = any(not _black(m.specular) for m in mats)",
+             "material_specular = not _black(scene.material.specular)", GPU),
+    Mutation("programs: every light compiled positional", PROGRAMS,
+             "LightFeatures(not light.is_directional, light.is_spot,",
+             "LightFeatures(True, light.is_spot,", GPU),
+    Mutation("programs: spot cutoff sent in degrees, not its cosine", PROGRAMS,
+             'f"{base}.spot_cos_cutoff", lw.spot_cos_cutoff)',
+             'f"{base}.spot_cos_cutoff", light.spot_cutoff)', GPU),
+    Mutation("programs: eye_position is the camera's center", PROGRAMS,
+             '"eye_position", tuple(float(c) for c in scene.camera.eye)',
+             '"eye_position", tuple(float(c) for c in scene.camera.center)', GPU),
+    Mutation("programs: the general program never two-sided", PROGRAMS,
+             '_set(prog, "two_side", scene.light_model.two_side)',
+             '_set(prog, "two_side", False)', GPU),
+    Mutation("programs: toon lit by the last light, compiled for the first", PROGRAMS,
+             "enabled = enabled[:1]", "enabled = enabled[-1:]", GPU),
+    # --- the world view and the window -------------------------------------------------------
+    Mutation("gizmos: frustum edges white, not green", "pv112demo/gpu/gizmos.py",
+             "GREEN = (0.0, 1.0, 0.0, 1.0)", "GREEN = (1.0, 1.0, 1.0, 1.0)", GIZMOS),
+    Mutation("views: the translucent near plane lowers the view's alpha", "pv112demo/gpu/views.py",
+             "(moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA, moderngl.ZERO,",
+             "(moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA) or (moderngl.ZERO,",
+             GIZMOS + ("tests/test_app.py::test_reference_window_screenshot",)),
+    Mutation("app: an idle window keeps drawing", "pv112demo/ui/app.py",
+             "return self.pending > 0 or self.state.held is not None or self.window_shot",
+             "return True or self.state.held is not None or self.window_shot", WINDOW),
+)
+
+
+# --------------------------------------------------------------------------------------------
+# Running
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass
+class Result:
+    """What one run of a subset gave."""
+
+    mutation: Mutation | None
+    failed: list[str]
+    passed: int
+    skipped: int
+    seconds: float
+    note: str = ""
+
+
+def scratch_copy(into: Path) -> Path:
+    """The working tree (tracked and untracked, not ignored files) copied to ``into``."""
+    files = subprocess.run(["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
+                           cwd=ROOT, capture_output=True, check=True).stdout.split(b"\0")
+    for name in filter(None, files):
+        rel = name.decode()
+        src = ROOT / rel
+        if src.is_file():
+            dst = into / rel
+            dst.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src, dst)
+    return into
+
+
+def run_tests(copy: Path, args: tuple[str, ...], timeout: float) -> Result:
+    """Run pytest on ``args`` in the copy; the failing tests from its JUnit report."""
+    report = copy / ".mutation-report.xml"
+    report.unlink(missing_ok=True)
+    env = {k: v for k, v in os.environ.items() if k != "CI"}  # a skip is counted, not failed
+    env["PYTHONDONTWRITEBYTECODE"] = "1"
+    env["HYPOTHESIS_PROFILE"] = "mutations"  # the default's examples, without shrinking
+    command = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
+               f"--junitxml={report}", *args]
+    start = time.perf_counter()
+    proc = subprocess.Popen(command, cwd=copy, env=env, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, start_new_session=True)
+    try:
+        _, err = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.communicate()
+        return Result(None, [], 0, 0, time.perf_counter() - start, f"timeout after {timeout}s")
+    seconds = time.perf_counter() - start
+    if not report.exists():
+        return Result(None, [], 0, 0, seconds, "no report: " + err.decode()[-300:])
+    failed, passed, skipped = [], 0, 0
+    for case in ET.parse(report).getroot().iter("testcase"):
+        name = f"{case.get('classname', '').rsplit('.', 1)[-1]}::{case.get('name')}"
+        if case.find("failure") is not None or case.find("error") is not None:
+            failed.append(name)
+        elif case.find("skipped") is not None:
+            skipped += 1
+        else:
+            passed += 1
+    return Result(None, failed, passed, skipped, seconds)
+
+
+def plant(copy: Path, m: Mutation) -> str:
+    """Apply ``m`` in the copy; returns the original text of the file."""
+    path = copy / m.path
+    text = path.read_text("utf-8")
+    if text.count(m.old) != 1:
+        raise ValueError(f"{m.name}: {m.path} holds {text.count(m.old)} copies of {m.old!r} "
+                         "(update the mutation list)")
+    path.write_text(text.replace(m.old, m.new), "utf-8")
+    return text
+
+
+def run_mutation(copy: Path, m: Mutation, timeout: float) -> Result:
+    original = plant(copy, m)
+    try:
+        result = run_tests(copy, m.tests, timeout)
+    finally:
+        (copy / m.path).write_text(original, "utf-8")
+    result.mutation = m
+    return result
+
+
+def summarize(names: list[str]) -> str:
+    """Failing tests, parametrized cases counted: ``test_x (3)``."""
+    counts = Counter(n.split("[", 1)[0] for n in names)
+    return ", ".join(f"{n} ({c})" if c > 1 else n for n, c in counts.items())
+
+
+def table(results: list[Result]) -> str:
+    lines = ["| # | planted bug | file | caught by (failing tests) |", "|---|---|---|---|"]
+    for i, r in enumerate(results, 1):
+        m = r.mutation
+        caught = summarize(r.failed) if r.failed else (
+            f"**{r.note}**" if r.note else "**SURVIVED**")
+        lines.append(f"| {i} | {m.name} | `{m.path}` | {caught} |")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("-k", action="append", default=[], metavar="WORD",
+                        help="only mutations whose name contains WORD (repeatable)")
+    parser.add_argument("--list", action="store_true", help="list the mutations and exit")
+    parser.add_argument("--jobs", type=int, default=1, help="mutations run at once")
+    parser.add_argument("--timeout", type=float, default=600.0, help="seconds per run")
+    parser.add_argument("--no-baseline", action="store_true",
+                        help="skip the unmutated run of the subsets")
+    parser.add_argument("--output", type=Path, help="also write the table to this file")
+    args = parser.parse_args(argv)
+    chosen = [m for m in MUTATIONS if not args.k or any(w in m.name for w in args.k)]
+    if args.list:
+        for i, m in enumerate(chosen, 1):
+            print(f"{i:2}. {m.name}  [{m.path}]  -> {' '.join(m.tests)}")
+        return 0
+    with tempfile.TemporaryDirectory(prefix="pv112-mutations-") as tmp:
+        copies = [scratch_copy(Path(tmp) / f"copy{j}") for j in range(max(1, args.jobs))]
+        try:
+            for m in chosen:  # every fragment is there before anything runs
+                (copies[0] / m.path).write_text(plant(copies[0], m), "utf-8")
+        except ValueError as e:
+            print(e, file=sys.stderr)
+            return 2
+        if not args.no_baseline:
+            union = tuple(dict.fromkeys(a for m in chosen for a in m.tests))
+            base = run_tests(copies[0], union, args.timeout * 2)
+            print(f"baseline (unmutated): {base.passed} passed, {len(base.failed)} failed, "
+                  f"{base.skipped} skipped in {base.seconds:.0f}s {base.note}", flush=True)
+            if base.failed or base.note:
+                print("the unmutated subsets fail: " + summarize(base.failed), file=sys.stderr)
+                return 2
+        free = list(copies)
+
+        def job(m: Mutation) -> Result:
+            copy = free.pop()
+            try:
+                r = run_mutation(copy, m, args.timeout)
+            finally:
+                free.append(copy)
+            state = f"caught by {len(r.failed)}" if r.failed else (r.note or "SURVIVED")
+            print(f"{m.name}: {state} ({r.passed} passed, {r.skipped} skipped, "
+                  f"{r.seconds:.0f}s)", flush=True)
+            return r
+
+        with ThreadPoolExecutor(max_workers=len(copies)) as pool:
+            results = list(pool.map(job, chosen))
+    text = table(results)
+    survived = [r for r in results if not r.failed]
+    text += (f"\n\n{len(results) - len(survived)} of {len(results)} planted bugs caught"
+             + (f"; survived: {', '.join(r.mutation.name for r in survived)}" if survived else ""))
+    print("\n" + text)
+    if args.output:
+        args.output.write_text(text + "\n", "utf-8")
+    return 1 if survived else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
