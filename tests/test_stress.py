@@ -2,8 +2,8 @@
 
 Runs with a small budget in the normal test run; alone and bigger with
 ``python -m pytest -m stress --stress-budget 500``. Each test asserts no NaN, no infinity,
-and no pixel further than 1/255 from what the core predicts; the number of cases run is
-reported at the end of the session.
+and no pixel or vertex further from what the core predicts than ``gpucheck``'s tolerances;
+the number of cases run and the worst error seen are reported at the end of the session.
 """
 
 from __future__ import annotations

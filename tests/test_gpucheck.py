@@ -1,0 +1,61 @@
+"""The comparison helpers themselves: a step loosens one light's term, at its points only."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from gpucheck import allowed_colours, compare_values
+
+from pv112demo.scene import Light, LightModel, Material, Scene
+from pv112demo.shading import shade
+
+BLACK = (0.0, 0.0, 0.0, 1.0)
+
+
+def two_lights() -> Scene:
+    """Light 0 grazes the point (n.L = 1e-5: on its specular step), light 1 shines on it."""
+    grazing = Light(position=(1.0, 0.0, 1e-5, 0.0), diffuse=BLACK)
+    straight = Light(position=(0.0, 0.0, 1.0, 0.0), diffuse=(0.5, 0.5, 0.5, 1.0),
+                     specular=BLACK)
+    return Scene(light_model=LightModel(ambient=BLACK), lights=[grazing, straight],
+                 material=Material(BLACK, (0.6, 0.6, 0.6, 1.0), (1.0, 1.0, 1.0, 1.0), BLACK,
+                                   1.0))
+
+
+def test_a_step_loosens_only_the_term_of_its_own_light():
+    scene = two_lights()
+    points, normals = np.zeros((2, 3)), np.array([[0.0, 0.0, 1.0], [0.6, 0.0, 0.8]])
+    lit = shade(scene, points, normals)
+    allowed = allowed_colours(scene, lit)
+    spec0 = lit.specular[0, 0, 0]
+    assert lit.n_dot_l[0, 0] == pytest.approx(1e-5) and spec0 > 0.5
+    assert list(allowed.loosened) == [True, False]
+    # at the grazing point light 0's specular may be anything from 0 to its "on" value ...
+    assert allowed.low[0, :3] == pytest.approx(lit.unclamped[0] - spec0)
+    assert allowed.high[0, :3] == pytest.approx(lit.color[0, :3])
+    # ... and light 1's diffuse is still held: 0.3, less 0.01, is an error of 0.01
+    got = allowed.low.copy()
+    got[0, :3] -= 0.01
+    assert allowed.error(got)[0] == pytest.approx(0.01)
+    # the other point is on no step: exactly the core's colour, nothing else
+    assert np.array_equal(allowed.low[1], lit.color[1])
+    assert np.array_equal(allowed.high[1], lit.color[1])
+
+
+def test_a_comparison_counts_what_it_compared_and_what_needed_loosening():
+    scene = two_lights()
+    points, normals = np.zeros((2, 3)), np.array([[0.0, 0.0, 1.0], [0.6, 0.0, 0.8]])
+    lit = shade(scene, points, normals)
+    off = lit.color.copy()
+    # the GPU took the other side of light 0's step: its specular off
+    off[0, :3] = np.clip(lit.unclamped[0] - lit.specular[0, 0], 0, 1)
+    c, _ = compare_values(off, scene, lit, tolerance=1e-6)
+    assert (c.compared, c.total, c.loosened) == (2, 2, 1) and c.max_error == 0.0
+    c.check(min_share=1.0)
+    c, _ = compare_values(off, scene, lit, tolerance=1e-6, total=100)  # 2 of 100 pixels
+    with pytest.raises(AssertionError, match="compared too little"):
+        c.check(min_share=0.05)
+    off[1, :3] += 1e-3  # a point on no step, off by 1e-3
+    c, _ = compare_values(off, scene, lit, tolerance=1e-6)
+    with pytest.raises(AssertionError, match="tolerance"):
+        c.check(min_share=1.0, loosened_share=0.5)
