@@ -169,8 +169,8 @@ def test_normals_under_a_non_rigid_model_matrix_are_its_inverse_transpose(headle
     got = safe_normalize(gb.normal[gb.covered])
     want = safe_normalize(cube_normals(m)(gb))
     error = np.abs(got - want).max(axis=1)
-    # float32: a matrix-vector product and the interpolation of one vector (3e-7 seen)
-    assert error.max() <= 1e-5, f"{case}: normals off by up to {error.max():.3g}"
+    # float32: a matrix-vector product and the interpolation of one vector (2.95e-7 seen)
+    assert error.max() <= 2e-6, f"{case}: normals off by up to {error.max():.3g}"
     wrong = safe_normalize(cube_face_normals(gb, m) @ m[:3, :3].T)  # M itself in place of it
     assert np.abs(wrong - want).max(axis=1).mean() > 0.05  # the case tells the two apart
 

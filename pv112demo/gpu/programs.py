@@ -214,14 +214,13 @@ class ProgramCache:
 # Uniforms: what each key's program must read, and filling them
 # --------------------------------------------------------------------------------------------
 
-_LIGHT_FIELDS = ("position", "ambient", "diffuse", "specular", "spot_direction",
-                 "spot_exponent", "spot_cos_cutoff", "attenuation")
+#: The general program's run-time switches (features.glsl with GENERAL defined).
 _GENERAL_FLAGS = ("light_count", "light_positional", "light_spot", "light_attenuated",
                   "light_specular", "two_side", "local_viewer", "emission_on", "specular_phong",
                   "color_material")
 
 
-def _material_names(key: FeatureKey, fields: tuple[str, ...]) -> set[str]:
+def _material_names(key: FeatureKey, *fields: str) -> set[str]:
     sides = ("front_material", "back_material") if key.two_side or key.general else \
         ("front_material",)
     return {f"{side}.{name}" for side in sides for name in fields}
@@ -244,32 +243,38 @@ def required_uniforms(key: FeatureKey) -> frozenset[str]:
     lights = range(8) if key.general else range(len(key.lights))
     if lights:
         names.add("normal_matrix")  # every lit mode reads N (n.L) once there is a light
-    if key.general:
-        names |= {"light_count", "two_side", "color_material"}
-    if key.mode == "toon":
+    if key.mode == "toon":  # n.L of the first light picks a colour; Kd gives the alpha
         names |= {"toon_thresholds", "toon_colors"}
-        names |= {"lights[0].position"} if lights else set()
-        names |= set() if key.color_material else _material_names(key, ("diffuse",))
+        if key.general:
+            names |= {"light_count", "two_side", "color_material"}
+        if lights:
+            names.add("lights[0].position")
+        if not key.color_material:
+            names |= _material_names(key, "diffuse")
         return frozenset(names)
-    names |= set(_GENERAL_FLAGS) if key.general else set()
     names.add("global_ambient")
+    if key.general:
+        names |= set(_GENERAL_FLAGS)
     if not key.color_material:
-        names |= _material_names(key, ("ambient", "diffuse"))
+        names |= _material_names(key, "ambient", "diffuse")
     if key.emission or key.general:
-        names |= _material_names(key, ("emission",))
-    specular = key.general or any(light.specular for light in key.lights)
-    if specular:
-        names |= _material_names(key, ("specular", "shininess"))
-        names |= {"eye_position", "viewer_direction"} if key.general else \
-            {"eye_position" if key.local_viewer else "viewer_direction"}
+        names |= _material_names(key, "emission")
+    if key.general or any(light.specular for light in key.lights):
+        names |= _material_names(key, "specular", "shininess")
+        if key.general or key.local_viewer:
+            names.add("eye_position")
+        if key.general or not key.local_viewer:
+            names.add("viewer_direction")
     for i in lights:
-        lf = None if key.general else key.lights[i]
-        fields = {"position", "ambient", "diffuse"}
-        fields |= {"specular"} if lf is None or lf.specular else set()
-        fields |= {"spot_direction", "spot_exponent", "spot_cos_cutoff"} \
-            if lf is None or lf.spot else set()
-        fields |= {"attenuation"} if lf is None or lf.positional else set()
-        names |= {f"lights[{i}].{name}" for name in _LIGHT_FIELDS if name in fields}
+        light = None if key.general else key.lights[i]  # general: every feature compiled in
+        fields = ["position", "ambient", "diffuse"]
+        if light is None or light.specular:
+            fields.append("specular")
+        if light is None or light.spot:
+            fields += ["spot_direction", "spot_exponent", "spot_cos_cutoff"]
+        if light is None or light.positional:
+            fields.append("attenuation")
+        names |= {f"lights[{i}].{name}" for name in fields}
     return frozenset(names)
 
 
