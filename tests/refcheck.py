@@ -171,9 +171,16 @@ def check_window(headless, scene: Scene, rgb: np.ndarray, rects: dict,
         x, y, w, h = int(r.x), int(r.y), int(r.w), int(r.h)
         alone = headless.render(scene, name, (w, h), screen_aspect)[..., :3]
         region = rgb[y:y + h, x:x + w, :3]
-        assert region.shape == alone.shape and np.array_equal(region, alone), (
+        # ImGui widgets drawn over a view (the probe button) are the window's, not the view's.
+        mask = np.ones(region.shape[:2], dtype=bool)
+        for key, b in rects.items():
+            if key.startswith("button.") and r.contains(b.x, b.y):
+                top, left = int(b.y) - y, int(b.x) - x
+                mask[top:top + int(b.h) + 2, left:left + int(b.w) + 2] = False
+        assert mask.mean() > 0.95, f"widgets cover {1 - mask.mean():.0%} of the {name} view"
+        assert region.shape == alone.shape and np.array_equal(region[mask], alone[mask]), (
             f"the window's {name} view is not the {name} view drawn alone "
-            f"(max {np.abs(region.astype(int) - alone).max()})")
+            f"(max {np.abs(region.astype(int) - alone)[mask].max()})")
         said.append(f"{name} region: " + (check(headless, scene, alone) if name == "screen"
                                           else check(headless, scene, alone, screen_aspect)))
     return "; ".join(said)

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from gpucheck import compare_with_core, gbuffer, gouraud_vertex_colors, near_discontinuity
+from gpucheck import compare_values, compare_with_core, gbuffer, gouraud_vertex_colors
 from scenegen import random_scene
 
 from pv112demo.groundtruth import ground_truth
@@ -158,9 +158,8 @@ def test_gouraud_vertices_follow_the_scenes_normal_matrix(headless, seed, normal
     assert normals == pytest.approx(mesh.normals @ nm.T)  # the helper's normals are the scene's
     use_colors = colors if (colors is not None and scene.model.vertex_colors) else None
     want = shade(scene, positions, normals, None, use_colors)
-    ok = ~near_discontinuity(scene, want)
-    assert ok.sum() > 0.9 * len(ok)
-    assert np.abs(front - want.color).max(axis=1)[ok].max() <= 2e-5
+    c, _ = compare_values(front, scene, want)  # 2e-5, a light's term loosened only on its step
+    c.check(min_share=1.0, loosened_share=0.1)
 
 
 @pytest.mark.parametrize("mode", ["phong", "flat"])
@@ -171,8 +170,7 @@ def test_per_fragment_transformed_models_match_the_core(headless, mode, normal_m
                                       translation=(0.2, 0.1, -0.3),
                                       orientation=axis_angle_quaternion((1, 2, 0), 35.0))
     c = compare_with_core(headless, scene, (160, 120))
-    assert c.covered > 2500 and c.finite
-    assert c.max_error <= 1.0, str(c)
+    c.check(min_share=2500 / (160 * 120))
 
 
 # --- mirrors ---------------------------------------------------------------------------------

@@ -126,9 +126,7 @@ def test_single_term_images_match_the_core(headless, seed, general):
     scene = random_scene(rng, modes=("phong", "flat"))
     for terms in [[t] for t in TERMS] + [list(SUBSETS[int(rng.integers(len(SUBSETS)))])]:
         c = compare_with_core(headless, with_terms(scene, terms), (96, 72), general=general)
-        assert c.finite and c.covered > 100, (terms, str(c))
-        assert c.excluded <= 0.005 * c.covered + 2, (terms, str(c))
-        assert c.max_error <= 1.0, (terms, str(c))
+        c.check(min_share=100 / (96 * 72))
 
 
 def quiet_scene(mode: str):
