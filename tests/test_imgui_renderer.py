@@ -557,3 +557,38 @@ def test_input_without_context_is_harmless(headless_window) -> None:
     assert inp.on_key_event("x", "ACTION_PRESS", None) is False
     inp.on_resize(10, 10)
     inp.new_frame(0.0)
+
+
+def test_an_opaque_image_at_its_size_is_copied_as_it_would_be_drawn(ctx, renderer) -> None:
+    """A view shown 1:1 is copied from its framebuffer: the same pixels as the drawn quad."""
+    _target(ctx)
+    tex = _gl_view(ctx)
+    source = ctx.framebuffer([tex])
+    copied = renderer.register_texture(tex, opaque=True, source=source)
+    drawn = renderer.register_texture(tex, opaque=True)
+    pictures, unders = [], []
+    for tex_id in (copied, drawn):
+        fbo = _target(ctx)
+        rects: dict[str, tuple[int, int, int, int]] = {}
+        for _ in range(2):
+            _frame(ctx, renderer, fbo, lambda t=tex_id, r=rects: _demo_window(t, r))
+        ctx.clear(BG[0] / 255, BG[1] / 255, BG[2] / 255, 1.0)
+        calls = renderer.render(imgui.get_draw_data(), fbo, clip=[(0, 0, W, H)],
+                                under=unders.append)
+        assert calls > 0 and ctx.error == "GL_NO_ERROR"
+        pictures.append(_read(fbo))
+    assert (pictures[0] == pictures[1]).all()
+    _check_image(pictures[0], rects["image"], 16 / 64)
+    # What the copied image covers needs no background; the drawn one's does.
+    x0, y0, x1, y1 = rects["image"]
+    inside = [(r[0] < x1 and r[2] > x0 and r[1] < y1 and r[3] > y0) for r in unders[0]]
+    assert not any(inside) and len(unders[0]) > 1
+    assert unders[1] == [(0, 0, W, H)]
+    # The floor's composite takes the same path.
+    fbo = _target(ctx)
+    ctx.clear(0.0, 0.0, 0.0, 1.0)
+    renderer.draw_image(copied, (8, 8, 72, 72), fbo)
+    renderer.draw_image(drawn, (100, 8, 164, 72), fbo)
+    pixels = _read(fbo)
+    assert (pixels[8:72, 8:72] == pixels[8:72, 100:164]).all()
+    _check_image(pixels, (8, 8, 72, 72), 16 / 64)

@@ -17,6 +17,7 @@ import os
 import time
 import weakref
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 import moderngl_window as mglw
@@ -26,6 +27,7 @@ from imgui_bundle import imgui
 from pv112demo.gpu.headless import save_png
 from pv112demo.scene import Scene
 from pv112demo.ui import keys
+from pv112demo.ui.canvas import Canvas, Fill, window_fill
 from pv112demo.ui.command_window import command_window_menu, draw_command_window
 from pv112demo.ui.commands import PAGE_TITLES, command_text
 from pv112demo.ui.files import FileActions
@@ -66,6 +68,12 @@ class TutorApp(mglw.WindowConfig):
         state: The one state object (the scene and what the UI shows of it).
         views: The two views' textures, re-rendered only on change.
         files: Open, save, load, screenshots.
+        canvas: The window's picture between frames (only what changed is repainted).
+        fills: The fixed windows' backgrounds of the frame being built (the canvas paints
+            them as opaque rectangles instead of blended quads).
+        sync_phases: Finish the GPU at the end of each phase of a frame, so
+            ``last_phases`` includes the GPU's share (the benchmark's breakdown).
+        last_phases: The last frame's breakdown.
         frames: Frames drawn so far (tests check that an idle window draws none).
         pending: Frames still to draw before the window goes idle.
     """
@@ -84,6 +92,9 @@ class TutorApp(mglw.WindowConfig):
         self.state = state
         self.wnd.title = f"{TITLES[state.demo]} - PV112 lighting tutor"
         self.imgui_context = imgui.create_context()
+        # ImGui makes a new context current only when none is: a second window in the same
+        # process (tests, the benchmark) would otherwise set up the first one's.
+        imgui.set_current_context(self.imgui_context)
         io = imgui.get_io()
         io.set_ini_filename("")  # no imgui.ini beside the user's files; the layout is fixed
         io.config_input_text_cursor_blink = False  # a blinking cursor would need frames
@@ -112,6 +123,10 @@ class TutorApp(mglw.WindowConfig):
             "copy_code": self.copy_code,
             "quit": self.wnd.close,
         }
+        self.canvas = Canvas(self.ctx, self.gui)
+        self.fills: list[Fill] = []
+        self.sync_phases = False
+        self.last_phases = FramePhases(0.0, 0.0, 0.0, 0.0)
         self.frames = 0
         self.pending = SETTLE_FRAMES
         self.window_shot: Path | None = None
@@ -138,20 +153,33 @@ class TutorApp(mglw.WindowConfig):
         self.pending = max(self.pending, frames)
 
     def on_render(self, time_: float, frame_time: float) -> None:
-        """Draw one frame of the whole window."""
+        """Draw one frame of the whole window: lay it out, repaint what changed, present."""
         start = time.perf_counter()
         self.frames += 1
         self.pending = max(0, self.pending - 1)
         version = self.state.version
         self._apply_scale()
+        self.views.render_seconds = 0.0
+        self.views.sync = self.sync_phases
+        self.fills = []
         self.input.new_frame(frame_time)
         imgui.new_frame()
         self.draw_ui()
         imgui.render()
+        self.views.render_requested(self.state)
+        built = time.perf_counter()
         self.wnd.use()
-        self.ctx.viewport = (0, 0, *self.wnd.buffer_size)
-        self.ctx.clear(0.16, 0.16, 0.16, 1.0)
-        self.gui.render(imgui.get_draw_data())
+        self.canvas.draw(imgui.get_draw_data(), tuple(self.fills), self.views.take_changed())
+        if self.sync_phases:
+            self.ctx.finish()
+        drawn = time.perf_counter()
+        self.canvas.present(self.wnd.fbo)
+        if self.sync_phases:
+            self.ctx.finish()
+        end = time.perf_counter()
+        self.last_phases = FramePhases(self.views.render_seconds,
+                                       built - start - self.views.render_seconds,
+                                       drawn - built, end - drawn)
         if self.window_shot is not None:
             path, self.window_shot = self.window_shot, None
             save_png(self.read_window(), path)
@@ -162,7 +190,13 @@ class TutorApp(mglw.WindowConfig):
         self.last_frame_ms = (time.perf_counter() - start) * 1000.0
 
     def render_frame(self, frame_time: float = 1 / 60) -> None:
-        """Draw a frame now (tests and headless screenshots)."""
+        """Draw a frame now (tests, headless screenshots, the benchmark).
+
+        Several windows may live in one process (tests, the benchmark's two): this one's GL
+        and ImGui contexts are made current first.
+        """
+        self.ctx.__enter__()
+        imgui.set_current_context(self.imgui_context)
         self.wnd.use()
         self.on_render(0.0, frame_time)
 
@@ -213,9 +247,10 @@ class TutorApp(mglw.WindowConfig):
         if st.demo == "material":
             pages = "/".join(keys.label(f"page_{p}", st.demo) for p in PAGE_TITLES)
             title += f" - {PAGE_TITLES[st.page]} ({pages})"
-        _window(rects["commands"], title + "###commands", flags, self.draw_commands)
+        _window(rects["commands"], title + "###commands", flags, self.draw_commands, self.fills)
         if "panel" in rects:
-            _window(rects["panel"], LABELS["panel"] + "###panel", flags, self.draw_panel)
+            _window(rects["panel"], LABELS["panel"] + "###panel", flags, self.draw_panel,
+                    self.fills)
         self.files.dialog.draw()
 
     def draw_view(self, name: str, scene: Scene | None = None, kind: str | None = None) -> None:
@@ -356,18 +391,56 @@ class TutorApp(mglw.WindowConfig):
         if self.closed:
             return
         self.closed = True
+        self.ctx.__enter__()
+        imgui.set_current_context(self.imgui_context)
         self.views.release()
+        self.canvas.release()
         self.gui.release()
         imgui.destroy_context(self.imgui_context)
 
 
-def _window(rect: Rect, title: str, flags: int, body: Callable[[], None]) -> None:
-    """An ImGui window fixed at ``rect``."""
+def _window(rect: Rect, title: str, flags: int, body: Callable[[], None],
+            fills: list[Fill] | None = None) -> None:
+    """An ImGui window fixed at ``rect``.
+
+    With ``fills`` its background is not an ImGui quad but a rectangle added there, which the
+    canvas paints opaque (windows without a background, the views, leave it None).
+    """
     imgui.set_next_window_pos(imgui.ImVec2(rect.x, rect.y))
     imgui.set_next_window_size(imgui.ImVec2(rect.w, rect.h))
-    if imgui.begin(title, None, flags)[0]:
+    if fills is not None:
+        # A transparent background adds no quad (ImGui skips it); the border stays, which
+        # the no_background flag would remove too.
+        imgui.push_style_color(imgui.Col_.window_bg, imgui.ImVec4(0.0, 0.0, 0.0, 0.0))
+    opened = imgui.begin(title, None, flags)[0]
+    if fills is not None:
+        imgui.pop_style_color()
+        fills.append(window_fill(imgui.get_window_pos(), imgui.get_window_size()))
+    if opened:
         body()
     imgui.end()
+
+
+@dataclass(frozen=True)
+class FramePhases:
+    """Where one frame's time went, in seconds (the benchmark's frame breakdown).
+
+    Attributes:
+        views: Re-rendering the views that changed (none in a UI-only frame).
+        build: ImGui's frame on the CPU: input, the windows' widgets, the vertex build.
+        draw: The canvas repainting what changed.
+        present: Copying the canvas to the window (and, synchronized, the GPU finishing).
+    """
+
+    views: float
+    build: float
+    draw: float
+    present: float
+
+    @property
+    def total(self) -> float:
+        """The whole frame."""
+        return self.views + self.build + self.draw + self.present
 
 
 # --- running ------------------------------------------------------------------------------------

@@ -11,7 +11,7 @@ from collections.abc import Callable
 from imgui_bundle import imgui
 
 from pv112demo.ui import keys
-from pv112demo.ui.commands import PAGE_TITLES, PAGES, Cell, Line, command_lines, line_text
+from pv112demo.ui.commands import PAGE_TITLES, PAGES, Cell, CommandText
 from pv112demo.ui.layout import Rect
 from pv112demo.ui.state import AppState, Held
 
@@ -29,27 +29,32 @@ def _u32(rgba: tuple[float, ...]) -> int:
     return imgui.color_convert_float4_to_u32(imgui.ImVec4(*rgba))
 
 
-def _font_sizes(state: AppState, lines: list[Line], width: float,
+def _font_sizes(state: AppState, text: CommandText, width: float,
                 font: imgui.ImFont | None) -> tuple[float, float]:
-    """Font sizes that make the longest line fit the window's width."""
+    """Font sizes that make the longest line fit the window's width (kept with the text)."""
     scale = state.ui_scale
+    key = ("font_sizes", width, scale, id(font))
+    if key in text.memo:
+        return text.memo[key]
     widest = 1.0
-    for line in lines:
+    for line, plain in zip(text.lines, text.line_texts):
         base = LARGE if line.size == "large" else SMALL
         imgui.push_font(font, base * scale)
-        widest = max(widest, imgui.calc_text_size(line_text(line, state.scene)).x
-                     / (base * scale))
+        widest = max(widest, imgui.calc_text_size(plain).x / (base * scale))
         imgui.pop_font()
     fit = 0.97 * width / widest  # the largest font size at which the widest line fits
     large = min(LARGE * scale, fit)
-    return large, min(SMALL * scale, large * SMALL / LARGE * 1.15)
+    text.memo[key] = large, min(SMALL * scale, large * SMALL / LARGE * 1.15)
+    return text.memo[key]
 
 
-def _cell(state: AppState, cell: Cell, rects: dict[str, Rect]) -> str | None:
-    """One number: drag it, double-click to type it. Returns its description while held."""
+def _cell(state: AppState, cell: Cell, rects: dict[str, Rect], text: str) -> str | None:
+    """One number (``text`` as it reads): drag it, double-click to type it.
+
+    Returns its description while held.
+    """
     io = imgui.get_io()
     scene = state.scene
-    text = cell.text(scene)
     if state.editing == cell.key:
         first = state.edit_text is None
         if first:
@@ -103,9 +108,10 @@ def draw_command_window(state: AppState, rects: dict[str, Rect],
         rects: Filled with each cell's screen rectangle (tests click them).
         font: The (monospaced) font for the code; None for ImGui's current one.
     """
-    lines = command_lines(state.scene, state.demo, state.page, state.light_index)
+    text = state.command_window_text()
+    lines = text.lines
     avail = imgui.get_content_region_avail()
-    large, small = _font_sizes(state, lines, avail.x, font)
+    large, small = _font_sizes(state, text, avail.x, font)
     description = None
     for n, line in enumerate(lines):
         size = large if line.size == "large" else small
@@ -119,7 +125,7 @@ def draw_command_window(state: AppState, rects: dict[str, Rect],
             if isinstance(token, str):
                 imgui.text_colored(imgui.ImVec4(*(GREY if line.comment else WHITE)), token)
             else:
-                description = _cell(state, token, rects) or description
+                description = _cell(state, token, rects, text.texts[token.key]) or description
         imgui.pop_font()
     # The description line sits at the bottom of the window.
     imgui.push_font(None, small * 1.3)

@@ -16,7 +16,7 @@ Dragging (as the tutors): press on a number and move the mouse vertically; each 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from pv112demo import fields
 from pv112demo.scene import Scene
@@ -298,6 +298,36 @@ def command_lines(scene: Scene, demo: str, page: str = "material",
 def line_text(line: Line, scene: Scene) -> str:
     """A line as plain text."""
     return "".join(t if isinstance(t, str) else t.text(scene) for t in line.tokens)
+
+
+@dataclass
+class CommandText:
+    """The command window's lines for one state of the scene, every cell's text made once.
+
+    The window draws every frame a mouse moves; the text changes only with the scene, so it
+    is made once per change (:meth:`pv112demo.ui.state.AppState.command_window_text`).
+
+    Attributes:
+        lines: The lines (:func:`command_lines`).
+        texts: Each cell's text by its key.
+        line_texts: Each line as plain text.
+        memo: What the window derives from the text (font sizes per width), kept with it.
+    """
+
+    lines: list[Line]
+    texts: dict[str, str]
+    line_texts: list[str]
+    memo: dict = field(default_factory=dict)
+
+    @classmethod
+    def of(cls, scene: Scene, demo: str, page: str = "material",
+           light_index: int = 0) -> CommandText:
+        """The text of a scene."""
+        lines = command_lines(scene, demo, page, light_index)
+        texts = {t.key: t.text(scene) for line in lines for t in line.tokens
+                 if isinstance(t, Cell)}
+        return cls(lines, texts, ["".join(t if isinstance(t, str) else texts[t.key]
+                                          for t in line.tokens) for line in lines])
 
 
 def command_text(scene: Scene, demo: str, page: str = "material", light_index: int = 0) -> str:

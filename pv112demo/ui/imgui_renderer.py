@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import ctypes
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import moderngl
@@ -105,10 +105,60 @@ def image(
         imgui.image(ref, imgui.ImVec2(*size))
 
 
+def _uncovered(regions: list[tuple[int, int, int, int]],
+               covers: list[tuple[int, int, int, int]]) -> list[tuple[int, int, int, int]]:
+    """The parts of ``regions`` outside every rectangle of ``covers`` (as rectangles)."""
+    for cx0, cy0, cx1, cy1 in covers:
+        rest = []
+        for x0, y0, x1, y1 in regions:
+            if cx0 >= x1 or cx1 <= x0 or cy0 >= y1 or cy1 <= y0:
+                rest.append((x0, y0, x1, y1))
+                continue
+            ix0, ix1 = max(x0, cx0), min(x1, cx1)
+            for part in ((x0, y0, x1, max(y0, cy0)), (x0, min(y1, cy1), x1, y1),
+                         (x0, max(y0, cy0), ix0, min(y1, cy1)),
+                         (ix1, max(y0, cy0), x1, min(y1, cy1))):
+                if part[2] > part[0] and part[3] > part[1]:
+                    rest.append(part)
+        regions = rest
+    return regions
+
+
+def _image_quad(vtx: bytes, idx: np.ndarray, cmd: imgui.ImDrawCmd, tex_size: tuple[int, int],
+                left: float, top: float, scale_x: float, scale_y: float
+                ) -> tuple[int, int, int, int] | None:
+    """The pixel rectangle of a command that shows a whole GL texture at exactly its size.
+
+    That is :func:`image`'s quad (``uv0=(0, 1), uv1=(1, 0)``) on whole pixels; anything else
+    (a scaled, shifted, tinted, cropped or unflipped image) is None: it must be drawn.
+    """
+    corners = idx[cmd.idx_offset : cmd.idx_offset + 6].astype(np.int64) + cmd.vtx_offset
+    rows = np.frombuffer(vtx, dtype=np.float32).reshape(-1, 5)
+    if corners.max() >= len(rows):
+        return None
+    quad = rows[np.unique(corners)]
+    if len(quad) != 4 or (np.frombuffer(quad.tobytes(), np.uint32)[4::5] != 0xFFFFFFFF).any():
+        return None
+    x = (quad[:, 0] - left) * scale_x
+    y = (quad[:, 1] - top) * scale_y
+    x0, x1, y0, y1 = x.min(), x.max(), y.min(), y.max()
+    if not all(float(v).is_integer() for v in (x0, x1, y0, y1)):
+        return None
+    if (int(x1 - x0), int(y1 - y0)) != tuple(tex_size):
+        return None
+    # uv (0, 1) at the top-left corner, (1, 0) at the bottom-right: the GL image upright.
+    for (px, py, u, v) in zip(x, y, quad[:, 2], quad[:, 3]):
+        if (u, v) != (float(px == x1), float(py == y0)):
+            return None
+    return int(x0), int(y0), int(x1), int(y1)
+
+
 @dataclass
 class _Entry:
     texture: moderngl.Texture
     owned: bool  # True: created by this renderer for ImGui (atlas page); released by it
+    opaque: bool = False  # drawn without blending (a view: its pixels replace what is below)
+    source: moderngl.Framebuffer | None = None  # opaque and readable: shown 1:1 by copying
 
 
 class ImguiRenderer:
@@ -147,8 +197,9 @@ class ImguiRenderer:
 
         self._prog = ctx.program(vertex_shader=_VERTEX_SHADER, fragment_shader=_FRAGMENT_SHADER)
         self._prog["Texture"].value = 0
+        self._staging: moderngl.Buffer | None = None  # pixels of an image being copied
         self._vbo = ctx.buffer(reserve=imgui.VERTEX_SIZE * _INITIAL_VERTICES, dynamic=True)
-        self._ibo = ctx.buffer(reserve=imgui.INDEX_SIZE * _INITIAL_VERTICES * 3, dynamic=True)
+        self._ibo = ctx.buffer(reserve=4 * _INITIAL_VERTICES * 3, dynamic=True)
         if (
             imgui.VERTEX_BUFFER_POS_OFFSET,
             imgui.VERTEX_BUFFER_UV_OFFSET,
@@ -160,9 +211,8 @@ class ImguiRenderer:
             self._prog,
             [(self._vbo, "2f 2f 4f1", "in_pos", "in_uv", "in_col")],
             index_buffer=self._ibo,
-            index_element_size=imgui.INDEX_SIZE,
+            index_element_size=4,  # absolute 32-bit indices: see _gather
         )
-        self._vao32: moderngl.VertexArray | None = None  # only for baked vtx offsets, 16-bit
         # Linear + clamp for everything ImGui draws: font atlas needs bilinear sampling, and
         # clamping keeps the opposite edge of a render target from bleeding into its image.
         self._sampler = ctx.sampler(
@@ -179,7 +229,8 @@ class ImguiRenderer:
         platform_io.renderer_texture_max_height = max_size
 
     # ------------------------------------------------------------------ user textures
-    def register_texture(self, texture: moderngl.Texture) -> int:
+    def register_texture(self, texture: moderngl.Texture, opaque: bool = False,
+                         source: moderngl.Framebuffer | None = None) -> int:
         """Make a moderngl texture drawable by ImGui.
 
         Args:
@@ -187,6 +238,13 @@ class ImguiRenderer:
                 does not own it (it is never released by the renderer). ImGui draws it
                 through the renderer's sampler (linear, clamp to edge), which overrides the
                 texture's own filter and repeat settings while ImGui draws.
+            opaque: Draw it without blending: its pixels replace what is below (a 3D view
+                shown with the default white tint). Blending an opaque image costs a read of
+                every pixel under it for nothing.
+            source: A framebuffer with ``texture`` as its colour attachment (an opaque
+                texture's): where the image is shown at exactly its size, its pixels are
+                copied from there instead of drawn (a memory copy on a software rasterizer,
+                a tenth of a textured quad's cost).
 
         Returns:
             The id to use with :func:`image` or ``imgui.image(imgui.ImTextureRef(id), size,
@@ -198,7 +256,9 @@ class ImguiRenderer:
         """
         if texture.samples:
             raise ValueError("multisampled textures cannot be shown; resolve them first")
-        return self._add(texture, owned=False)
+        tex_id = self._add(texture, owned=False, opaque=opaque)
+        self._textures[tex_id].source = source if opaque else None
+        return tex_id
 
     def remove_texture(self, tex_id: int) -> None:
         """Forget a texture registered with :meth:`register_texture` (does not release it).
@@ -225,10 +285,10 @@ class ImguiRenderer:
         """
         return self._textures[tex_id].texture
 
-    def _add(self, texture: moderngl.Texture, owned: bool) -> int:
+    def _add(self, texture: moderngl.Texture, owned: bool, opaque: bool = False) -> int:
         tex_id = self._next_id
         self._next_id += 1
-        self._textures[tex_id] = _Entry(texture, owned)
+        self._textures[tex_id] = _Entry(texture, owned, opaque)
         return tex_id
 
     # ------------------------------------------------------------------ texture protocol
@@ -303,14 +363,31 @@ class ImguiRenderer:
 
     # ------------------------------------------------------------------ drawing
     def render(
-        self, draw_data: imgui.ImDrawData, framebuffer: moderngl.Framebuffer | None = None
-    ) -> None:
+        self,
+        draw_data: imgui.ImDrawData,
+        framebuffer: moderngl.Framebuffer | None = None,
+        clip: Sequence[tuple[int, int, int, int]] | None = None,
+        under: Callable[[list[tuple[int, int, int, int]]], None] | None = None,
+    ) -> int:
         """Serve texture requests and draw ImGui's output.
+
+        Every command list goes into one vertex and one index buffer per frame (one upload,
+        no per-list orphaning); commands drawing an opaque user texture are drawn without
+        blending.
 
         Args:
             draw_data: ``imgui.get_draw_data()`` after ``imgui.render()``.
             framebuffer: Where to draw; default: the bound one (``ctx.fbo``). Its size should be
                 ``display_size * framebuffer_scale`` of the draw data.
+            clip: Draw only inside these rectangles ``(x0, y0, x1, y1)`` in framebuffer pixels,
+                top-left origin (what :class:`~pv112demo.ui.canvas.Canvas` repaints); None:
+                everywhere.
+            under: Called first with the parts of the clip rectangles (the whole framebuffer
+                without ``clip``) that no copied image covers: where a background must be
+                painted (a copied view replaces its pixels anyway).
+
+        Returns:
+            The number of draw calls made.
 
         Raises:
             KeyError: If a draw command uses a texture id the renderer does not know (e.g. a
@@ -322,9 +399,22 @@ class ImguiRenderer:
         scale_x, scale_y = draw_data.framebuffer_scale.x, draw_data.framebuffer_scale.y
         fb_w, fb_h = int(disp_w * scale_x), int(disp_h * scale_y)
         if fb_w <= 0 or fb_h <= 0 or draw_data.cmd_lists_count == 0:
-            return
-
+            return 0
         left, top = draw_data.display_pos.x, draw_data.display_pos.y
+        draws, vertices, indices = self._gather(draw_data.cmd_lists, left, top, scale_x,
+                                                scale_y, fb_w, fb_h)
+        regions = [(0, 0, fb_w, fb_h)] if clip is None else list(clip)
+        if not draws:
+            if under is not None:
+                under(regions)
+            return 0
+        plan, indices = self._plan(draws, vertices, indices, (left, top, scale_x, scale_y),
+                                   regions)
+        if under is not None:
+            under(_uncovered(regions, [p[1] for p in plan if p[4] is not None]))
+        self._write(self._vbo, vertices)
+        self._write(self._ibo, indices.tobytes())
+
         right, bottom = left + disp_w, top + disp_h
         self._prog["ProjMtx"].value = (
             2.0 / (right - left), 0.0, 0.0, 0.0,
@@ -348,9 +438,23 @@ class ImguiRenderer:
                     moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA,
                 )  # fmt: skip
                 self._sampler.use(0)
+                bound, blending = None, True
                 try:
-                    for cmd_list in draw_data.cmd_lists:
-                        self._draw_list(cmd_list, left, top, scale_x, scale_y, fb_w, fb_h)
+                    for entry, (sx0, sy0, sx1, sy1), first, count, quad in plan:
+                        if quad is not None:
+                            self._copy(entry, quad, (sx0, sy0, sx1, sy1), target, fb_h)
+                            continue
+                        if entry is not bound:
+                            entry.texture.use(0)
+                            bound = entry
+                        if entry.opaque == blending:
+                            # An opaque image replaces what is below: blending it would only
+                            # read the framebuffer back for nothing.
+                            blending = not entry.opaque
+                            (ctx.disable if entry.opaque else ctx.enable)(moderngl.BLEND)
+                        # GL's scissor origin is bottom-left, ImGui's clip rects top-left.
+                        ctx.scissor = (sx0, fb_h - sy1, sx1 - sx0, sy1 - sy0)
+                        self._vao.render(moderngl.TRIANGLES, vertices=count, first=first)
                 finally:
                     self._sampler.clear(0)
                     ctx.scissor = None
@@ -360,81 +464,200 @@ class ImguiRenderer:
         finally:
             scope.release()
             previous.use()
+        return len(plan)
 
-    def _draw_list(
+    @staticmethod
+    def _plan(draws: list[tuple], vertices: bytes, indices: np.ndarray,
+              view: tuple[float, float, float, float],
+              regions: list[tuple[int, int, int, int]]) -> tuple[list[tuple], np.ndarray]:
+        """The draw calls (and image copies) for the commands inside the regions.
+
+        Within a region, a command draws only its triangles that can touch it: a software
+        rasterizer shades every vertex of a draw call, scissored away or not, so the few
+        triangles of a hovered button are drawn, not the whole window's thousands. Those
+        subsets are appended to the indices.
+
+        Returns:
+            The calls: (texture entry, scissor rectangle with top-left origin, first index,
+            count, image quad or None); and the indices to upload.
+        """
+        left, top, sx, sy = view
+        rows = np.frombuffer(vertices, dtype=np.float32).reshape(-1, 5)
+        tri = indices.reshape(-1, 3)
+        corners = [np.ascontiguousarray(tri[:, k]) for k in range(3)]
+        # Each triangle's pixel bounds, one pixel wider (contiguous columns and explicit
+        # minimum / maximum: numpy's small-axis reductions cost ten times as much).
+        bounds = []
+        for column, origin, scale in ((0, left, sx), (1, top, sy)):
+            pixels = (rows[:, column] - origin) * scale
+            a, b, c = (pixels.take(k) for k in corners)
+            bounds.append((np.minimum(np.minimum(a, b), c) - 1.0,
+                           np.maximum(np.maximum(a, b), c) + 1.0))
+        (lox, hix), (loy, hiy) = bounds
+        starts = np.array([d[0] // 3 for d in draws])
+        ends = starts + np.array([d[1] // 3 for d in draws])
+        plan: list[tuple] = []
+        extra: list[np.ndarray] = []
+        end = len(indices)
+        for rx0, ry0, rx1, ry1 in regions:
+            inside = (lox < rx1) & (hix > rx0) & (loy < ry1) & (hiy > ry0)
+            running = np.concatenate(([0], np.cumsum(inside)))
+            counts = running[ends] - running[starts]  # each draw's triangles inside
+            for (first, count, entry, (x0, y0, x1, y1), quad), n in zip(draws, counts.tolist()):
+                box = (max(x0, rx0), max(y0, ry0), min(x1, rx1), min(y1, ry1))
+                if box[2] <= box[0] or box[3] <= box[1]:
+                    continue
+                if quad is not None:
+                    part = (max(box[0], quad[0]), max(box[1], quad[1]),
+                            min(box[2], quad[2]), min(box[3], quad[3]))
+                    if part[2] > part[0] and part[3] > part[1]:
+                        plan.append((entry, part, 0, 0, quad))
+                    continue
+                if n == count // 3:
+                    plan.append((entry, box, first, count, None))
+                elif n:
+                    hit = inside[first // 3 : (first + count) // 3]
+                    chosen = tri[first // 3 : (first + count) // 3][hit].ravel()
+                    plan.append((entry, box, end, len(chosen), None))
+                    extra.append(chosen)
+                    end += len(chosen)
+        return plan, (np.concatenate([indices, *extra]) if extra else indices)
+
+    def _gather(
         self,
-        cmd_list: imgui.ImDrawList,
+        cmd_lists: Sequence[imgui.ImDrawList],
         left: float,
         top: float,
         scale_x: float,
         scale_y: float,
         fb_w: int,
         fb_h: int,
-    ) -> None:
-        n_vtx = cmd_list.vtx_buffer.size()
-        n_idx = cmd_list.idx_buffer.size()
-        if n_vtx == 0 or n_idx == 0:
-            return
-        vtx_bytes = n_vtx * imgui.VERTEX_SIZE
-        idx_bytes = n_idx * imgui.INDEX_SIZE
-        vtx = (ctypes.c_ubyte * vtx_bytes).from_address(cmd_list.vtx_buffer.data_address())
-        idx = (ctypes.c_ubyte * idx_bytes).from_address(cmd_list.idx_buffer.data_address())
-        cmds = list(cmd_list.cmd_buffer)
+    ) -> tuple[list[tuple], bytes, np.ndarray]:
+        """Every list's vertices and indices as one array each, and the commands to draw.
 
-        vao = self._vao
-        if any(cmd.vtx_offset for cmd in cmds):
-            # moderngl has no base-vertex draw call: bake the offsets into a 32-bit copy of the
-            # indices (ImGui only emits offsets with 16-bit indices and > 64k vertices).
-            dtype = np.uint16 if imgui.INDEX_SIZE == 2 else np.uint32
-            baked = np.frombuffer(idx, dtype=dtype).astype(np.uint32)
-            for cmd in cmds:
+        Indices become 32-bit and absolute (list base + ``vtx_offset`` baked in): moderngl has
+        no base-vertex draw call, and one upload per frame replaces one per list. Returns the
+        draws (first index, count, texture, clip rect in framebuffer pixels, top-left origin,
+        integers; the image's pixel rectangle where it is copied rather than drawn, else
+        None; commands clipped away left out), the vertices and the indices.
+        """
+        vertices: list[bytes] = []
+        indices: list[np.ndarray] = []
+        draws = []
+        base = first = 0
+        idx_dtype = np.uint16 if imgui.INDEX_SIZE == 2 else np.uint32
+        for cmd_list in cmd_lists:
+            n_vtx = cmd_list.vtx_buffer.size()
+            n_idx = cmd_list.idx_buffer.size()
+            if n_vtx == 0 or n_idx == 0:
+                continue
+            vertices.append(ctypes.string_at(cmd_list.vtx_buffer.data_address(),
+                                             n_vtx * imgui.VERTEX_SIZE))
+            raw = ctypes.string_at(cmd_list.idx_buffer.data_address(), n_idx * imgui.INDEX_SIZE)
+            local = np.frombuffer(raw, dtype=idx_dtype)
+            idx = local.astype(np.uint32)
+            idx += base
+            for cmd in cmd_list.cmd_buffer:
+                if cmd.elem_count == 0:
+                    continue
                 if cmd.vtx_offset:
-                    baked[cmd.idx_offset : cmd.idx_offset + cmd.elem_count] += cmd.vtx_offset
-            idx, idx_bytes = baked, baked.nbytes
-            vao = self._vao if imgui.INDEX_SIZE == 4 else self._vao_32bit()
-
-        self._upload(self._vbo, vtx, vtx_bytes)
-        self._upload(self._ibo, idx, idx_bytes)
-
-        for cmd in cmds:
-            if cmd.elem_count == 0:
-                continue
-            clip = cmd.clip_rect
-            x0 = max((clip.x - left) * scale_x, 0.0)
-            y0 = max((clip.y - top) * scale_y, 0.0)
-            x1 = min((clip.z - left) * scale_x, float(fb_w))
-            y1 = min((clip.w - top) * scale_y, float(fb_h))
-            if x1 <= x0 or y1 <= y0:
-                continue
-            tex_id = cmd.tex_ref.get_tex_id()
-            entry = self._textures.get(tex_id)
-            if entry is None:
-                raise KeyError(
-                    f"ImGui drew with texture id {tex_id}, unknown to the renderer "
-                    f"(register it with register_texture; known: {sorted(self._textures)})"
-                )
-            entry.texture.use(0)
-            # GL's scissor origin is bottom-left, ImGui's clip rects are top-left.
-            self.ctx.scissor = (int(x0), int(fb_h - y1), int(x1 - x0), int(y1 - y0))
-            vao.render(moderngl.TRIANGLES, vertices=cmd.elem_count, first=cmd.idx_offset)
-
-    def _vao_32bit(self) -> moderngl.VertexArray:
-        if self._vao32 is None:
-            self._vao32 = self.ctx.vertex_array(
-                self._prog,
-                [(self._vbo, "2f 2f 4f1", "in_pos", "in_uv", "in_col")],
-                index_buffer=self._ibo,
-                index_element_size=4,
-            )
-        return self._vao32
+                    idx[cmd.idx_offset : cmd.idx_offset + cmd.elem_count] += cmd.vtx_offset
+                clip = cmd.clip_rect
+                cx0 = max((clip.x - left) * scale_x, 0.0)
+                cy0 = max((clip.y - top) * scale_y, 0.0)
+                cx1 = min((clip.z - left) * scale_x, float(fb_w))
+                cy1 = min((clip.w - top) * scale_y, float(fb_h))
+                if cx1 <= cx0 or cy1 <= cy0:
+                    continue
+                # Rounded as the upstream OpenGL3 backend rounds its scissor box.
+                x0, width = int(cx0), int(cx1 - cx0)
+                y1, height = fb_h - int(fb_h - cy1), int(cy1 - cy0)
+                x1, y0 = x0 + width, y1 - height
+                tex_id = cmd.tex_ref.get_tex_id()
+                entry = self._textures.get(tex_id)
+                if entry is None:
+                    raise KeyError(
+                        f"ImGui drew with texture id {tex_id}, unknown to the renderer "
+                        f"(register it with register_texture; known: {sorted(self._textures)})"
+                    )
+                quad = None
+                if entry.source is not None and cmd.elem_count == 6:
+                    quad = _image_quad(vertices[-1], local, cmd, entry.texture.size, left, top,
+                                       scale_x, scale_y)
+                draws.append((first + cmd.idx_offset, cmd.elem_count, entry, (x0, y0, x1, y1),
+                              quad))
+            indices.append(idx)
+            base += n_vtx
+            first += n_idx
+        if not draws:
+            return [], b"", np.zeros(0, np.uint32)
+        return draws, b"".join(vertices), np.concatenate(indices)
 
     @staticmethod
-    def _upload(buffer: moderngl.Buffer, data: object, nbytes: int) -> None:
-        if nbytes > buffer.size:
-            buffer.orphan(1 << (nbytes - 1).bit_length())  # grow to the next power of two
-        else:
-            buffer.orphan()
+    def _write(buffer: moderngl.Buffer, data: bytes) -> None:
+        if len(data) > buffer.size:
+            buffer.orphan(1 << (len(data) - 1).bit_length())  # grow to the next power of two
         buffer.write(data)
+
+    def _copy(self, entry: _Entry, quad: tuple[int, int, int, int],
+              part: tuple[int, int, int, int], target: moderngl.Framebuffer, fb_h: int) -> None:
+        """Copy the ``part`` (pixels, top-left origin) of an image shown at ``quad``."""
+        qx0, qy0, _, _ = quad
+        px0, py0, px1, py1 = part
+        w, h = px1 - px0, py1 - py0
+        tex_h = entry.texture.size[1]
+        if self._staging is None or self._staging.size < 4 * w * h:
+            if self._staging is not None:
+                self._staging.release()
+            self._staging = self.ctx.buffer(reserve=1 << (4 * w * h - 1).bit_length())
+        # Both are bottom-up GL images: rows go across as they are.
+        entry.source.read_into(self._staging, viewport=(px0 - qx0, tex_h - (py1 - qy0), w, h),
+                               components=4)
+        target.color_attachments[0].write(self._staging, viewport=(px0, fb_h - py1, w, h))
+
+    def _draw_quads(self, rows: np.ndarray, texture: moderngl.Texture,
+                    framebuffer: moderngl.Framebuffer, blend: bool) -> None:
+        """Draw triangles given as vertex rows in framebuffer pixels (top-left origin)."""
+        w, h = framebuffer.size
+        self._write(self._vbo, rows.tobytes())
+        self._write(self._ibo, np.arange(len(rows), dtype=np.uint32).tobytes())
+        self._prog["ProjMtx"].value = (
+            2.0 / w, 0.0, 0.0, 0.0, 0.0, -2.0 / h, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0,
+            -1.0, 1.0, 0.0, 1.0,
+        )  # fmt: skip
+        ctx = self.ctx
+        previous = ctx.fbo
+        with ctx.scope(framebuffer, enable_only=moderngl.BLEND if blend else moderngl.NOTHING):
+            framebuffer.use()
+            ctx.viewport = (0, 0, w, h)
+            ctx.scissor = None
+            self._sampler.use(0)
+            texture.use(0)
+            self._vao.render(moderngl.TRIANGLES, vertices=len(rows))
+            self._sampler.clear(0)
+        previous.use()
+
+    def draw_image(
+        self, tex_id: int, rect: tuple[int, int, int, int], framebuffer: moderngl.Framebuffer
+    ) -> None:
+        """Draw one registered texture into ``rect`` (x0, y0, x1, y1; pixels, top-left origin).
+
+        As an ``imgui.image`` of it is drawn: copied where it has a source and ``rect`` is its
+        size, else the same program, sampler and (for an opaque texture) blending. The
+        benchmark's floor composites the cached views with it.
+        """
+        x0, y0, x1, y1 = rect
+        entry = self._textures[tex_id]
+        w, h = framebuffer.size
+        if entry.source is not None and (x1 - x0, y1 - y0) == tuple(entry.texture.size):
+            self._copy(entry, rect, (max(x0, 0), max(y0, 0), min(x1, w), min(y1, h)),
+                       framebuffer, h)
+            return
+        rows = np.zeros(6, [("pos", "<f4", 4), ("col", "<u4")])
+        rows["pos"] = [[x0, y0, 0, 1], [x1, y0, 1, 1], [x1, y1, 1, 0],
+                       [x0, y0, 0, 1], [x1, y1, 1, 0], [x0, y1, 0, 0]]
+        rows["col"] = 0xFFFFFFFF
+        self._draw_quads(rows, entry.texture, framebuffer, blend=not entry.opaque)
 
     # ------------------------------------------------------------------ teardown
     def release(self) -> None:
@@ -460,6 +683,6 @@ class ImguiRenderer:
             if entry.owned:
                 entry.texture.release()
         self._textures.clear()
-        for obj in (self._vao32, self._vao, self._vbo, self._ibo, self._prog, self._sampler):
+        for obj in (self._vao, self._vbo, self._ibo, self._prog, self._sampler, self._staging):
             if obj is not None:
                 obj.release()

@@ -18,7 +18,7 @@ from pv112demo.compare import Compare, Variant
 from pv112demo.materials import presets
 from pv112demo.scene import MAX_LIGHTS, Light, Material, Scene, SceneError, camera_problem
 from pv112demo.transforms import axis_angle_quaternion, quaternion_multiply
-from pv112demo.ui.commands import DEFAULT_DESCRIPTION, PAGES, Cell
+from pv112demo.ui.commands import DEFAULT_DESCRIPTION, PAGES, Cell, CommandText
 
 #: Degrees of model rotation per pixel dragged in the screen view.
 ROTATE_DEGREES_PER_PIXEL = 0.5
@@ -85,6 +85,7 @@ class AppState:
     layout: str = "tutor"
     compare: Compare | None = None
     _variants: tuple[int, list[Variant]] | None = field(default=None, repr=False, compare=False)
+    _commands: tuple[tuple, CommandText] | None = field(default=None, repr=False, compare=False)
 
     @classmethod
     def create(cls, scene: Scene, demo: str, scene_path: Path | None = None,
@@ -204,6 +205,14 @@ class AppState:
                 self.set_compare(None)
                 return []
         return self._variants[1]
+
+    def command_window_text(self) -> CommandText:
+        """The command window's lines and texts (made once per scene version and page)."""
+        key = (self.version, self.demo, self.page, self.light_index)
+        if self._commands is None or self._commands[0] != key:
+            self._commands = (key, CommandText.of(self.scene, self.demo, self.page,
+                                                  self.light_index))
+        return self._commands[1]
 
     def toggle_panel(self) -> None:
         """``p``: hide or show the panel."""

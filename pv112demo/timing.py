@@ -1,0 +1,64 @@
+"""Timing on a shared, noisy machine: interleaved rounds, medians, ratios from the same rounds.
+
+A load spike from another process slows whatever runs during it. Timing one configuration for
+forty frames and then its reference for forty more lets a spike land on one of them only, and
+a ratio below 1 ("0.68x floor") comes out. Here every round runs each measured function once,
+the order reversed every other round (A B C, C B A, ...) so that drift and which-goes-first
+cancel, and each function's median is taken over the same rounds: a spike hits all of them.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Timing:
+    """The samples of one measured function, in seconds.
+
+    Attributes:
+        samples: One time per round.
+    """
+
+    samples: tuple[float, ...]
+
+    @property
+    def ms(self) -> float:
+        """The median, in milliseconds."""
+        return statistics.median(self.samples) * 1000.0
+
+    @property
+    def spread(self) -> float:
+        """Half the interquartile range over the median (the noise of this run)."""
+        if len(self.samples) < 4:
+            return float("nan")
+        q1, _, q3 = statistics.quantiles(self.samples, n=4)
+        return (q3 - q1) / 2.0 / statistics.median(self.samples)
+
+
+def interleaved(functions: Mapping[str, Callable[[], object]], rounds: int,
+                warmup: int = 2) -> dict[str, Timing]:
+    """Time each function once per round, alternating the order; ``warmup`` rounds untimed.
+
+    Each function must finish its own work (``ctx.finish()`` for the GPU) before returning. A
+    function that returns a float has timed itself (seconds): one that must prepare untimed
+    work around what it measures (a mouse press before a drag frame).
+    """
+    names = list(functions)
+    samples: dict[str, list[float]] = {name: [] for name in names}
+    for r in range(warmup + rounds):
+        for name in (names if r % 2 == 0 else names[::-1]):
+            start = time.perf_counter()
+            own = functions[name]()
+            elapsed = own if isinstance(own, float) else time.perf_counter() - start
+            if r >= warmup:
+                samples[name].append(elapsed)
+    return {name: Timing(tuple(s)) for name, s in samples.items()}
+
+
+def ratio(a: Timing, b: Timing) -> float:
+    """Median of ``a`` over median of ``b`` (both from the same rounds)."""
+    return a.ms / b.ms if b.ms > 0 else float("nan")

@@ -1,0 +1,119 @@
+"""The window's canvas: what it repaints, and that repainting only that loses nothing."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from imgui_bundle import imgui
+from test_app import app_factory, center, drag, press, settle  # noqa: F401 - a fixture
+
+from pv112demo.ui.canvas import MAX_RECTS, Canvas, merge
+
+pytestmark = pytest.mark.gl
+
+
+def full_repaint(app) -> np.ndarray:
+    """The last frame's draw data painted whole on a fresh canvas."""
+    fresh = Canvas(app.ctx, app.gui)
+    try:
+        stats = fresh.draw(imgui.get_draw_data(), tuple(app.fills))
+        assert stats.full
+        return fresh.read()
+    finally:
+        fresh.release()
+
+
+def same_as_full_repaint(app) -> None:
+    shown = app.read_window()
+    whole = full_repaint(app)
+    diff = np.abs(shown.astype(int) - whole.astype(int)).max(axis=2)
+    ys, xs = np.nonzero(diff)
+    assert not len(ys), (f"{len(ys)} stale pixels, e.g. at x={xs[0]}, y={ys[0]} (repainted "
+                         f"{app.canvas.stats.rects})")
+
+
+def hover(app, x: float, y: float) -> None:
+    app.on_mouse_position_event(x, y, 0, 0)
+    app.render_frame()
+
+
+@pytest.mark.parametrize("demo", ["material", "position"])
+def test_partial_repaints_equal_a_full_repaint(app_factory, demo):  # noqa: F811
+    app = app_factory("--demo", demo)
+    st = app.state
+    cells = [k for k in st.rects if "[" in k and not k.startswith("panel")]
+    panel = [k for k in st.rects if k.startswith(("panel.", "tab."))]
+    # Hover numbers (tooltips come and go), the panel's widgets, then back and forth.
+    for key in cells[::4] + panel[::2] + cells[1::5]:
+        hover(app, *center(st.rects[key]))
+        same_as_full_repaint(app)
+    # A drag: the value, the held colour, the description line and both views change.
+    x, y = center(st.rects["lights[0].position[0]"])
+    drag(app, x, y, x, y - 7, steps=3)
+    same_as_full_repaint(app)
+    # A right-click menu over the views, then gone again.
+    sx, sy = center(st.rects["view.screen"])
+    app.on_mouse_position_event(sx, sy, 0, 0)
+    app.render_frame()
+    app.on_mouse_press_event(sx, sy, 2)
+    app.render_frame()
+    app.on_mouse_release_event(sx, sy, 2)
+    app.render_frame()
+    same_as_full_repaint(app)
+    app.on_mouse_position_event(2, 2, 0, 0)  # a click beside every window closes the menu
+    app.render_frame()
+    app.on_mouse_press_event(2, 2, 1)
+    app.render_frame()
+    app.on_mouse_release_event(2, 2, 1)
+    app.render_frame()
+    same_as_full_repaint(app)
+    if demo == "material":
+        press(app, app.keys.S)  # another page: the command window's text changes length
+        same_as_full_repaint(app)
+    press(app, app.keys.P)  # the panel goes: its pixels must not stay behind
+    same_as_full_repaint(app)
+
+
+def test_what_a_frame_repaints(app_factory):  # noqa: F811
+    app = app_factory("--demo", "material")
+    settle(app)
+    st = app.state
+    w, h = app.canvas.size
+    app.render_frame()  # nothing changed: nothing repainted, the canvas is only presented
+    assert app.canvas.stats.rects == [] and app.canvas.stats.draw_calls == 0
+    x, y = center(st.rects["material.diffuse[1]"])
+    hover(app, x, y)  # a number turns light green, its tooltip appears
+    hover(app, x + 1, y)
+    assert 0 < app.canvas.stats.pixels < 0.1 * w * h
+    screen, world = (st.rects[f"view.{v}"] for v in ("screen", "world"))
+    for r in app.canvas.stats.rects:  # the views were not repainted
+        for v in (screen, world):
+            assert r[2] <= v.x or r[0] >= v.x + v.w or r[3] <= v.y or r[1] >= v.y + v.h
+    st.rotate_model(5, 0)  # the scene changed: both views are repainted
+    app.render_frame()
+    covered = np.zeros((h, w), bool)
+    for x0, y0, x1, y1 in app.canvas.stats.rects:
+        covered[y0:y1, x0:x1] = True
+    for v in (screen, world):
+        assert covered[int(v.y):int(v.y + v.h), int(v.x):int(v.x + v.w)].all()
+    assert len(app.canvas.stats.rects) <= MAX_RECTS
+
+
+def test_merge_covers_every_rectangle_with_a_few_disjoint_ones():
+    rng = np.random.default_rng(3)
+    size = (640, 480)
+    for _ in range(200):
+        rects = []
+        for _ in range(int(rng.integers(1, 12))):
+            x0, y0 = int(rng.integers(0, 600)), int(rng.integers(0, 440))
+            rects.append((x0, y0, x0 + int(rng.integers(1, 120)), y0 + int(rng.integers(1, 60))))
+        out = merge(rects, size)
+        assert 1 <= len(out) <= MAX_RECTS
+        want = np.zeros(size[::-1], int)
+        for x0, y0, x1, y1 in rects:
+            want[y0:min(y1, 480), x0:min(x1, 640)] = 1
+        got = np.zeros(size[::-1], int)
+        for x0, y0, x1, y1 in out:
+            got[y0:y1, x0:x1] += 1
+        assert (got[want == 1] == 1).all(), "every damaged pixel exactly once"
+        assert got.max() == 1, "no pixel painted twice"
