@@ -65,6 +65,11 @@ VERTEX_WEIGHTS = ("average", "area", "angle")
 SHAPE_NORMAL_MODES = ("auto", "analytic", *VERTEX_WEIGHTS)
 FILE_NORMAL_MODES = ("auto", *VERTEX_WEIGHTS, "file")
 NORMAL_MODES = ("auto", "analytic", *VERTEX_WEIGHTS, "file")
+#: ``model.surface``: the triangle mesh, or the exact surface intersected per fragment.
+SURFACES = ("mesh", "exact")
+#: The shading modes an exact surface is drawn in (per fragment); the others are about the
+#: mesh (Gouraud interpolates its vertices' colours, flat shows its faces).
+EXACT_MODES = ("phong", "toon")
 
 
 @dataclass(frozen=True)
@@ -79,6 +84,8 @@ class ShapeInfo:
         fragment_default: The default for per-fragment (phong) shading: the coarsest
             tessellation whose picture is within 1/255 of the exact surface (BENCHMARKS.md);
             measured for the torus and the sphere, the other shapes keep ``default``.
+        exact: Whether the shape has an exact form the shaders intersect per fragment
+            (``model.surface = "exact"``: :mod:`pv112demo.exact`, ``shaders/exact.glsl``).
     """
 
     params: tuple[str, ...]
@@ -86,6 +93,7 @@ class ShapeInfo:
     low: tuple[int, ...]
     high: tuple[int, ...]
     fragment_default: tuple[int, ...] | None = None
+    exact: bool = False
 
     def allowed(self, shape: str) -> str:
         """What a tessellation of this shape may be, for messages."""
@@ -102,8 +110,10 @@ class ShapeInfo:
 
 #: The built-in shapes, with their tessellation (see :mod:`pv112demo.meshes`).
 SHAPES: dict[str, ShapeInfo] = {
-    "torus": ShapeInfo(("sides", "rings"), (28, 28), (3, 3), (1024, 1024), (256, 256)),
-    "sphere": ShapeInfo(("slices", "stacks"), (32, 16), (3, 2), (2048, 1024), (384, 192)),
+    "torus": ShapeInfo(("sides", "rings"), (28, 28), (3, 3), (1024, 1024), (256, 256),
+                       exact=True),
+    "sphere": ShapeInfo(("slices", "stacks"), (32, 16), (3, 2), (2048, 1024), (384, 192),
+                        exact=True),
     "icosphere": ShapeInfo(("subdivisions",), (3,), (0,), (7,)),
     "cube": ShapeInfo(("divisions",), (1,), (1,), (512,)),
     "plane": ShapeInfo(("x_divisions", "y_divisions"), (32, 32), (1, 1), (1024, 1024)),
@@ -272,6 +282,15 @@ class Model:
     vertex_colors: bool = _f(True, Flag(),
                              "use the mesh's own colours where it has them (GL_COLOR_MATERIAL, "
                              "ambient and diffuse)")
+    surface: str = _f("mesh", Choice(SURFACES),
+                      "mesh: the triangles; exact: per fragment, the eye's ray meets the true "
+                      "sphere or torus (its exact point and normal are lit; phong and toon "
+                      "shading only, Gouraud and flat keep the mesh)")
+
+    def exact_in(self, mode: str) -> bool:
+        """Whether this model is drawn as its exact surface in shading ``mode``."""
+        return (self.surface == "exact" and self.path is None and SHAPES[self.shape].exact
+                and mode in EXACT_MODES)
 
     def tessellation_or_default(self, mode: str = "gouraud") -> tuple[int, ...]:
         """The tessellation to use: the scene's, else the shape's default for the mode.
@@ -479,6 +498,12 @@ class _Reader:
         if model.path is not None and shape_given:
             raise self.fail("model.path", model.path, "given together with model.shape",
                             "either shape or path")
+        if model.surface == "exact" and (model.path is not None
+                                         or not SHAPES[model.shape].exact):
+            exact = ", ".join(name for name, info in SHAPES.items() if info.exact)
+            raise self.fail("model.surface", model.surface,
+                            f"{'a mesh file' if model.path else model.shape} has no exact form",
+                            f'"mesh"; "exact" for {exact}')
         if model.path is None:
             if model.normals not in SHAPE_NORMAL_MODES:
                 raise self.fail("model.normals", model.normals,

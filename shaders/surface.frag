@@ -2,6 +2,8 @@
 // colour; phong and flat evaluate lighting.glsl per fragment (flat with the face normal);
 // toon picks a band per fragment; constant draws one colour (the benchmark's floor); the
 // G-buffer writes world position, normal and colour (float32) for the GPU-vs-core test.
+// With EXACT_SURFACE (phong, toon and their G-buffer and floor) the point, normal and facing
+// are the exact surface's where this fragment's ray meets it (exact.glsl), not the mesh's.
 
 out vec4 frag_color;
 
@@ -31,18 +33,30 @@ layout(location = 2) out vec4 g_color;
 uniform vec4 constant_color;
 #endif
 
+#ifdef EXACT_SURFACE
+#include "exact.glsl"
+#endif
+
 void main() {
 #if defined(SHADING_GOURAUD)
     frag_color = gl_FrontFacing ? v_front_color : v_back_color;
-#elif defined(SHADING_TOON)
-    frag_color = toon(v_position, v_normal, gl_FrontFacing, v_color);
+#else
+    vec3 P = v_position;
+    vec3 N = v_normal;
+    bool front = gl_FrontFacing;
+#ifdef EXACT_SURFACE
+    if (!exact_surface(v_position, P, N, front)) discard;
+#endif
+#if defined(SHADING_TOON)
+    frag_color = toon(P, N, front, v_color);
 #elif defined(GBUFFER)
-    frag_color = vec4(v_position, gl_FrontFacing ? 1.0 : -1.0);
-    g_normal = vec4(v_normal, 1.0);
+    frag_color = vec4(P, front ? 1.0 : -1.0);
+    g_normal = vec4(N, 1.0);
     g_color = v_color;
 #elif defined(SHADING_CONSTANT)
     frag_color = constant_color;
 #else
-    frag_color = lighting(v_position, v_normal, gl_FrontFacing, v_color);
+    frag_color = lighting(P, N, front, v_color);
+#endif
 #endif
 }

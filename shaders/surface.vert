@@ -27,6 +27,9 @@ out vec3 v_normal;
 #endif
 out vec4 v_color;
 #endif
+#ifdef EXACT_SURFACE
+out vec3 v_object;           // the proxy's point in object space (exact.glsl)
+#endif
 
 void main() {
     vec4 world = model * vec4(in_position, 1.0);
@@ -43,6 +46,9 @@ void main() {
     v_position = world.xyz;
     v_normal = N;
     v_color = color;
+#endif
+#ifdef EXACT_SURFACE
+    v_object = in_position;
 #endif
     gl_Position = view_projection * world;
 }

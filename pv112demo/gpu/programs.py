@@ -19,6 +19,7 @@ from pathlib import Path
 import moderngl
 import numpy as np
 
+from pv112demo.meshes import TORUS_RING_RADIUS, TORUS_TUBE_RADIUS
 from pv112demo.scene import Material, Scene
 from pv112demo.shading import light_in_world, viewer_direction
 
@@ -59,11 +60,13 @@ class FeatureKey:
     specular_phong: bool = False
     color_material: bool = False
     general: bool = False
+    exact: str = ""            # "sphere" or "torus": the exact surface over a proxy mesh
 
     def describe(self) -> str:
         """One line for the UI: what this program computes."""
+        surface = f"; exact {self.exact}" if self.exact else ""
         if self.general:
-            return f"{self.mode}, general (all features, decided by uniforms)"
+            return f"{self.mode}, general (all features, decided by uniforms){surface}"
         parts = [self.mode, f"{len(self.lights)} light(s): " + ", ".join(
             light.kind + ("+att" if light.attenuated else "") + ("" if light.specular else
                                                                  " (no spec)")
@@ -73,7 +76,7 @@ class FeatureKey:
                                        ("emission", self.emission),
                                        ("phong specular", self.specular_phong),
                                        ("colour material", self.color_material)) if on]
-        return "; ".join(parts + flags)
+        return "; ".join(parts + flags) + surface
 
 
 def _black(rgb: tuple[float, ...]) -> bool:
@@ -96,10 +99,14 @@ def feature_key(scene: Scene, mode: str | None = None, general: bool = False,
         color_material: The mesh has vertex colours and the scene uses them.
     """
     mode = mode or scene.shading.mode
+    # The unlit passes (G-buffer, the benchmark's floor) see the surface the scene's mode does.
+    exact = scene.model.shape if scene.model.exact_in(
+        scene.shading.mode if mode in UNLIT_MODES else mode) else ""
     if mode in UNLIT_MODES:
-        return FeatureKey(mode=mode, color_material=color_material and mode == "gbuffer")
+        return FeatureKey(mode=mode, color_material=color_material and mode == "gbuffer",
+                          exact=exact)
     if general:
-        return FeatureKey(mode=mode, general=True)
+        return FeatureKey(mode=mode, general=True, exact=exact)
     mats = _materials(scene)
     material_specular = any(not _black(m.specular) for m in mats)
     lights = []
@@ -120,6 +127,7 @@ def feature_key(scene: Scene, mode: str | None = None, general: bool = False,
         emission=any(not _black(m.emission) for m in mats) and mode != "toon",
         specular_phong=scene.shading.specular == "phong" and mode != "toon",
         color_material=color_material,
+        exact=exact,
     )
 
 
@@ -127,11 +135,20 @@ def _glsl_bool(b: bool) -> str:
     return "true" if b else "false"
 
 
+def _glsl_float(x: float) -> str:
+    text = repr(float(x))
+    return text if any(c in text for c in ".e") else text + ".0"
+
+
 def defines(key: FeatureKey) -> str:
     """The ``#define`` block for a feature key."""
     shading = {"gouraud": "SHADING_GOURAUD", "phong": "SHADING_PHONG", "flat": "SHADING_FLAT",
                "toon": "SHADING_TOON", "gbuffer": "GBUFFER", "constant": "SHADING_CONSTANT"}
     lines = [f"#define {shading[key.mode]}"]
+    if key.exact:
+        lines += ["#define EXACT_SURFACE", f"#define EXACT_{key.exact.upper()}",
+                  f"#define TORUS_RING_RADIUS {_glsl_float(TORUS_RING_RADIUS)}",
+                  f"#define TORUS_TUBE_RADIUS {_glsl_float(TORUS_TUBE_RADIUS)}"]
     if key.general:
         lines += ["#define GENERAL", "#define COLOR_ATTRIBUTE 1"]
         return "\n".join(lines) + "\n"
@@ -260,3 +277,15 @@ def set_lighting_uniforms(prog: moderngl.Program, scene: Scene, key: FeatureKey)
         _set(prog, "emission_on", specific.emission)
         _set(prog, "specular_phong", specific.specular_phong)
         _set(prog, "color_material", key.color_material)
+
+
+def set_exact_uniforms(prog: moderngl.Program, model: np.ndarray, view: np.ndarray) -> None:
+    """The exact surface's uniforms: the drawing camera's eye, in world and object space.
+
+    The ray is intersected in object space (the sphere and torus are fixed there), so any
+    affine model matrix works, a scaled one too; its origin is the eye of the camera that
+    draws (the scene's eye in the screen view, the outside camera in the world view).
+    """
+    eye = np.linalg.inv(view)[:, 3]
+    _set(prog, "view_eye", tuple(float(c) for c in eye[:3]))
+    _set(prog, "object_eye", tuple(float(c) for c in np.linalg.solve(model, eye)[:3]))

@@ -13,11 +13,13 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
+from pv112demo.exact import proxy_mesh
 from pv112demo.gpu.programs import (
     UNLIT_MODES,
     FeatureKey,
     ProgramCache,
     feature_key,
+    set_exact_uniforms,
     set_lighting_uniforms,
 )
 from pv112demo.meshes import Mesh, mesh_for_model
@@ -95,6 +97,7 @@ class Renderer:
         self.ctx = ctx
         self.programs = ProgramCache(ctx)
         self._meshes: dict[_MeshKey, GpuMesh] = {}
+        self._proxies: dict[str, GpuMesh] = {}
 
     def gpu_mesh(self, scene: Scene, flat: bool = False) -> GpuMesh:
         """The scene model's mesh on the GPU (unindexed with face normals for flat shading)."""
@@ -117,9 +120,21 @@ class Renderer:
     def key_for(self, scene: Scene, mode: str | None = None, general: bool = False) -> FeatureKey:
         """The feature key the scene draws with (mode overrides the scene's shading mode)."""
         mode = mode or scene.shading.mode
-        mesh = self.gpu_mesh(scene, flat=self.flat_mesh(scene, mode))
+        if scene.model.exact_in(scene.shading.mode if mode in UNLIT_MODES else mode):
+            colors = False  # the exact shapes have no colours of their own (nor a mesh built)
+        else:
+            colors = self.gpu_mesh(scene, flat=self.flat_mesh(scene, mode)).has_colors
         return feature_key(scene, mode=mode, general=general,
-                           color_material=mesh.has_colors and scene.model.vertex_colors)
+                           color_material=colors and scene.model.vertex_colors)
+
+    def mesh_for(self, scene: Scene, key: FeatureKey) -> GpuMesh:
+        """What ``key`` rasterizes: the exact surface's proxy, or the model's triangles."""
+        if key.exact:
+            gm = self._proxies.get(key.exact)
+            if gm is None:
+                gm = self._proxies[key.exact] = GpuMesh(self.ctx, proxy_mesh(key.exact))
+            return gm
+        return self.gpu_mesh(scene, flat=self.flat_mesh(scene, key.mode))
 
     def draw_model(self, scene: Scene, view: np.ndarray, projection: np.ndarray,
                    mode: str | None = None, general: bool = False,
@@ -148,12 +163,28 @@ class Renderer:
         if "constant_color" in prog:
             prog["constant_color"].value = tuple(constant_color)
         set_lighting_uniforms(prog, scene, key)
-        self.gpu_mesh(scene, flat=self.flat_mesh(scene, mode)).vao(prog).render(moderngl.TRIANGLES)
+        vao = self.mesh_for(scene, key).vao(prog)
+        if not key.exact:
+            vao.render(moderngl.TRIANGLES)
+            return key
+        set_exact_uniforms(prog, m, view)
+        # Only the convex proxy's back faces: each pixel's ray leaves it exactly once, from
+        # outside or from inside (exact.py), so each pixel is intersected once.
+        # (The views draw with culling off, as GL's default; it is off again afterwards.)
+        ctx = self.ctx
+        ctx.enable(moderngl.CULL_FACE)
+        ctx.cull_face = "front"
+        try:
+            vao.render(moderngl.TRIANGLES)
+        finally:
+            ctx.cull_face = "back"
+            ctx.disable(moderngl.CULL_FACE)
         return key
 
     def release(self) -> None:
         """Free programs and meshes."""
-        for gm in self._meshes.values():
+        for gm in [*self._meshes.values(), *self._proxies.values()]:
             gm.release()
         self._meshes.clear()
+        self._proxies.clear()
         self.programs.release()

@@ -23,6 +23,7 @@ from pv112demo.scene import (
     SHAPE_NORMAL_MODES,
     SHAPES,
     SPECULAR_MODELS,
+    SURFACES,
     Material,
     SceneError,
     validate_scene,
@@ -277,6 +278,8 @@ def shading_page(state: AppState, open_mesh: Callable[[], None], info: str) -> N
         imgui.end_combo()
     tip("A built-in shape, or a mesh file (OBJ, STL, PLY, OFF, GLB)")
     model = scene.model
+    if model.path is None and SHAPES[model.shape].exact:
+        combo(state, "model.surface", "surface", SURFACES)
     if model.path is None:
         info_shape = SHAPES[model.shape]
         tess = list(model.tessellation_or_default(scene.shading.mode))
