@@ -171,7 +171,10 @@ bool exact_surface(vec3 proxy_world, out vec3 P, out vec3 N, out bool front) {
         if (!(clip.w > 0.0 && depth >= -1.0 && depth <= 1.0)) continue;  // near / far clipped
         vec3 n_obj = surface_normal(o + s * d);
         front = dot(n_obj, d) < 0.0;
-        N = normalize(normal_matrix * n_obj);
+        // Scaled by its largest component first: a tiny model's normal matrix is huge, and
+        // the squared length would overflow float32.
+        vec3 n = normal_matrix * n_obj;
+        N = normalize(n / max(max(abs(n.x), abs(n.y)), abs(n.z)));
         gl_FragDepth = 0.5 * depth + 0.5;
         return true;
     }
