@@ -86,6 +86,9 @@ class ShapeInfo:
             measured for the torus and the sphere, the other shapes keep ``default``.
         exact: Whether the shape has an exact form the shaders intersect per fragment
             (``model.surface = "exact"``: :mod:`pv112demo.exact`, ``shaders/exact.glsl``).
+        fragment_surface: What per-fragment (phong) shading draws when the scene leaves
+            ``model.surface`` out: "exact" where the benchmark found the exact surface both
+            within 1/255 and faster than the finest mesh that is (BENCHMARKS.md), else "mesh".
     """
 
     params: tuple[str, ...]
@@ -94,6 +97,7 @@ class ShapeInfo:
     high: tuple[int, ...]
     fragment_default: tuple[int, ...] | None = None
     exact: bool = False
+    fragment_surface: str = "mesh"
 
     def allowed(self, shape: str) -> str:
         """What a tessellation of this shape may be, for messages."""
@@ -111,9 +115,9 @@ class ShapeInfo:
 #: The built-in shapes, with their tessellation (see :mod:`pv112demo.meshes`).
 SHAPES: dict[str, ShapeInfo] = {
     "torus": ShapeInfo(("sides", "rings"), (28, 28), (3, 3), (1024, 1024), (256, 256),
-                       exact=True),
+                       exact=True, fragment_surface="exact"),
     "sphere": ShapeInfo(("slices", "stacks"), (32, 16), (3, 2), (2048, 1024), (384, 192),
-                        exact=True),
+                        exact=True, fragment_surface="exact"),
     "icosphere": ShapeInfo(("subdivisions",), (3,), (0,), (7,)),
     "cube": ShapeInfo(("divisions",), (1,), (1,), (512,)),
     "plane": ShapeInfo(("x_divisions", "y_divisions"), (32, 32), (1, 1), (1024, 1024)),
@@ -282,15 +286,28 @@ class Model:
     vertex_colors: bool = _f(True, Flag(),
                              "use the mesh's own colours where it has them (GL_COLOR_MATERIAL, "
                              "ambient and diffuse)")
-    surface: str = _f("mesh", Choice(SURFACES),
-                      "mesh: the triangles; exact: per fragment, the eye's ray meets the true "
-                      "sphere or torus (its exact point and normal are lit; phong and toon "
-                      "shading only, Gouraud and flat keep the mesh)")
+    surface: str | None = _f(None, Choice(SURFACES),
+                             "mesh: the triangles; exact: per fragment, the eye's ray meets "
+                             "the true sphere or torus (its exact point and normal are lit; "
+                             "phong and toon only: Gouraud and flat are about the mesh); left "
+                             "out: exact with phong where the shape has it, else the mesh")
+
+    def surface_in(self, mode: str) -> str:
+        """"exact" or "mesh": what shading ``mode`` draws (the scene's, else the default).
+
+        Left out, per-fragment (phong) shading draws the shape's ``fragment_surface``
+        (chosen by the benchmark); toon keeps the mesh as it keeps the coarse tessellation
+        (its bands are the point), and so do Gouraud and flat.
+        """
+        if self.path is not None or not SHAPES[self.shape].exact or mode not in EXACT_MODES:
+            return "mesh"
+        if self.surface is not None:
+            return self.surface
+        return SHAPES[self.shape].fragment_surface if mode == "phong" else "mesh"
 
     def exact_in(self, mode: str) -> bool:
         """Whether this model is drawn as its exact surface in shading ``mode``."""
-        return (self.surface == "exact" and self.path is None and SHAPES[self.shape].exact
-                and mode in EXACT_MODES)
+        return self.surface_in(mode) == "exact"
 
     def tessellation_or_default(self, mode: str = "gouraud") -> tuple[int, ...]:
         """The tessellation to use: the scene's, else the shape's default for the mode.

@@ -333,3 +333,12 @@ def test_the_surface_field():
         assert "\n" not in str(e.value) and "s.toml: model.surface" in str(e.value)
     assert {name for name, info in SHAPES.items() if info.exact} == set(EXACT_SHAPES)
     validate_scene(exact_scene("torus"))
+    # Left out: per-fragment (phong) shading draws what the benchmark chose; toon, Gouraud
+    # and flat the mesh; a shape without an exact form always the mesh.
+    left_out = loads_scene('[model]\nshape = "torus"\n').model
+    assert left_out.surface is None and "surface" not in dumps_scene(loads_scene(""))
+    assert left_out.surface_in("phong") == SHAPES["torus"].fragment_surface == "exact"
+    assert [left_out.surface_in(m) for m in ("toon", "gouraud", "flat")] == ["mesh"] * 3
+    assert Model(shape="torus", surface="exact").surface_in("toon") == "exact"
+    assert Model(shape="torus", surface="mesh").surface_in("phong") == "mesh"
+    assert Model(shape="cube").surface_in("phong") == "mesh"

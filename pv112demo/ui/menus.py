@@ -31,7 +31,7 @@ def models_menu_items(state: AppState, open_mesh: Callable[[], None],
         if item(shape, model.path is None and model.shape == shape):
             state.scene.model = Model(shape=shape, orientation=model.orientation,
                                       vertex_colors=model.vertex_colors,
-                                      surface=model.surface if SHAPES[shape].exact else "mesh")
+                                      surface=model.surface if SHAPES[shape].exact else None)
             state.changed()
     if item("open file...", False):
         open_mesh()

@@ -119,6 +119,18 @@ def combo(state: AppState, path: str, label: str, options: Sequence[str]) -> boo
     return changed
 
 
+def surface_combo(state: AppState) -> bool:
+    """The model's surface: left to the default (which it names), the mesh, or exact."""
+    model = state.scene.model
+    values: list[str | None] = [None, *SURFACES]
+    labels = [f"default ({model.surface_in(state.scene.shading.mode)})", *SURFACES]
+    changed, k = imgui.combo("surface", values.index(model.surface), labels)
+    tip(fields.info("model.surface").doc)
+    if changed:
+        fields.assign(state.scene, "model.surface", values[k])
+    return changed
+
+
 # --- pages ----------------------------------------------------------------------------------
 
 
@@ -279,7 +291,7 @@ def shading_page(state: AppState, open_mesh: Callable[[], None], info: str) -> N
     tip("A built-in shape, or a mesh file (OBJ, STL, PLY, OFF, GLB)")
     model = scene.model
     if model.path is None and SHAPES[model.shape].exact:
-        combo(state, "model.surface", "surface", SURFACES)
+        surface_combo(state)
     if model.path is None:
         info_shape = SHAPES[model.shape]
         tess = list(model.tessellation_or_default(scene.shading.mode))
