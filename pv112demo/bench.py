@@ -1,13 +1,18 @@
-"""Benchmark: run time against error, and what specialization saves.
+"""Benchmark: run time against error, what specialization saves, the whole window's frames.
 
-    python -m pv112demo.bench            # the full run: table, BENCHMARKS.md, bench_front.png
-    python -m pv112demo.bench --quick    # under a minute
+    python -m pv112demo.bench            # the full run: rewrites BENCHMARKS.md,
+                                         # bench_front.png and bench_results.json
+    python -m pv112demo.bench --quick    # fewer configurations; writes to bench-quick/
+                                         # (git-ignored), never the committed results
+    python -m pv112demo.bench --quick --only window   # the window's frame breakdown alone
 
-Every configuration is drawn offscreen at one size and timed (median over many frames, the
-GPU finished each time) and compared with the ground truth: the exact sphere or torus ray-cast
-per pixel in float64 and lit by the core (:mod:`pv112demo.groundtruth`). Errors are in 1/255
-over the pixels both cover; the silhouette mismatch (pixels only one covers) is counted apart.
-Every time is also given as a ratio to the floor: the same geometry in one constant colour.
+Every configuration is drawn offscreen and timed with the GPU finished each frame; each is
+measured in the same interleaved rounds as what it is compared with (its floor: the same
+geometry in one constant colour; the other configurations of its table), so that a load spike
+from another process hits all of them (:mod:`pv112demo.timing`). Times are medians; a ratio is
+the median of the per-round ratios. Errors are against the ground truth: the exact sphere or
+torus ray-cast per pixel in float64 and lit by the core (:mod:`pv112demo.groundtruth`), in
+1/255 over the pixels both cover; the silhouette mismatch (pixels only one covers) apart.
 """
 
 from __future__ import annotations
@@ -15,11 +20,13 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import datetime
+import functools
 import json
 import platform
 import statistics
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -28,14 +35,24 @@ import numpy as np
 from pv112demo.gpu.headless import HeadlessRenderer
 from pv112demo.gpu.views import RenderTarget, render_screen_view
 from pv112demo.groundtruth import GroundTruth, ground_truth
-from pv112demo.scene import SHAPES, Light, Model, Scene, load_scene
+from pv112demo.scene import SHAPES, Light, Material, Model, Scene, load_scene
 from pv112demo.shading import shade
+from pv112demo.timing import Timing, interleaved, paired_ratio
 
 ROOT = Path(__file__).resolve().parents[1]
 BASE_SCENE = ROOT / "assets" / "scenes" / "light_material.toml"
+#: Where ``--quick`` writes (git-ignored): a quick run never replaces the committed results.
+QUICK_OUTPUT = ROOT / "bench-quick"
+#: What a full run writes into the repository.
+RESULT_FILES = ("BENCHMARKS.md", "bench_front.png", "bench_results.json")
+PARTS = ("front", "exact", "features", "lights", "core", "window")
 MODES = ("gouraud", "phong", "flat")
 FULL_TESSELLATION = (8, 16, 28, 48, 64, 96, 128, 192, 256, 384, 512)
-QUICK_TESSELLATION = (8, 28, 64, 128, 256)
+QUICK_TESSELLATION = (8, 28, 64, 256)
+#: The tutors' tessellation, and the view sizes the exact surface is measured at.
+TUTOR_SEGMENTS = 28
+EXACT_SIZES = ((640, 480), (1280, 720))
+ONE_LIGHT_SIZE = (1280, 720)
 
 
 @dataclass
@@ -44,23 +61,25 @@ class Row:
 
     shape: str
     mode: str
+    surface: str             # "mesh" or "exact"
     tessellation: tuple[int, ...]
     lights: int
     specular: str
     program: str             # "specialized" or "general"
     triangles: int
     ms: float                # median frame time
-    floor_ms: float          # the same geometry, constant colour
+    floor_ms: float          # the same geometry, constant colour, same rounds
+    ratio: float             # median per-round ratio to the floor
     mean: float | None       # error, 1/255 units, over pixels both cover
     p99: float | None
     max: float | None
-    silhouette: int | None   # pixels covered by only one of mesh and exact surface
+    silhouette: int | None   # pixels covered by only one of the picture and the exact surface
     covered: int | None
 
     @property
-    def ratio(self) -> float:
-        """Frame time over the floor's."""
-        return self.ms / self.floor_ms if self.floor_ms > 0 else float("nan")
+    def label(self) -> str:
+        """The tessellation, or "exact"."""
+        return "exact" if self.surface == "exact" else "x".join(map(str, self.tessellation))
 
 
 def tessellation_for(shape: str, n: int) -> tuple[int, int]:
@@ -88,28 +107,37 @@ def lights_for(count: int) -> list[Light]:
     return (base + extra)[:count]
 
 
-def bench_scene(shape: str, n: int, mode: str, lights: int = 1,
-                specular: str = "blinn") -> Scene:
+def bench_scene(shape: str, n: int, mode: str, lights: int = 1, specular: str = "blinn",
+                surface: str = "mesh") -> Scene:
     """The Light & Material scene with the given model and settings."""
     scene = load_scene(BASE_SCENE)
     # A slight tilt, so the torus shows its inside and the sphere its rim, not edge-on poses.
     scene.model = Model(shape=shape, tessellation=tessellation_for(shape, n),
-                        orientation=(0.9659258, 0.2588190, 0.0, 0.0))
+                        orientation=(0.9659258, 0.2588190, 0.0, 0.0), surface=surface)
     scene.shading = dataclasses.replace(scene.shading, mode=mode, specular=specular)
     scene.lights = lights_for(lights)
     return scene
 
 
+def rounding_floor(truth: GroundTruth) -> tuple[float, float]:
+    """(mean, max) error, 1/255, of the exact image itself rounded to 8 bits.
+
+    No renderer writing an 8-bit framebuffer can do better.
+    """
+    c = truth.color[truth.covered][:, :3]
+    err = np.abs(np.round(c * 255.0) - c * 255.0).max(axis=1)
+    return float(err.mean()), float(err.max())
+
+
 class Bench:
     """Measures configurations on one headless context."""
 
-    def __init__(self, size: tuple[int, int], frames: int) -> None:
+    def __init__(self, size: tuple[int, int], rounds: int) -> None:
         self.size = size
-        self.frames = frames
+        self.rounds = rounds
         self.h = HeadlessRenderer()
         self.ctx = self.h.ctx
-        self.target = RenderTarget(self.ctx, size)
-        self.gbuffer = RenderTarget(self.ctx, size, color_format="f4", attachments=3)
+        self._targets: dict[tuple, RenderTarget] = {}
         self._truth: dict[tuple, GroundTruth] = {}
 
     @property
@@ -117,57 +145,219 @@ class Bench:
         """The GL renderer's name."""
         return self.ctx.info["GL_RENDERER"]
 
-    def time_ms(self, scene: Scene, mode: str | None = None, general: bool = False,
-                target: RenderTarget | None = None) -> float:
-        """Median frame time of drawing the screen view (clear + model), GPU finished."""
-        r = self.h.renderer
-        target = target or self.target
-        self.ctx.__enter__()  # other contexts (the app's) may have been made current since
-        for _ in range(3):  # compile, upload, warm caches
-            render_screen_view(r, scene, target, mode=mode, general=general)
-        self.ctx.finish()
-        times = []
-        for _ in range(self.frames):
-            t0 = time.perf_counter()
-            render_screen_view(r, scene, target, mode=mode, general=general)
-            self.ctx.finish()
-            times.append(time.perf_counter() - t0)
-        return statistics.median(times) * 1000.0
+    def target(self, size: tuple[int, int], gbuffer: bool = False) -> RenderTarget:
+        """A render target of this size (one per size and kind, kept)."""
+        key = (size, gbuffer)
+        if key not in self._targets:
+            self._targets[key] = (RenderTarget(self.ctx, size, color_format="f4", attachments=3)
+                                  if gbuffer else RenderTarget(self.ctx, size))
+        return self._targets[key]
 
-    def truth(self, scene: Scene) -> GroundTruth:
-        """The exact image (cached per model pose, lights and shading)."""
+    def frame(self, scene: Scene, mode: str | None = None, general: bool = False,
+              size: tuple[int, int] | None = None) -> Callable[[], None]:
+        """One frame of the screen view (clear + model), the GPU finished."""
+        target = self.target(size or self.size)
+
+        def draw() -> None:
+            self.ctx.__enter__()  # other contexts (the app's) may have been made current since
+            render_screen_view(self.h.renderer, scene, target, mode=mode, general=general)
+            self.ctx.finish()
+        return draw
+
+    def measure(self, frames: dict[str, Callable[[], None]]) -> dict[str, Timing]:
+        """The frames timed in the same interleaved rounds (three untimed: compile, upload)."""
+        return interleaved(frames, self.rounds, warmup=3)
+
+    def truth(self, scene: Scene, size: tuple[int, int] | None = None) -> GroundTruth:
+        """The exact image (cached per model pose, lights, shading and size)."""
+        size = size or self.size
         key = (scene.model.shape, scene.model.orientation, repr(scene.lights),
-               scene.shading.specular)
+               scene.shading.specular, size)
         if key not in self._truth:
-            self._truth[key] = ground_truth(scene, self.size)
+            self._truth[key] = ground_truth(scene, size)
         return self._truth[key]
 
-    def error(self, scene: Scene) -> tuple[float, float, float, int, int]:
+    def error(self, scene: Scene, size: tuple[int, int] | None = None) -> tuple:
         """(mean, p99, max) in 1/255 over pixels both cover, silhouette mismatch, covered."""
-        gt = self.truth(scene)
+        size = size or self.size
+        gt = self.truth(scene, size)
         self.ctx.__enter__()
-        render_screen_view(self.h.renderer, scene, self.target)
-        image = self.target.read().astype(np.float64) / 255.0
-        render_screen_view(self.h.renderer, scene, self.gbuffer, mode="gbuffer")
-        mesh = self.gbuffer.read(0)[..., 3] != 0.0
-        both = mesh & gt.covered
+        target, gbuffer = self.target(size), self.target(size, gbuffer=True)
+        render_screen_view(self.h.renderer, scene, target)
+        image = target.read().astype(np.float64) / 255.0
+        render_screen_view(self.h.renderer, scene, gbuffer, mode="gbuffer")
+        covered = gbuffer.read(0)[..., 3] != 0.0
+        both = covered & gt.covered
         err = np.abs(image - gt.color).max(axis=2)[both] * 255.0
-        mismatch = int((mesh ^ gt.covered).sum())
+        mismatch = int((covered ^ gt.covered).sum())
         if not err.size:
             return float("nan"), float("nan"), float("nan"), mismatch, 0
         return (float(err.mean()), float(np.percentile(err, 99)), float(err.max()), mismatch,
                 int(both.sum()))
 
-    def row(self, shape: str, n: int, mode: str, lights: int = 1, specular: str = "blinn",
-            general: bool = False, with_error: bool = True) -> Row:
-        """Measure one configuration."""
-        scene = bench_scene(shape, n, mode, lights, specular)
-        ms = self.time_ms(scene, general=general)
-        floor = self.time_ms(scene, mode="constant")
-        err = self.error(scene) if with_error else (None,) * 5
-        tri = self.h.renderer.gpu_mesh(scene, flat=(mode == "flat")).mesh.triangle_count
-        return Row(shape, mode, tessellation_for(shape, n), lights, specular,
-                   "general" if general else "specialized", tri, ms, floor, *err)
+    def triangles(self, scene: Scene, mode: str) -> int:
+        """Triangles drawn (an exact surface: its proxy's)."""
+        r = self.h.renderer
+        return r.mesh_for(scene, r.key_for(scene, mode)).mesh.triangle_count
+
+    def row(self, scene: Scene, times: dict[str, Timing], name: str, general: bool = False,
+            with_error: bool = True, size: tuple[int, int] | None = None) -> Row:
+        """A row from timings measured together (``name`` and ``name + ' floor'``)."""
+        t, floor = times[name], times[f"{name} floor"]
+        mode = scene.shading.mode
+        err = self.error(scene, size) if with_error else (None,) * 5
+        return Row(scene.model.shape, mode, scene.model.surface_in(mode),
+                   tuple(scene.model.tessellation or ()), len(scene.enabled_lights()),
+                   scene.shading.specular, "general" if general else "specialized",
+                   self.triangles(scene, mode), t.ms, floor.ms, paired_ratio(t, floor), *err)
+
+    def with_floor(self, name: str, scene: Scene, general: bool = False,
+                   size: tuple[int, int] | None = None) -> dict[str, Callable[[], None]]:
+        """A configuration's frame and its floor's, to be timed together."""
+        return {name: self.frame(scene, general=general, size=size),
+                f"{name} floor": self.frame(scene, mode="constant", size=size)}
+
+
+# --- the parts ----------------------------------------------------------------------------------
+
+
+def front_rows(b: Bench, tess: tuple[int, ...]) -> list[Row]:
+    """Error against frame time: every mode and tessellation, and the exact surfaces."""
+    rows = []
+    for shape in ("torus", "sphere"):
+        for mode in MODES:
+            for n in tess:
+                scene = bench_scene(shape, n, mode)
+                rows.append(b.row(scene, b.measure(b.with_floor("x", scene)), "x"))
+        exact = bench_scene(shape, TUTOR_SEGMENTS, "phong", surface="exact")
+        rows.append(b.row(exact, b.measure(b.with_floor("x", exact)), "x"))
+    return rows
+
+
+def exact_table(b: Bench, sizes: tuple[tuple[int, int], ...]) -> list[dict]:
+    """The exact surface against the tutors' mesh and the finest mesh needed, per size.
+
+    The three (and their floors) in the same rounds: the ratios are the targets' terms.
+    """
+    out = []
+    for size in sizes:
+        for shape in ("torus", "sphere"):
+            fine = SHAPES[shape].fragment_default[0]
+            scenes = {"exact": bench_scene(shape, TUTOR_SEGMENTS, "phong", surface="exact"),
+                      "tutor mesh": bench_scene(shape, TUTOR_SEGMENTS, "phong"),
+                      "fine mesh": bench_scene(shape, fine, "phong")}
+            frames: dict[str, Callable[[], None]] = {}
+            for name, scene in scenes.items():
+                frames |= b.with_floor(name, scene, size=size)
+            times = b.measure(frames)
+            rows = {name: b.row(scene, times, name, size=size) for name, scene in scenes.items()}
+            out.append({
+                "size": size, "shape": shape, "rows": rows,
+                "rounding": rounding_floor(b.truth(scenes["exact"], size)),
+                "exact_over_tutor": paired_ratio(times["exact"], times["tutor mesh"]),
+                "fine_over_exact": paired_ratio(times["fine mesh"], times["exact"]),
+            })
+    return out
+
+
+#: The feature chains: each step adds one feature to the key of the step before.
+FEATURE_STEPS = ("1 directional light, no specular", "+ specular", "+ positional (w = 1)",
+                 "+ attenuation", "+ spot", "+ a second light", "+ two-sided",
+                 "+ local viewer", "+ emission", "general (every feature, uniforms decide)")
+
+
+def feature_chain(shape: str, surface: str, mode: str) -> list[Scene]:
+    """A scene per :data:`FEATURE_STEPS`, each with one feature more than the one before."""
+    scene = bench_scene(shape, 64, mode, surface=surface)
+    scene.material = dataclasses.replace(Material.from_preset("pewter"),
+                                         specular=(0.0, 0.0, 0.0, 1.0))
+    scene.lights = [Light(position=(-2.0, 2.0, 2.0, 0.0), specular=(1.0, 1.0, 1.0, 1.0))]
+    chain = [scene.copy()]
+    edits: list[Callable[[Scene], None]] = [
+        lambda s: setattr(s, "material", dataclasses.replace(
+            s.material, specular=Material.from_preset("pewter").specular)),
+        lambda s: s.lights.__setitem__(0, dataclasses.replace(
+            s.lights[0], position=(-2.0, 2.0, 2.0, 1.0))),
+        lambda s: s.lights.__setitem__(0, dataclasses.replace(
+            s.lights[0], attenuation=(1.0, 0.05, 0.01))),
+        lambda s: s.lights.__setitem__(0, dataclasses.replace(
+            s.lights[0], spot_cutoff=60.0, spot_exponent=4.0, spot_direction=(1.0, -1.0, -1.0))),
+        lambda s: s.lights.append(Light(position=(1.0, 0.5, 1.0, 0.0),
+                                        diffuse=(0.3, 0.3, 0.3, 1.0))),
+        lambda s: setattr(s, "light_model", dataclasses.replace(s.light_model, two_side=True)),
+        lambda s: setattr(s, "light_model", dataclasses.replace(s.light_model,
+                                                                 local_viewer=True)),
+        lambda s: setattr(s, "material", dataclasses.replace(
+            s.material, emission=(0.05, 0.02, 0.0, 1.0))),
+    ]
+    for edit in edits:
+        edit(scene)
+        chain.append(scene.copy())
+    return chain
+
+
+def feature_table(b: Bench) -> list[dict]:
+    """Skipping what a scene does not need: each step of a chain against the step before.
+
+    The chain's keys and a second copy of its first (the same key twice: how far this run's
+    noise moves a ratio that is 1) in one set of interleaved rounds.
+    """
+    out = []
+    for shape, surface, mode in (("torus", "mesh", "phong"), ("torus", "mesh", "gouraud"),
+                                 ("sphere", "exact", "phong")):
+        chain = feature_chain(shape, surface, mode)
+        frames = {step: b.frame(scene) for step, scene in zip(FEATURE_STEPS, chain)}
+        frames[FEATURE_STEPS[-1]] = b.frame(chain[-1], general=True)
+        frames["same key again"] = b.frame(chain[0])
+        times = b.measure(frames)
+        noise = abs(paired_ratio(times["same key again"], times[FEATURE_STEPS[0]]) - 1.0)
+        steps = []
+        for k, step in enumerate(FEATURE_STEPS):
+            general = k == len(FEATURE_STEPS) - 1  # the last step: the last scene, general
+            key = b.h.renderer.key_for(chain[min(k, len(chain) - 1)], general=general)
+            ratio = paired_ratio(times[step], times[FEATURE_STEPS[k - 1]]) if k else None
+            steps.append({"step": step, "key": key.describe(), "ms": times[step].ms,
+                          "over_previous": ratio})
+        out.append({"shape": shape, "surface": surface, "mode": mode, "steps": steps,
+                    "noise": noise})
+    return out
+
+
+def lights_table(b: Bench, quick: bool) -> tuple[list[Row], list[tuple[Row, float]]]:
+    """Lights, specular model, specialized against general (torus 64x64)."""
+    rows, speedups = [], []
+    for lights in (1, 3, 8):
+        for specular in ("blinn", "phong"):
+            if quick and (specular == "phong" or lights == 3):
+                continue
+            for mode in ("gouraud", "phong"):
+                scene = bench_scene("torus", 64, mode, lights, specular)
+                frames = b.with_floor("s", scene) | {"g": b.frame(scene, general=True)}
+                times = b.measure(frames)
+                times["g floor"] = times["s floor"]
+                spec = b.row(scene, times, "s", with_error=lights == 1)
+                gen = b.row(scene, times, "g", general=True, with_error=False)
+                rows += [spec, gen]
+                speedups.append((spec, paired_ratio(times["g"], times["s"])))
+    return rows, speedups
+
+
+def one_directional_speedup(b: Bench, n: int = 64) -> dict:
+    """Specialized against general on a one-directional-light scene, at 1280x720.
+
+    Specialization removes per-fragment work, so it is measured where fragments dominate: a
+    full-size view of the tutor's torus (64x64) lit by one directional light.
+    """
+    out = {}
+    for mode in ("phong", "gouraud"):
+        scene = bench_scene("torus", n, mode)
+        scene.lights = [Light(position=(-2.0, 2.0, 2.0, 0.0))]
+        times = b.measure({"s": b.frame(scene, size=ONE_LIGHT_SIZE),
+                           "g": b.frame(scene, general=True, size=ONE_LIGHT_SIZE),
+                           "f": b.frame(scene, mode="constant", size=ONE_LIGHT_SIZE)})
+        out[mode] = {"specialized_ms": times["s"].ms, "general_ms": times["g"].ms,
+                     "floor_ms": times["f"].ms, "speedup": paired_ratio(times["g"], times["s"])}
+    return out
 
 
 def core_cost(points: int = 200_000) -> list[dict]:
@@ -195,44 +385,41 @@ def core_cost(points: int = 200_000) -> list[dict]:
     return out
 
 
-def app_frame_times(frames: int) -> list[dict]:
-    """The whole app window at 1280x720, per demo: dragging (views redrawn) and UI only."""
-    from pv112demo.cli import headless_app
-    from pv112demo.ui.app import SETTLE_FRAMES
-
-    out = []
-    for demo in ("material", "position"):
-        app = headless_app(["--demo", demo], (1280, 720))
-        try:
-            for _ in range(SETTLE_FRAMES):
-                app.render_frame()
-            result = {"demo": demo}
-            for what in ("drag", "ui"):
-                times = []
-                for k in range(frames):
-                    if what == "drag":
-                        app.state.rotate_model(2.0, 0.5 * (k % 3 - 1))
-                    else:
-                        app.on_mouse_position_event(400 + k % 7, 300, 1, 0)
-                    t0 = time.perf_counter()
-                    app.render_frame()
-                    app.ctx.finish()
-                    times.append(time.perf_counter() - t0)
-                result[f"{what}_ms"] = statistics.median(times) * 1000.0
-            result["renderer"] = app.ctx.info["GL_RENDERER"]
-            out.append(result)
-        finally:
-            app.close()
-            app.wnd.destroy()
-    return out
+def choose(rows: list[Row], shape: str, limit: float = 1.0) -> tuple[Row | None, Row | None]:
+    """The cheapest mesh (phong) within ``limit`` (1/255) max error, and the exact row."""
+    ok = [r for r in rows if r.shape == shape and r.mode == "phong" and r.surface == "mesh"
+          and r.max is not None and r.max <= limit]
+    exact = next((r for r in rows if r.shape == shape and r.surface == "exact"), None)
+    return (min(ok, key=lambda r: r.tessellation[0]) if ok else None), exact
 
 
-def choose_tessellation(rows: list[Row], shape: str, mode: str = "phong",
-                        limit: float = 1.0) -> Row | None:
-    """The cheapest tessellation whose max error is within ``limit`` (1/255 units)."""
-    ok = [r for r in rows if r.shape == shape and r.mode == mode and r.program == "specialized"
-          and r.lights == 1 and r.specular == "blinn" and r.max is not None and r.max <= limit]
-    return min(ok, key=lambda r: r.tessellation[0]) if ok else None
+def exact_wins(mesh: Row | None, exact: Row | None, limit: float = 1.0) -> bool:
+    """Whether the exact surface is within ``limit`` and faster than the mesh that is."""
+    return (exact is not None and exact.max is not None and exact.max <= limit
+            and (mesh is None or exact.ms < mesh.ms))
+
+
+# --- the report ---------------------------------------------------------------------------------
+
+NOTES = Path(__file__).resolve().parent / "data" / "bench_notes.md"
+
+
+@functools.cache
+def _notes() -> dict[str, str]:
+    sections: dict[str, list[str]] = {}
+    name = None
+    for line in NOTES.read_text("utf-8").splitlines():
+        if line.startswith("## "):
+            name = line[3:].strip()
+            sections[name] = []
+        elif name is not None and line.strip():
+            sections[name].append(line.strip())
+    return {k: " ".join(v) for k, v in sections.items()}
+
+
+def note(name: str, **values: object) -> str:
+    """The paragraph of ``data/bench_notes.md`` under ``## name``, placeholders filled."""
+    return _notes()[name].format(**values)
 
 
 def _fmt(v: float | None, digits: int = 2) -> str:
@@ -245,221 +432,348 @@ def table(rows: list[Row]) -> str:
             "x floor | mean | p99 | max | silhouette px |")
     lines = [head, "|" + "---|" * 13]
     for r in rows:
-        tess = "x".join(map(str, r.tessellation))
-        lines.append(f"| {r.shape} | {r.mode} | {tess} | {r.triangles} | {r.lights} | "
+        lines.append(f"| {r.shape} | {r.mode} | {r.label} | {r.triangles} | {r.lights} | "
                      f"{r.specular} | {r.program} | {r.ms:.2f} | {r.ratio:.2f} | "
                      f"{_fmt(r.mean)} | {_fmt(r.p99)} | {_fmt(r.max)} | "
                      f"{'-' if r.silhouette is None else r.silhouette} |")
     return "\n".join(lines)
 
 
-def plot(rows: list[Row], path: Path) -> bool:
-    """Error against frame time, a curve per shading mode (one panel per shape)."""
-    try:
-        import matplotlib
+def _series(rows: list[Row], shape: str) -> list[tuple[str, list[Row]]]:
+    series = []
+    for mode in MODES:
+        pts = sorted((r for r in rows if r.shape == shape and r.mode == mode
+                      and r.surface == "mesh" and r.lights == 1 and r.specular == "blinn"
+                      and r.program == "specialized" and r.max is not None),
+                     key=lambda r: r.tessellation[0])
+        if pts:
+            series.append((mode, pts))
+    exact = [r for r in rows if r.shape == shape and r.surface == "exact" and r.max is not None]
+    if exact:
+        series.append(("exact (phong)", exact))
+    return series
 
-        matplotlib.use("Agg")
+
+def plot(rows: list[Row], path: Path) -> bool:
+    """Error against frame time, saved to ``path``; False without matplotlib."""
+    try:
         import matplotlib.pyplot as plt
     except ImportError:
         return False
-    shapes = sorted({r.shape for r in rows})
-    fig, axes = plt.subplots(1, len(shapes), figsize=(6 * len(shapes), 4.5), squeeze=False)
-    for ax, shape in zip(axes[0], shapes):
-        for mode in MODES:
-            pts = sorted((r for r in rows if r.shape == shape and r.mode == mode
-                          and r.lights == 1 and r.specular == "blinn"
-                          and r.program == "specialized" and r.max is not None),
-                         key=lambda r: r.tessellation[0])
-            if not pts:
-                continue
-            ax.plot([r.ms for r in pts], [r.p99 for r in pts], "o-", label=f"{mode} (p99)")
-            ax.plot([r.ms for r in pts], [r.max for r in pts], "x:", alpha=0.6,
-                    label=f"{mode} (max)")
-            for r in pts:
-                ax.annotate(str(r.tessellation[0]), (r.ms, r.p99), fontsize=7,
-                            textcoords="offset points", xytext=(3, 3))
-        ax.axhline(1.0, color="grey", lw=0.8, ls="--")
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel("frame time, ms (median)")
-        ax.set_ylabel("error vs exact surface, 1/255")
-        ax.set_title(f"{shape}: error against time (labels: segments)")
-        ax.legend(fontsize=7)
-    fig.tight_layout()
+    fig = figure(rows)
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return True
 
 
-def run(quick: bool, size: tuple[int, int], frames: int, out_dir: Path,
-        write: bool = True) -> dict:
-    """Run the benchmark; returns everything measured (and writes the report)."""
-    started = time.perf_counter()
-    b = Bench(size, frames)
-    tess = QUICK_TESSELLATION if quick else FULL_TESSELLATION
-    rows: list[Row] = []
-    for shape in ("torus", "sphere"):
-        for mode in MODES:
-            for n in tess:
-                rows.append(b.row(shape, n, mode))
-    mid = 64
-    extra: list[Row] = []
-    for lights in (1, 3, 8):
-        for specular in ("blinn", "phong"):
-            for general in (False, True):
-                for mode in ("gouraud", "phong"):
-                    if quick and (specular == "phong" or lights == 3):
-                        continue
-                    extra.append(b.row("torus", mid, mode, lights, specular, general,
-                                       with_error=(lights == 1 and not general)))
-    result = {
-        "date": datetime.date.today().isoformat(),
-        "renderer": b.renderer_name,
-        "machine": f"{platform.machine()}, {platform.processor() or platform.platform()}",
-        "python": platform.python_version(),
-        "size": size, "frames": frames, "quick": quick,
-        "rows": [dataclasses.asdict(r) | {"ratio": r.ratio} for r in rows + extra],
-        "core": core_cost(50_000 if quick else 200_000),
-    }
-    chosen = {shape: choose_tessellation(rows, shape) for shape in ("torus", "sphere")}
-    result["chosen"] = {k: (None if v is None else dataclasses.asdict(v))
-                        for k, v in chosen.items()}
-    speedups = []
-    for r in extra:
-        if r.program == "specialized":
-            g = next(x for x in extra if x.program == "general" and x.mode == r.mode
-                     and x.lights == r.lights and x.specular == r.specular)
-            speedups.append((r, g.ms / r.ms))
-    result["one_directional_light"] = _one_directional_speedup(b, mid)
-    result["app"] = app_frame_times(max(10, frames))  # last: it makes its own contexts
-    result["seconds"] = time.perf_counter() - started
-    report = render_report(result, rows, extra, speedups, chosen)
-    print(report)
-    if write:
-        out_dir.mkdir(parents=True, exist_ok=True)
-        (out_dir / "BENCHMARKS.md").write_text(report + "\n")
-        (out_dir / "bench_results.json").write_text(json.dumps(result, indent=1, default=str))
-        if plot(rows, out_dir / "bench_front.png"):
-            print(f"\nwrote {out_dir / 'BENCHMARKS.md'} and {out_dir / 'bench_front.png'}")
-        else:
-            print("\nmatplotlib is not installed: no plot (pip install -e '.[bench]')")
-    return result
+def figure(rows: list[Row]):
+    """Error against frame time: a curve per shading mode, the exact surface apart.
 
-
-ONE_LIGHT_SIZE = (1280, 720)
-
-
-def _one_directional_speedup(b: Bench, n: int) -> dict:
-    """Specialized against general on a one-directional-light scene, at 1280x720.
-
-    Specialization removes per-fragment work, so it is measured where fragments dominate: a
-    full-size view of the tutor's torus (64x64) lit by one directional light.
+    The tick labels never overlap, whatever range a run spans (:func:`label_overlaps`).
     """
-    out = {}
-    target = RenderTarget(b.ctx, ONE_LIGHT_SIZE)
-    try:
-        for mode in ("phong", "gouraud"):
-            scene = bench_scene("torus", n, mode)
-            scene.lights = [Light(position=(-2.0, 2.0, 2.0, 0.0))]
-            spec = b.time_ms(scene, target=target)
-            gen = b.time_ms(scene, general=True, target=target)
-            floor = b.time_ms(scene, mode="constant", target=target)
-            out[mode] = {"specialized_ms": spec, "general_ms": gen, "floor_ms": floor,
-                         "speedup": gen / spec}
-    finally:
-        target.release()
-    return out
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter, NullLocator
+
+    shapes = sorted({r.shape for r in rows})
+    fig, axes = plt.subplots(1, len(shapes), figsize=(6.5 * len(shapes), 5.0), squeeze=False)
+    for ax, shape in zip(axes[0], shapes):
+        for name, pts in _series(rows, shape):
+            exact = name.startswith("exact")
+            style = dict(marker="*", markersize=13, ls="none") if exact else dict(marker="o")
+            line = ax.plot([r.ms for r in pts], [r.p99 for r in pts], label=f"{name} (p99)",
+                           **style)[0]
+            ax.plot([r.ms for r in pts], [r.max for r in pts], ls="none" if exact else ":",
+                    marker="x", alpha=0.7, color=line.get_color(), label=f"{name} (max)")
+            for r in pts:
+                ax.annotate(r.label, (r.ms, r.p99), fontsize=7, textcoords="offset points",
+                            xytext=(4, 4))
+        ax.axhline(1.0, color="grey", lw=0.8, ls="--")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        for axis in (ax.xaxis, ax.yaxis):
+            # Decades and 2, 5 between: a few labels, whatever range a run spans.
+            axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+            axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+            axis.set_minor_locator(NullLocator())
+            axis.set_minor_formatter(NullFormatter())
+        ax.set_xlabel("frame time, ms (median)")
+        ax.set_ylabel("error vs exact surface, 1/255")
+        ax.set_title(f"{shape}: error against time (labels: segments)")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    thin_overlapping_labels(fig)
+    return fig
 
 
-def render_report(result: dict, rows: list[Row], extra: list[Row], speedups: list,
-                  chosen: dict) -> str:
+def thin_overlapping_labels(fig) -> None:
+    """Hide every other tick label of an axis while any two of its labels overlap."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    for ax in fig.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            step = 1
+            while True:
+                labels = [t for t in axis.get_ticklabels() if t.get_visible() and t.get_text()]
+                boxes = [t.get_window_extent(renderer) for t in labels]
+                if not any(a.overlaps(b) for a, b in zip(boxes, boxes[1:])):
+                    break
+                step *= 2
+                for k, t in enumerate(axis.get_ticklabels()):
+                    t.set_visible(k % step == 0)
+
+
+def label_overlaps(fig) -> int:
+    """How many neighbouring tick labels overlap in a figure (tests)."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    count = 0
+    for ax in fig.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            boxes = [t.get_window_extent(renderer) for t in axis.get_ticklabels()
+                     if t.get_visible() and t.get_text()]
+            count += sum(a.overlaps(b) for a, b in zip(boxes, boxes[1:]))
+    return count
+
+
+def _ratio_mark(ratio: float | None, noise: float) -> str:
+    if ratio is None:
+        return ""
+    if ratio >= 1.0:
+        return "yes"
+    return "within noise" if ratio >= 1.0 - max(noise, 0.01) * 2 else "**no**"
+
+
+def render_report(result: dict) -> str:
     """BENCHMARKS.md."""
     w, h = result["size"]
+    rows = [Row(**r) for r in result.get("rows", [])]
     lines = [
         "# Benchmarks",
         "",
         f"Measured {result['date']} with `python -m pv112demo.bench"
         f"{' --quick' if result['quick'] else ''}` on **{result['renderer']}** "
-        f"({result['machine']}, Python {result['python']}); views {w}x{h}, each time the "
-        f"median of {result['frames']} frames with the GPU finished (`ctx.finish()`); "
-        f"{result['seconds']:.0f} s in all. Errors are in 1/255 against the exact surface "
-        "(ray-cast sphere or torus, float64, lit by the core) over the pixels both cover; "
-        "*silhouette px* counts pixels that only one of them covers. *x floor*: the frame "
-        "time over the same geometry drawn in one constant colour. The machine is shared and "
-        "noisy: compare ratios within one run, not absolute times across runs.",
-        "",
-        "## Error against frame time (1 positional light, Blinn, specialized programs)",
-        "",
-        "![error against frame time](bench_front.png)",
-        "",
-        table(rows),
-        "",
-        "## Lights, specular model, specialized against general (torus 64x64)",
-        "",
-        table(extra),
-        "",
+        f"({result['machine']}, Python {result['python']}); views {w}x{h} unless said; "
+        f"{result['seconds']:.0f} s in all. " + note("method", rounds=result["rounds"]),
     ]
-    if speedups:
-        lines += ["| mode | lights | specular | general / specialized |", "|---|---|---|---|"]
-        for r, s in speedups:
-            lines.append(f"| {r.mode} | {r.lights} | {r.specular} | {s:.2f}x |")
-        lines.append("")
+    if "front" in result:
+        lines += ["", "## Error against frame time (1 positional light, Blinn, specialized "
+                  "programs)", "", "![error against frame time](bench_front.png)", "",
+                  table(rows)]
+    if "exact" in result:
+        lines += exact_report(result["exact"])
+    if "features" in result:
+        lines += feature_report(result["features"])
+    if "lights" in result:
+        lines += lights_report(result)
+    if "core" in result:
+        lines += ["", "## The CPU core (numpy), per million points", "",
+                  "| lights | float64 ms | float32 ms | max diff (1/255) | mean diff (1/255) |",
+                  "|---|---|---|---|---|"]
+        for c in result["core"]:
+            lines.append(f"| {c['lights']} | {c['float64_ms_per_million']:.0f} | "
+                         f"{c['float32_ms_per_million']:.0f} | {c['max_diff_255']:.4f} | "
+                         f"{c['mean_diff_255']:.5f} |")
+    if "window" in result:
+        lines += window_report(result["window"])
+    if "front" in result:
+        lines += uses_report(rows)
+    return "\n".join(lines)
+
+
+def exact_report(entries: list[dict]) -> list[str]:
+    """The exact surface against meshes, per size, with the targets."""
+    lines = ["", "## Exact surfaces against meshes (phong, 1 positional light)", "",
+             note("exact"), "",
+             "| size | shape | surface | triangles | ms | x floor | mean | p99 | max | "
+             "silhouette px | rounding mean / max |", "|" + "---|" * 11]
+    verdicts = []
+    for e in entries:
+        size = "x".join(map(str, e["size"]))
+        rmean, rmax = e["rounding"]
+        for name, r in e["rows"].items():
+            surface = "exact" if name == "exact" else f"mesh {r.label}"
+            lines.append(f"| {size} | {e['shape']} | {surface} | {r.triangles} | {r.ms:.2f} | "
+                         f"{r.ratio:.2f} | {_fmt(r.mean)} | {_fmt(r.p99)} | {_fmt(r.max)} | "
+                         f"{r.silhouette} | {rmean:.2f} / {rmax:.2f} |")
+        ex = e["rows"]["exact"]
+        error_ok = ex.max is not None and ex.max <= 1.0 and abs(ex.mean - rmean) <= 0.05
+        over = e["exact_over_tutor"]
+        time_verdict = "met" if over <= 1.5 else f"**missed** by {over - 1.5:.2f}"
+        verdicts.append(
+            f"- {e['shape']} {size}: exact max {ex.max:.2f}, mean {ex.mean:.3f} (rounding "
+            f"{rmean:.3f}): {'met' if error_ok else '**missed**'}; time {over:.2f}x the 28x28 "
+            f"mesh: {time_verdict}; the {e['rows']['fine mesh'].label} mesh takes "
+            f"{e['fine_over_exact']:.2f}x the exact surface's time.")
+    return lines + [""] + verdicts
+
+
+def feature_report(entries: list[dict]) -> list[str]:
+    """Each feature chain: a key with fewer features is not slower than one with more."""
+    lines = ["", "## Skip what a scene does not need", "",
+             note("features")]
+    for e in entries:
+        lines += ["", f"### {e['shape']} {e['surface']}, {e['mode']} (A/A noise "
+                  f"{100 * e['noise']:.1f}%)", "",
+                  "| step | key | ms | x previous | fewer <= more |", "|---|---|---|---|---|"]
+        for s in e["steps"]:
+            lines.append(f"| {s['step']} | {s['key']} | {s['ms']:.2f} | "
+                         f"{_fmt(s['over_previous'])} | "
+                         f"{_ratio_mark(s['over_previous'], e['noise'])} |")
+    return lines
+
+
+def lights_report(result: dict) -> list[str]:
+    """Lights, specular models, general against specialized."""
+    rows = [Row(**r) for r in result["lights"]["rows"]]
+    lines = ["", "## Lights, specular model, specialized against general (torus 64x64)", "",
+             table(rows), "", "| mode | lights | specular | general / specialized |",
+             "|---|---|---|---|"]
+    for (mode, lights, specular), s in result["lights"]["speedups"]:
+        lines.append(f"| {mode} | {lights} | {specular} | {s:.2f}x |")
     one = result["one_directional_light"]
-    lines += ["### One directional light, 1280x720 (the target: specialized at least 1.3x "
-              "faster)", "",
-              "| mode | specialized ms | general ms | floor ms | speedup |",
+    lines += ["", "### One directional light, 1280x720 (the target: specialized at least 1.3x "
+              "faster)", "", "| mode | specialized ms | general ms | floor ms | speedup |",
               "|---|---|---|---|---|"]
     for mode, v in one.items():
         lines.append(f"| {mode} | {v['specialized_ms']:.2f} | {v['general_ms']:.2f} | "
                      f"{v['floor_ms']:.2f} | {v['speedup']:.2f}x |")
-    lines += ["", "## The CPU core (numpy), per million points", "",
-              "| lights | float64 ms | float32 ms | max diff (1/255) | mean diff (1/255) |",
-              "|---|---|---|---|---|"]
-    for c in result["core"]:
-        lines.append(f"| {c['lights']} | {c['float64_ms_per_million']:.0f} | "
-                     f"{c['float32_ms_per_million']:.0f} | {c['max_diff_255']:.4f} | "
-                     f"{c['mean_diff_255']:.5f} |")
-    lines += ["", "## The whole app window, 1280x720", "",
-              "*drag*: the scene changes every frame (a slider or a rotation: both views are "
-              "re-rendered and the UI drawn); *UI*: the mouse moves over the window (ImGui "
-              "only: the views are not re-rendered). An idle window draws no frames at all.",
-              "", "| demo | drag ms | drag fps | UI ms | UI fps |", "|---|---|---|---|---|"]
-    for a in result["app"]:
-        lines.append(f"| {a['demo']} | {a['drag_ms']:.2f} | {1000 / a['drag_ms']:.0f} | "
-                     f"{a['ui_ms']:.2f} | {1000 / a['ui_ms']:.0f} |")
-    lines += ["", "## What the app uses", ""]
-    for shape, row in chosen.items():
-        if row is None:
-            lines.append(f"- {shape}: no tessellation here reached max error <= 1/255 "
-                         "per fragment.")
-            continue
-        lines.append(f"- {shape}, per fragment (phong): {'x'.join(map(str, row.tessellation))}"
-                     f" is the coarsest with max error <= 1/255 (max {row.max:.2f}, p99 "
-                     f"{row.p99:.2f}, {row.ms:.2f} ms, {row.ratio:.2f}x floor).")
-    lines += ["",
-              "The demos keep the tutors' look (Gouraud, torus 28x28). A model whose scene "
-              "leaves its tessellation out gets, with per-fragment (phong) shading, the "
-              "`fragment_default` of `pv112demo.scene.SHAPES`, chosen from this table "
-              "(flat and toon keep the coarse default: facets and bands are their point)."]
-    for shape, row in chosen.items():
-        used = SHAPES[shape].fragment_default
-        if row is not None and tuple(row.tessellation) != used:
-            lines.append(f"\n**Note**: this run's choice for the {shape} "
-                         f"({'x'.join(map(str, row.tessellation))}) differs from "
-                         f"`SHAPES['{shape}'].fragment_default` ({used}).")
-    return "\n".join(lines)
+    return lines
+
+
+def window_report(entries: list[dict]) -> list[str]:
+    """The whole window: UI-only and drag frames against the floor, with the breakdown."""
+    lines = ["", "## The whole app window", "",
+             note("window"), "",
+             "| demo | window | UI scale | floor ms | UI ms | UI / floor | views ms | drag ms | "
+             "drag / (UI + views) | UI repaints | drag repaints |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for a in entries:
+        size = "x".join(map(str, a["size"]))
+        lines.append(f"| {a['demo']} | {size} | {a['ui_scale']:g} | {a['floor_ms']:.2f} | "
+                     f"{a['ui_ms']:.2f} | {a['ui_over_floor']:.2f}x | {a['views_ms']:.2f} | "
+                     f"{a['drag_ms']:.2f} | {a['drag_over_budget']:.2f}x | "
+                     f"{100 * a['damage_fraction']['ui']:.0f}% | "
+                     f"{100 * a['damage_fraction']['drag']:.0f}% |")
+    lines += ["", note("breakdown"),
+              "", "| demo | window | frame | views | ImGui vertex build | ImGui draw | "
+              "present | total |", "|---|---|---|---|---|---|---|---|"]
+    for a in entries:
+        size = "x".join(map(str, a["size"]))
+        for what in ("ui", "drag"):
+            p = a["phases_ms"][what]
+            lines.append(f"| {a['demo']} | {size} @{a['ui_scale']:g} | {what} | "
+                         f"{p['views']:.2f} | {p['build']:.2f} | {p['draw']:.2f} | "
+                         f"{p['present']:.2f} | {p['total']:.2f} |")
+    return lines
+
+
+def uses_report(rows: list[Row]) -> list[str]:
+    """What the app uses, from this run's front."""
+    lines = ["", "## What the app uses", ""]
+    for shape in ("torus", "sphere"):
+        mesh, exact = choose(rows, shape)
+        if mesh is not None:
+            lines.append(f"- {shape}, per fragment (phong): the {mesh.label} mesh is the "
+                         f"coarsest with max error <= 1/255 (max {mesh.max:.2f}, {mesh.ms:.2f} "
+                         "ms).")
+        else:
+            lines.append(f"- {shape}: no mesh here reached max error <= 1/255 per fragment.")
+        if exact is not None:
+            verdict = "wins" if exact_wins(mesh, exact) else "does not win"
+            lines.append(f"  The exact surface (max {_fmt(exact.max)}, {exact.ms:.2f} ms) "
+                         f"{verdict}.")
+    lines += ["", note("uses")]
+    for shape in ("torus", "sphere"):
+        mesh, exact = choose(rows, shape)
+        want = "exact" if exact_wins(mesh, exact) else "mesh"
+        if want != SHAPES[shape].fragment_surface:
+            lines.append(f"\n**Note**: this run's choice for the {shape} ({want}) differs from "
+                         f"`SHAPES['{shape}'].fragment_surface` "
+                         f"({SHAPES[shape].fragment_surface}).")
+        if mesh is not None and tuple(mesh.tessellation) != SHAPES[shape].fragment_default:
+            lines.append(f"\n**Note**: this run's coarsest mesh within 1/255 for the {shape} "
+                         f"({mesh.label}) differs from `SHAPES['{shape}'].fragment_default` "
+                         f"({SHAPES[shape].fragment_default}).")
+    return lines
+
+
+# --- running ------------------------------------------------------------------------------------
+
+
+def run(quick: bool, size: tuple[int, int], rounds: int, out_dir: Path,
+        parts: tuple[str, ...] = PARTS, write: bool = True) -> dict:
+    """Run the benchmark's parts; returns everything measured (and writes the report)."""
+    started = time.perf_counter()
+    b = Bench(size, rounds)
+    result: dict = {
+        "date": datetime.date.today().isoformat(), "renderer": b.renderer_name,
+        "machine": f"{platform.machine()}, {platform.processor() or platform.platform()}",
+        "python": platform.python_version(), "size": size, "rounds": rounds, "quick": quick,
+    }
+    rows: list[Row] = []
+    if "front" in parts:
+        rows = front_rows(b, QUICK_TESSELLATION if quick else FULL_TESSELLATION)
+        result["front"] = True
+        result["rows"] = [dataclasses.asdict(r) for r in rows]
+    if "exact" in parts:
+        exact = exact_table(b, EXACT_SIZES[:1] if quick else EXACT_SIZES)
+        result["exact"] = exact
+    if "features" in parts:
+        result["features"] = feature_table(b)
+    if "lights" in parts:
+        lights, speedups = lights_table(b, quick)
+        result["lights"] = {"rows": [dataclasses.asdict(r) for r in lights],
+                            "speedups": [((r.mode, r.lights, r.specular), s)
+                                         for r, s in speedups]}
+        result["one_directional_light"] = one_directional_speedup(b)
+    if "core" in parts:
+        result["core"] = core_cost(50_000 if quick else 200_000)
+    if "window" in parts:
+        from pv112demo.bench_window import window_frames
+
+        # Last: it makes its own contexts.
+        result["window"] = [w.as_dict() for w in window_frames(max(3, rounds // 2))]
+    result["seconds"] = time.perf_counter() - started
+    report = render_report(result)
+    print(report)
+    if write:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        (out_dir / "BENCHMARKS.md").write_text(report + "\n")
+        (out_dir / "bench_results.json").write_text(
+            json.dumps(result, indent=1, default=_json_default))
+        if rows and plot(rows, out_dir / "bench_front.png"):
+            print(f"\nwrote {out_dir / 'BENCHMARKS.md'} and {out_dir / 'bench_front.png'}")
+        elif rows:
+            print("\nmatplotlib is not installed: no plot (pip install -e '.[bench]')")
+        else:
+            print(f"\nwrote {out_dir / 'BENCHMARKS.md'}")
+    return result
+
+
+def _json_default(value):
+    if isinstance(value, Row):
+        return dataclasses.asdict(value)
+    return str(value)
 
 
 def main(argv: list[str] | None = None) -> int:
     """Command line."""
     parser = argparse.ArgumentParser(prog="python -m pv112demo.bench", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--quick", action="store_true", help="fewer configurations (< 1 min)")
+    parser.add_argument("--quick", action="store_true",
+                        help="fewer configurations, written to bench-quick/ (git-ignored)")
+    parser.add_argument("--only", action="append", choices=PARTS, metavar="PART",
+                        help=f"run only this part (repeatable): {', '.join(PARTS)}")
     parser.add_argument("--size", default=None, help="view size WxH (default 640x480; "
                         "quick 320x240)")
-    parser.add_argument("--frames", type=int, default=None, help="frames per timing")
-    parser.add_argument("--output", type=Path, default=ROOT,
-                        help="where BENCHMARKS.md and bench_front.png go (default: the repo)")
+    parser.add_argument("--rounds", "--frames", type=int, default=None, dest="rounds",
+                        help="interleaved rounds per measurement (default 40; quick 10)")
+    parser.add_argument("--output", type=Path, default=None,
+                        help="where the report goes (default: the repository for a full run, "
+                        "bench-quick/ for --quick)")
     args = parser.parse_args(argv)
     try:
         size_text = args.size or ("320x240" if args.quick else "640x480")
@@ -469,11 +783,19 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError:
         print(f"bench: --size {args.size}: expected WxH, each 16..4096", file=sys.stderr)
         return 2
-    frames = args.frames or (10 if args.quick else 40)
-    if frames < 1:
-        print("bench: --frames must be at least 1", file=sys.stderr)
+    rounds = args.rounds or (10 if args.quick else 40)
+    if rounds < 1:
+        print("bench: --rounds must be at least 1", file=sys.stderr)
         return 2
-    run(args.quick, (w, h), frames, args.output)
+    parts = tuple(args.only) if args.only else PARTS
+    partial = args.quick or args.only is not None
+    out = args.output or (QUICK_OUTPUT if partial else ROOT)
+    if partial and out.resolve() == ROOT.resolve():
+        print(f"bench: --output {out}: a quick or partial run never rewrites the committed "
+              f"{', '.join(RESULT_FILES)} (only a full run does); give another folder",
+              file=sys.stderr)
+        return 2
+    run(args.quick, (w, h), rounds, out, parts)
     return 0
 
 

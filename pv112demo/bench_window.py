@@ -26,7 +26,7 @@ from dataclasses import dataclass
 from imgui_bundle import imgui
 
 from pv112demo.gpu.views import render_screen_view
-from pv112demo.timing import Timing, interleaved, ratio
+from pv112demo.timing import Timing, interleaved, paired_ratio
 from pv112demo.ui.app import SETTLE_FRAMES, FramePhases, TutorApp
 from pv112demo.ui.canvas import CLEAR_COLOR
 
@@ -49,14 +49,16 @@ class WindowResult:
 
     @property
     def ui_over_floor(self) -> float:
-        """A UI-only frame over the floor (the target: at most 1.5)."""
-        return ratio(self.times["ui"], self.times["floor"])
+        """A UI-only frame over the floor, median per round (the target: at most 1.5)."""
+        return paired_ratio(self.times["ui"], self.times["floor"])
 
     @property
     def drag_over_budget(self) -> float:
-        """A drag frame over (a UI-only frame + the views' own render times): at most 1."""
-        budget = self.times["ui"].ms + self.times["views"].ms
-        return self.times["drag"].ms / budget if budget > 0 else float("nan")
+        """A drag frame over (a UI-only frame + the views' own render times), per round."""
+        t = self.times
+        ratios = [d / (u + v) for d, u, v in zip(t["drag"].samples, t["ui"].samples,
+                                                 t["views"].samples) if u + v > 0]
+        return statistics.median(ratios) if ratios else float("nan")
 
     def as_dict(self) -> dict:
         """For bench_results.json."""

@@ -62,3 +62,13 @@ def interleaved(functions: Mapping[str, Callable[[], object]], rounds: int,
 def ratio(a: Timing, b: Timing) -> float:
     """Median of ``a`` over median of ``b`` (both from the same rounds)."""
     return a.ms / b.ms if b.ms > 0 else float("nan")
+
+
+def paired_ratio(a: Timing, b: Timing) -> float:
+    """The median over rounds of ``a``'s time over ``b``'s in the same round.
+
+    Each round's two frames ran a few milliseconds apart, under the same load: their ratio
+    cancels what a slow stretch of the run does to both.
+    """
+    ratios = [x / y for x, y in zip(a.samples, b.samples) if y > 0]
+    return statistics.median(ratios) if ratios else float("nan")

@@ -22,25 +22,12 @@ from gpucheck import compare_with_core, gbuffer, near_discontinuity
 from scenegen import random_scene
 
 from pv112demo import groundtruth
+from pv112demo import scene as scenes
 from pv112demo.exact import EXACT_SHAPES, proxy_mesh
 from pv112demo.gpu import renderer as renderer_module
 from pv112demo.gpu.programs import defines, feature_key
 from pv112demo.groundtruth import ground_truth
-from pv112demo.scene import (
-    SHADING_MODES,
-    SHAPES,
-    Camera,
-    Light,
-    LightModel,
-    Material,
-    Model,
-    Scene,
-    SceneError,
-    Shading,
-    dumps_scene,
-    loads_scene,
-    validate_scene,
-)
+from pv112demo.scene import Camera, Light, LightModel, Material, Model, Scene, Shading
 from pv112demo.shading import shade
 from pv112demo.transforms import quaternion_matrix
 
@@ -285,7 +272,7 @@ def test_the_world_view_draws_the_exact_surface(headless, monkeypatch):
 
 def test_gouraud_and_flat_keep_the_mesh_and_the_key_says_exact():
     scene = exact_scene("torus")
-    for mode in SHADING_MODES:
+    for mode in scenes.SHADING_MODES:
         key = feature_key(dataclasses.replace(scene, shading=Shading(mode=mode)))
         assert (key.exact == "torus") == (mode in ("phong", "toon"))
         assert ("EXACT_SURFACE" in defines(key)) == bool(key.exact)
@@ -321,23 +308,23 @@ def test_exact_surfaces_draw_a_coarse_proxy(headless):
 
 
 def test_the_surface_field():
-    scene = loads_scene('[model]\nshape = "sphere"\nsurface = "exact"\n')
+    scene = scenes.loads_scene('[model]\nshape = "sphere"\nsurface = "exact"\n')
     assert scene.model.surface == "exact" and scene.model.exact_in("phong")
     assert not scene.model.exact_in("gouraud") and not scene.model.exact_in("flat")
-    assert loads_scene(dumps_scene(scene)).model.surface == "exact"
+    assert scenes.loads_scene(scenes.dumps_scene(scene)).model.surface == "exact"
     for text, words in (('[model]\nshape = "cube"\nsurface = "exact"\n',
                          "cube has no exact form"),
                         ('[model]\nsurface = "exakt"\n', 'did you mean "exact"')):
-        with pytest.raises(SceneError, match=words) as e:
-            loads_scene(text, "s.toml")
+        with pytest.raises(scenes.SceneError, match=words) as e:
+            scenes.loads_scene(text, "s.toml")
         assert "\n" not in str(e.value) and "s.toml: model.surface" in str(e.value)
-    assert {name for name, info in SHAPES.items() if info.exact} == set(EXACT_SHAPES)
-    validate_scene(exact_scene("torus"))
+    assert {name for name, info in scenes.SHAPES.items() if info.exact} == set(EXACT_SHAPES)
+    scenes.validate_scene(exact_scene("torus"))
     # Left out: per-fragment (phong) shading draws what the benchmark chose; toon, Gouraud
     # and flat the mesh; a shape without an exact form always the mesh.
-    left_out = loads_scene('[model]\nshape = "torus"\n').model
-    assert left_out.surface is None and "surface" not in dumps_scene(loads_scene(""))
-    assert left_out.surface_in("phong") == SHAPES["torus"].fragment_surface == "exact"
+    left_out = scenes.loads_scene('[model]\nshape = "torus"\n').model
+    assert left_out.surface is None and "surface" not in scenes.dumps_scene(scenes.loads_scene(""))
+    assert left_out.surface_in("phong") == scenes.SHAPES["torus"].fragment_surface == "exact"
     assert [left_out.surface_in(m) for m in ("toon", "gouraud", "flat")] == ["mesh"] * 3
     assert Model(shape="torus", surface="exact").surface_in("toon") == "exact"
     assert Model(shape="torus", surface="mesh").surface_in("phong") == "mesh"

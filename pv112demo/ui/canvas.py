@@ -124,14 +124,29 @@ class _ListState:
     def bbox(self) -> PixelRect | None:
         return self.frame.box(*self.xy()) if self.vtx else None
 
-    def rows(self) -> np.ndarray:
-        """The vertices as (N, 5) uint32 rows (position, uv, colour), compared bitwise."""
-        return np.frombuffer(self.vtx, dtype=np.uint32).reshape(-1, 5)
+    def words(self) -> np.ndarray:
+        """The vertices as uint32 words, five a vertex (position, uv, colour).
+
+        Compared bitwise: a changed colour or glyph is a changed word.
+        """
+        return np.frombuffer(self.vtx, dtype=np.uint32)
 
     def xy(self) -> tuple[np.ndarray, np.ndarray]:
         """The vertices' x and y (contiguous: reductions over strided columns are slow)."""
         rows = np.frombuffer(self.vtx, dtype=np.float32).reshape(-1, 5)
         return np.ascontiguousarray(rows[:, 0]), np.ascontiguousarray(rows[:, 1])
+
+    def command_boxes(self, textures: frozenset[int] | set[int]) -> list[PixelRect]:
+        """Where the commands that draw one of these textures may touch."""
+        tris, (x, y) = self.triangles(), self.xy()
+        boxes = []
+        for (tex, *_), (count, offset, vtx_offset) in zip(self.clips, self.counts):
+            if tex in textures and count:
+                corners = tris.ravel()[offset: offset + count].astype(np.int64) + vtx_offset
+                box = self.frame.box(x.take(corners), y.take(corners))
+                if box is not None:
+                    boxes.append(box)
+        return boxes
 
     @cached_property
     def idx_max(self) -> int:
@@ -210,10 +225,14 @@ class Canvas:
             for k, (name, state) in enumerate(lists.items()):
                 old = self._lists.get(name)
                 moved = k >= len(self._order) or self._order[k] != name
-                if old is None or moved or state.textures & changed_textures:
+                if old is None or moved:
                     damage += [r for r in (state.bbox, old and old.bbox) if r is not None]
-                elif not state.same(old):
+                    continue
+                if not state.same(old):
                     damage += _changed_parts(old, state)
+                if state.textures & changed_textures:
+                    # A re-rendered view: where its commands draw (its image), not its window.
+                    damage += state.command_boxes(changed_textures)
             damage += [old.bbox for name, old in self._lists.items()
                        if name not in lists and old.bbox is not None]
             damage += [frame.pixels(f.rect) for f in set(fills) ^ set(self._fills)]
@@ -306,19 +325,22 @@ def _changed_parts(old: _ListState, new: _ListState) -> list[PixelRect]:
     if (old.clips != new.clips or any(c[2] for c in old.counts + new.counts)
             or (len(old.vtx) == len(new.vtx) and old.idx != new.idx)):
         return whole
-    a, b = old.rows(), new.rows()
-    n = min(len(a), len(b))
-    differs = _any_column(a[:n] != b[:n])
-    changed_old = np.zeros(len(a), dtype=bool)
-    changed_new = np.zeros(len(b), dtype=bool)
-    if len(a) == len(b):
-        changed_old[:] = changed_new[:] = differs
+    a, b = old.words(), new.words()
+    n_a, n_b = len(a) // 5, len(b) // 5
+    n = min(n_a, n_b)
+    # Flat word comparisons (numpy's reductions over a row of five are ten times slower).
+    rows = np.flatnonzero(a[: 5 * n] != b[: 5 * n]) // 5
+    changed_old = np.zeros(n_a, dtype=bool)
+    changed_new = np.zeros(n_b, dtype=bool)
+    if n_a == n_b:
+        changed_old[rows] = changed_new[rows] = True
     else:
-        first = int(np.argmax(differs)) if differs.any() else n
-        tail = _any_column(a[::-1][: n - first] != b[::-1][: n - first])
-        same_end = int(np.argmax(tail)) if tail.any() else n - first
-        changed_old[first: len(a) - same_end] = True
-        changed_new[first: len(b) - same_end] = True
+        first = int(rows[0]) if rows.size else n
+        m = 5 * (n - first)
+        tail = np.flatnonzero(a[len(a) - m:][::-1] != b[len(b) - m:][::-1]) if m else rows[:0]
+        same_end = int(tail[0]) // 5 if tail.size else n - first
+        changed_old[first: n_a - same_end] = True
+        changed_new[first: n_b - same_end] = True
     parts: list[PixelRect] = []
     for state, changed in ((old, changed_old), (new, changed_new)):
         tris = state.triangles()
@@ -335,17 +357,6 @@ def _changed_parts(old: _ListState, new: _ListState) -> list[PixelRect]:
             if box is not None:
                 parts.append(box)
     return parts
-
-
-def _any_column(m: np.ndarray) -> np.ndarray:
-    """Rows of a boolean matrix with any True.
-
-    (numpy's ``any(axis=1)`` over a short axis is ten times slower than or-ing the columns.)
-    """
-    out = m[:, 0].copy()
-    for k in range(1, m.shape[1]):
-        out |= m[:, k]
-    return out
 
 
 def _area(r: PixelRect) -> int:

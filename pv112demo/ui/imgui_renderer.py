@@ -38,6 +38,7 @@ GL state after :meth:`ImguiRenderer.render` (documented contract):
 from __future__ import annotations
 
 import ctypes
+import struct
 from collections import Counter
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -129,28 +130,32 @@ def _image_quad(vtx: bytes, idx: np.ndarray, cmd: imgui.ImDrawCmd, tex_size: tup
                 ) -> tuple[int, int, int, int] | None:
     """The pixel rectangle of a command that shows a whole GL texture at exactly its size.
 
-    That is :func:`image`'s quad (``uv0=(0, 1), uv1=(1, 0)``) on whole pixels; anything else
-    (a scaled, shifted, tinted, cropped or unflipped image) is None: it must be drawn.
+    That is :func:`image`'s quad (``uv0=(0, 1), uv1=(1, 0)``) on whole pixels, untinted;
+    anything else (a scaled, shifted, tinted, cropped or unflipped image) is None: it must be
+    drawn. (Plain Python: four vertices cost less than numpy's calls.)
     """
-    corners = idx[cmd.idx_offset : cmd.idx_offset + 6].astype(np.int64) + cmd.vtx_offset
-    rows = np.frombuffer(vtx, dtype=np.float32).reshape(-1, 5)
-    if corners.max() >= len(rows):
+    ids = {int(i) + cmd.vtx_offset for i in idx[cmd.idx_offset : cmd.idx_offset + 6]}
+    if len(ids) != 4 or max(ids) >= len(vtx) // imgui.VERTEX_SIZE:
         return None
-    quad = rows[np.unique(corners)]
-    if len(quad) != 4 or (np.frombuffer(quad.tobytes(), np.uint32)[4::5] != 0xFFFFFFFF).any():
+    corners = [_VERTEX.unpack_from(vtx, imgui.VERTEX_SIZE * i) for i in ids]
+    if any(c[4] != 0xFFFFFFFF for c in corners):
         return None
-    x = (quad[:, 0] - left) * scale_x
-    y = (quad[:, 1] - top) * scale_y
-    x0, x1, y0, y1 = x.min(), x.max(), y.min(), y.max()
+    xs = [(c[0] - left) * scale_x for c in corners]
+    ys = [(c[1] - top) * scale_y for c in corners]
+    x0, x1, y0, y1 = min(xs), max(xs), min(ys), max(ys)
     if not all(float(v).is_integer() for v in (x0, x1, y0, y1)):
         return None
     if (int(x1 - x0), int(y1 - y0)) != tuple(tex_size):
         return None
     # uv (0, 1) at the top-left corner, (1, 0) at the bottom-right: the GL image upright.
-    for (px, py, u, v) in zip(x, y, quad[:, 2], quad[:, 3]):
-        if (u, v) != (float(px == x1), float(py == y0)):
+    for px, py, c in zip(xs, ys, corners):
+        if (c[2], c[3]) != (float(px == x1), float(py == y0)):
             return None
     return int(x0), int(y0), int(x1), int(y1)
+
+
+#: One ImDrawVert: position, uv (float32) and the packed colour.
+_VERTEX = struct.Struct("<4fI")
 
 
 @dataclass

@@ -1,0 +1,114 @@
+"""The benchmark's method: interleaved rounds, what a quick run may write, the plot, the chains.
+
+Times are not asserted against a clock (the machine is shared): the window's frame breakdown
+runs in --quick mode and its numbers must be printed.
+"""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+
+from pv112demo import bench
+from pv112demo.gpu.programs import FeatureKey, feature_key
+from pv112demo.timing import Timing, interleaved, paired_ratio
+
+ROOT = bench.ROOT
+
+
+def test_interleaved_rounds_alternate_and_take_self_timed_frames():
+    order = []
+    functions = {"a": lambda: order.append("a"), "b": lambda: (order.append("b"), 0.25)[1],
+                 "c": lambda: order.append("c")}
+    times = interleaved(functions, rounds=4, warmup=1)
+    assert order == list("abc" "cba" "abc" "cba" "abc")
+    assert times["b"].samples == (0.25,) * 4 and len(times["a"].samples) == 4
+    a, b = Timing((1.0, 2.0, 4.0)), Timing((0.5, 1.0, 1.0))
+    assert paired_ratio(a, b) == 2.0
+
+
+def _features(key: FeatureKey) -> set:
+    out = {("lights", n) for n in range(len(key.lights))}
+    for i, light in enumerate(key.lights):
+        out |= {(i, attr) for attr in ("positional", "spot", "attenuated", "specular")
+                if getattr(light, attr)}
+    return out | {flag for flag in ("two_side", "local_viewer", "emission") if
+                  getattr(key, flag)}
+
+
+@pytest.mark.parametrize("shape,surface,mode", [("torus", "mesh", "phong"),
+                                                ("torus", "mesh", "gouraud"),
+                                                ("sphere", "exact", "phong")])
+def test_each_step_of_a_feature_chain_adds_one_feature(shape, surface, mode):
+    chain = bench.feature_chain(shape, surface, mode)
+    assert len(chain) == len(bench.FEATURE_STEPS) - 1  # the last step: general, same scene
+    keys = [feature_key(scene) for scene in chain]
+    for before, after in zip(keys, keys[1:]):
+        assert _features(before) < _features(after)
+        # One feature more: one attribute, or one light more (with whatever it brings).
+        added = {("lights", f[0]) if isinstance(f[0], int) and f[0] >= len(before.lights)
+                 else f for f in _features(after) - _features(before)}
+        assert len(added) == 1, added
+    assert all(key.exact == ("sphere" if surface == "exact" else "") for key in keys)
+
+
+def test_a_quick_or_partial_run_never_writes_the_committed_results(capsys):
+    committed = {name: (ROOT / name).read_bytes() for name in bench.RESULT_FILES}
+    for argv in (["--quick", "--output", str(ROOT)], ["--only", "core", "--output", str(ROOT)]):
+        assert bench.main(argv) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "never rewrites the committed" in err
+    assert {name: (ROOT / name).read_bytes() for name in bench.RESULT_FILES} == committed
+    assert bench.QUICK_OUTPUT.name in (ROOT / ".gitignore").read_text()
+
+
+def _rows(ms: list[float], errors: list[float], shape: str = "torus") -> list[bench.Row]:
+    out = []
+    for k, (t, e) in enumerate(zip(ms, errors)):
+        for mode in bench.MODES:
+            out.append(bench.Row(shape, mode, "mesh", (8 * (k + 1), 8 * (k + 1)), 1, "blinn",
+                                 "specialized", 100 * (k + 1), t, t / 2, 2.0, e / 4, e / 2, e,
+                                 0, 1000))
+    out.append(bench.Row(shape, "phong", "exact", (28, 28), 1, "blinn", "specialized", 60,
+                         ms[0] * 1.2, ms[0], 1.2, 0.38, 0.5, 0.5, 0, 1000))
+    return out
+
+
+@pytest.mark.parametrize("ms,errors", [
+    ([2.0], [1.0]),                                          # a single point
+    ([1.1, 1.3, 1.6, 2.0], [16.0, 9.0, 2.0, 0.9]),            # a quick run, a narrow range
+    ([0.6 * 1.5 ** k for k in range(11)], [150.0 / 2 ** k for k in range(11)]),  # a full run
+    ([0.05, 900.0], [0.3, 400.0]),                            # many decades
+])
+def test_the_plot_tick_labels_never_overlap(ms, errors):
+    pytest.importorskip("matplotlib")
+    import matplotlib.pyplot as plt
+
+    fig = bench.figure(_rows(ms, errors) + _rows(ms, errors, "sphere"))
+    try:
+        assert bench.label_overlaps(fig) == 0
+        labels = [t for ax in fig.axes for t in ax.get_xticklabels() if t.get_visible()]
+        assert any(t.get_text() for t in labels), "the axes keep labels"
+    finally:
+        plt.close(fig)
+
+
+@pytest.mark.gl
+def test_the_window_frame_breakdown_runs_quick_and_prints_numbers(tmp_path, capsys):
+    committed = (ROOT / "BENCHMARKS.md").read_bytes()
+    assert bench.main(["--quick", "--only", "window", "--rounds", "3",
+                       "--output", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    number = r"\d+\.\d\d"
+    for demo in ("material", "position"):
+        for size, scale in (("1280x720", "1"), ("1920x1080", "2")):
+            row = re.search(rf"\| {demo} \| {size} \| {scale} \| ({number}) \| ({number}) \| "
+                            rf"({number})x \| ({number}) \| ({number}) \| ({number})x \|", out)
+            assert row, f"no frame ratios for {demo} {size}"
+            for frame in ("ui", "drag"):
+                parts = re.search(rf"\| {demo} \| {size} @{scale} \| {frame} \|"
+                                  rf"( {number} \|){{5}}", out)
+                assert parts, f"no breakdown for {demo} {size} {frame}"
+    assert (tmp_path / "BENCHMARKS.md").exists()
+    assert (ROOT / "BENCHMARKS.md").read_bytes() == committed
