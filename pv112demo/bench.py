@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from pv112demo.gpu.headless import HeadlessRenderer
+from pv112demo.gpu.renderer import Renderer
 from pv112demo.gpu.views import RenderTarget, render_screen_view
 from pv112demo.groundtruth import GroundTruth, ground_truth
 from pv112demo.scene import SHAPES, Light, Material, Model, Scene, load_scene
@@ -138,6 +139,7 @@ class Bench:
         self.h = HeadlessRenderer()
         self.ctx = self.h.ctx
         self._targets: dict[tuple, RenderTarget] = {}
+        self._renderers: dict[tuple, Renderer] = {}
         self._truth: dict[tuple, GroundTruth] = {}
 
     @property
@@ -153,14 +155,27 @@ class Bench:
                                   if gbuffer else RenderTarget(self.ctx, size))
         return self._targets[key]
 
+    def renderer(self, scene: Scene) -> Renderer:
+        """The renderer of a scene's model (one per model).
+
+        A renderer keeps only its current model's mesh on the GPU: frames of different models
+        in one round would otherwise upload a mesh every frame.
+        """
+        m = scene.model
+        key = (m.shape, m.path, m.normals, m.tessellation, m.surface)
+        if key not in self._renderers:
+            self._renderers[key] = Renderer(self.ctx)
+        return self._renderers[key]
+
     def frame(self, scene: Scene, mode: str | None = None, general: bool = False,
               size: tuple[int, int] | None = None) -> Callable[[], None]:
         """One frame of the screen view (clear + model), the GPU finished."""
         target = self.target(size or self.size)
+        renderer = self.renderer(scene)
 
         def draw() -> None:
             self.ctx.__enter__()  # other contexts (the app's) may have been made current since
-            render_screen_view(self.h.renderer, scene, target, mode=mode, general=general)
+            render_screen_view(renderer, scene, target, mode=mode, general=general)
             self.ctx.finish()
         return draw
 
@@ -183,9 +198,9 @@ class Bench:
         gt = self.truth(scene, size)
         self.ctx.__enter__()
         target, gbuffer = self.target(size), self.target(size, gbuffer=True)
-        render_screen_view(self.h.renderer, scene, target)
+        render_screen_view(self.renderer(scene), scene, target)
         image = target.read().astype(np.float64) / 255.0
-        render_screen_view(self.h.renderer, scene, gbuffer, mode="gbuffer")
+        render_screen_view(self.renderer(scene), scene, gbuffer, mode="gbuffer")
         covered = gbuffer.read(0)[..., 3] != 0.0
         both = covered & gt.covered
         err = np.abs(image - gt.color).max(axis=2)[both] * 255.0
@@ -197,7 +212,7 @@ class Bench:
 
     def triangles(self, scene: Scene, mode: str) -> int:
         """Triangles drawn (an exact surface: its proxy's)."""
-        r = self.h.renderer
+        r = self.renderer(scene)
         return r.mesh_for(scene, r.key_for(scene, mode)).mesh.triangle_count
 
     def row(self, scene: Scene, times: dict[str, Timing], name: str, general: bool = False,
@@ -314,7 +329,8 @@ def feature_table(b: Bench) -> list[dict]:
         steps = []
         for k, step in enumerate(FEATURE_STEPS):
             general = k == len(FEATURE_STEPS) - 1  # the last step: the last scene, general
-            key = b.h.renderer.key_for(chain[min(k, len(chain) - 1)], general=general)
+            scene = chain[min(k, len(chain) - 1)]
+            key = b.renderer(scene).key_for(scene, general=general)
             ratio = paired_ratio(times[step], times[FEATURE_STEPS[k - 1]]) if k else None
             steps.append({"step": step, "key": key.describe(), "ms": times[step].ms,
                           "over_previous": ratio})
