@@ -122,7 +122,32 @@ vec4 quartic_roots(float a, float b, float c, float e) {
     return vec4(lo.x, min(lo.y, hi.x), max(lo.y, hi.x), hi.y);
 }
 
+// Whether the ray can meet the torus at all, cheaply: within the slab |z| <= r (where the
+// torus lies) its distance from the axis must reach the tube, [R - r, R + r]. It is a
+// quadratic in s, whose maximum over an interval is at an end. Rays through the hole and
+// past the proxy's corners (a third of the proxy's pixels) skip the quartic.
+bool may_hit(vec3 o, vec3 d) {
+    float lo = -4.0, hi = 0.5;  // beyond the proxy's chord there is nothing (|o|, |p| < 1.3)
+    if (abs(d.z) > 1e-7) {
+        float a = (-Tr - o.z) / d.z, b = (Tr - o.z) / d.z;
+        lo = max(lo, min(a, b));
+        hi = min(hi, max(a, b));
+    } else if (abs(o.z) > Tr) {
+        return false;
+    }
+    if (lo > hi) return false;
+    float A = dot(d.xy, d.xy), B = dot(o.xy, d.xy), C = dot(o.xy, o.xy);
+    float r_lo = (A * lo + 2.0 * B) * lo + C;
+    float r_hi = (A * hi + 2.0 * B) * hi + C;
+    float s_min = A > 0.0 ? clamp(-B / A, lo, hi) : lo;
+    float r_min = (A * s_min + 2.0 * B) * s_min + C;
+    float inner = TR - Tr, outer = TR + Tr;
+    // A little slack: the quartic and Newton decide at the tube's very edge.
+    return max(r_lo, r_hi) >= inner * inner * 0.999 && r_min <= outer * outer * 1.001;
+}
+
 vec4 surface_roots(vec3 o, vec3 d) {
+    if (!may_hit(o, d)) return vec4(NO_ROOT);
     // |p|^2 = s^2 + 2 n s + m; the torus's quartic in s (p = o + s d, |d| = 1):
     // (s^2 + 2 n s + 2 k)^2 + 4 R^2 (o.z + s d.z)^2 - 4 R^2 r^2 = 0, k = (m - R^2 - r^2) / 2.
     float m = dot(o, o);
@@ -151,8 +176,9 @@ float polish(vec3 o, vec3 d, float s) {
     return s;
 }
 
-// This fragment's point on the exact surface: world position, normal (unit), facing (the ray
-// meets the outside), and gl_FragDepth written; false: the ray misses (discard the fragment).
+// This fragment's point on the exact surface: world position, normal (outward, any length, as
+// a mesh's interpolated one), facing (the ray meets the outside), and gl_FragDepth written;
+// false: the ray misses (discard the fragment).
 bool exact_surface(vec3 proxy_world, out vec3 P, out vec3 N, out bool front) {
     vec3 o = v_object;
     vec3 d = o - object_eye;
@@ -171,10 +197,10 @@ bool exact_surface(vec3 proxy_world, out vec3 P, out vec3 N, out bool front) {
         if (!(clip.w > 0.0 && depth >= -1.0 && depth <= 1.0)) continue;  // near / far clipped
         vec3 n_obj = surface_normal(o + s * d);
         front = dot(n_obj, d) < 0.0;
-        // Scaled by its largest component first: a tiny model's normal matrix is huge, and
-        // the squared length would overflow float32.
-        vec3 n = normal_matrix * n_obj;
-        N = normalize(n / max(max(abs(n.x), abs(n.y)), abs(n.z)));
+        // Not normalized (as a mesh's interpolated normal is not): lighting.glsl's
+        // safe_normalize does it, scaled first, so a tiny model's huge normal matrix cannot
+        // overflow float32 there either.
+        N = normal_matrix * n_obj;
         gl_FragDepth = 0.5 * depth + 0.5;
         return true;
     }
