@@ -36,12 +36,13 @@ from pv112demo.gpu.headless import HeadlessRenderer
 from pv112demo.gpu.renderer import Renderer
 from pv112demo.gpu.views import RenderTarget, render_screen_view
 from pv112demo.groundtruth import GroundTruth, ground_truth
+from pv112demo.resources import SCENES_DIR
 from pv112demo.scene import SHAPES, Light, Material, Model, Scene, load_scene
 from pv112demo.shading import shade
 from pv112demo.timing import Timing, interleaved, paired_ratio
 
 ROOT = Path(__file__).resolve().parents[1]
-BASE_SCENE = ROOT / "assets" / "scenes" / "light_material.toml"
+BASE_SCENE = SCENES_DIR / "light_material.toml"
 #: Where ``--quick`` writes (git-ignored): a quick run never replaces the committed results.
 QUICK_OUTPUT = ROOT / "bench-quick"
 #: What a full run writes into the repository.

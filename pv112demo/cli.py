@@ -7,24 +7,30 @@ wrong, exit status 2, and no traceback.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from pv112demo.compare import Compare, parse_compare
-from pv112demo.meshes import MeshError, mesh_for_model
+from pv112demo import fields
+from pv112demo.compare import COMPONENTS, Compare, parse_compare
+from pv112demo.kinds import KindError, printable
+from pv112demo.meshes import MeshError, check_picked_vertex, mesh_for_model
+from pv112demo.resources import SCENES_DIR
 from pv112demo.scene import Scene, SceneError, load_scene
 from pv112demo.ui.state import UI_SCALE_RANGE, AppState
+from pv112demo.userfiles import UserFileError, display_path, os_problem, user_path
 
 if TYPE_CHECKING:
     from pv112demo.ui.app import TutorApp
 
-ASSETS = Path(__file__).resolve().parents[1] / "assets"
-DEMOS = {"material": ASSETS / "scenes" / "light_material.toml",
-         "position": ASSETS / "scenes" / "light_position.toml"}
-SCREENSHOT_VIEWS = ("screen", "world", "window", "compare")
+DEMOS = {"material": SCENES_DIR / "light_material.toml",
+         "position": SCENES_DIR / "light_position.toml"}
+SCREENSHOT_VIEWS = ("screen", "world", "window", "compare", "components")
+#: The size of a view image when --size is not given (--probe reads the same view).
+VIEW_SIZE = (640, 480)
 WINDOWS = ("glfw", "headless")
 WINDOW_SIZE = (1280, 720)
 #: The largest side of a window or image (a screenshot's buffer is allocated at once).
@@ -57,6 +63,23 @@ def _compare(text: str) -> Compare:
         raise argparse.ArgumentTypeError(str(e)) from None
 
 
+def _pixel(text: str) -> tuple[int, int]:
+    x, sep, y = text.partition(",")
+    if not sep or not x.strip().isdigit() or not y.strip().isdigit():
+        raise argparse.ArgumentTypeError(f"'{text}' is not X,Y (a column and a row from the top "
+                                         "left, e.g. 320,240)")
+    return int(x), int(y)
+
+
+def _terms(text: str) -> tuple[str, ...]:
+    names = [t.strip() for t in text.split(",")] if text.strip() else []
+    try:
+        return fields.info("shading.terms").kind.parse(names)
+    except KindError as e:
+        raise argparse.ArgumentTypeError(f"'{text}': {e.problem} (allowed: {e.allowed})") \
+            from None
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The app's flags (moderngl-window's generic ones are not offered: we open the window)."""
     parser = OneLineParser(
@@ -70,10 +93,21 @@ def build_parser() -> argparse.ArgumentParser:
                         help="render headless (no display needed) to a PNG and exit")
     parser.add_argument("--view", choices=SCREENSHOT_VIEWS, default="screen",
                         help="what --screenshot renders (default: screen; compare: one screen "
-                        "view per --compare value, side by side)")
+                        "view per --compare value, side by side; components: ambient, "
+                        "diffuse, specular and their sum, side by side)")
     parser.add_argument("--compare", metavar="PATH=V1,V2", type=_compare,
                         help="compare one field's values side by side, e.g. "
                         "material.shininess=8,64,128 (the window opens in the compare layout)")
+    parser.add_argument("--probe", type=_pixel, metavar="X,Y",
+                        help="explain the screen-view pixel at column X, row Y (origin top "
+                        "left, as in the PNG of --screenshot --view screen --size WxH): print "
+                        "the lighting equation there and exit; with --screenshot --view window "
+                        "the window is shot in probe mode on that pixel of its screen view")
+    parser.add_argument("--json", action="store_true",
+                        help="with --probe: print the explanation as one JSON object")
+    parser.add_argument("--terms", type=_terms, metavar="T1,T2",
+                        help="draw only these terms of the equation, overriding the scene's "
+                        "[shading] terms: emission, global_ambient, ambient, diffuse, specular")
     parser.add_argument("--size", type=_size, metavar="WxH",
                         help="window or image size in pixels (default: 1280x720 for the "
                         "window, 640x480 for a view)")
@@ -92,30 +126,56 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def scene_from_args(args: argparse.Namespace) -> Scene:
-    """The scene the flags ask for (a file, else the demo's)."""
-    return load_scene(args.scene if args.scene is not None else DEMOS[args.demo])
+    """The scene the flags ask for (a file, else the demo's; ``--terms`` applied)."""
+    scene = load_scene(args.scene if args.scene is not None else DEMOS[args.demo])
+    if args.terms is not None:
+        fields.assign(scene, "shading.terms", args.terms)
+    return scene
+
+
+def check_mesh(scene: Scene, args: argparse.Namespace) -> None:
+    """Build the scene's mesh now, so that a bad mesh or pick is one line before any window.
+
+    Raises:
+        MeshError: the mesh cannot be built or read, or ``model.picked_vertex`` is not one
+            of its vertices.
+    """
+    mesh = mesh_for_model(scene.model, scene.shading.mode)
+    check_picked_vertex(scene.model, mesh, str(args.scene or DEMOS[args.demo]))
 
 
 def state_from_args(args: argparse.Namespace, scene: Scene) -> AppState:
     """The window's state for the flags and their (already loaded) scene."""
     state = AppState.create(scene, args.demo, scene_path=args.scene,
                             ui_scale=args.ui_scale or 1.0)
+    if args.view == "components" and args.compare is None:
+        state.set_compare(COMPONENTS)
     if args.compare is not None:
         state.set_compare(args.compare)
+    if args.probe is not None:
+        state.probe_at(args.probe)
     return state
 
 
 def _screenshot(args: argparse.Namespace, scene: Scene) -> int:
     from pv112demo.gpu.headless import HeadlessRenderer, save_png
 
-    out: Path = args.screenshot
-    if out.suffix.lower() != ".png":
-        raise UsageError(f"{PROG}: --screenshot {out}: the file name must end in .png")
-    if out.exists() and not args.overwrite:
-        raise UsageError(f"{PROG}: --screenshot {out}: file exists; not overwritten "
+    name = display_path(args.screenshot)
+    try:
+        out = user_path(args.screenshot)
+        if out.suffix.lower() != ".png":
+            raise UsageError(f"{PROG}: --screenshot {name}: the file name must end in .png")
+        exists, folder = out.exists(), out.parent.is_dir()
+    except UserFileError as e:
+        raise UsageError(f"{PROG}: --screenshot {e}") from None
+    except OSError as e:  # a name too long for the file system, a loop of links
+        raise UsageError(f"{PROG}: --screenshot {name}: {os_problem(e)}") from None
+    if exists and not args.overwrite:
+        raise UsageError(f"{PROG}: --screenshot {name}: file exists; not overwritten "
                          "(add --overwrite to replace it)")
-    if not out.parent.is_dir():
-        raise UsageError(f"{PROG}: --screenshot {out}: no such directory {out.parent}")
+    if not folder:
+        raise UsageError(f"{PROG}: --screenshot {name}: no such directory "
+                         f"{display_path(out.parent)}")
     if args.view == "compare" and args.compare is None:
         raise UsageError(f"{PROG}: --view compare needs --compare PATH=V1,V2,... "
                          "(e.g. --compare material.shininess=8,64,128)")
@@ -125,17 +185,37 @@ def _screenshot(args: argparse.Namespace, scene: Scene) -> int:
         image = screenshot_window(state_from_args(args, scene), size=args.size or WINDOW_SIZE)
     else:
         renderer = HeadlessRenderer()
-        size = args.size or (640, 480)
-        try:
-            if args.view == "compare":
-                image = renderer.render_compare(args.compare.variants(scene), size)
-            else:
-                image = renderer.render(scene, args.view, size)
-        except MeshError as e:
-            raise UsageError(str(e)) from None
-    tmp = out.with_name(f".{out.name}.tmp")
-    save_png(image, tmp)
-    os.replace(tmp, out)
+        size = args.size or VIEW_SIZE
+        if args.view in ("compare", "components"):
+            compare = args.compare if args.view == "compare" else COMPONENTS
+            image = renderer.render_compare(compare.variants(scene), size)
+        else:
+            image = renderer.render(scene, args.view, size)
+    try:
+        save_png(image, out, overwrite=args.overwrite)
+    except UserFileError as e:
+        raise UsageError(f"{PROG}: --screenshot {e}") from None
+    return 0
+
+
+def _probe(args: argparse.Namespace, scene: Scene) -> int:
+    """Print the explanation of one screen-view pixel (``--probe X,Y [--json]``)."""
+    from pv112demo.explain import text, to_json
+    from pv112demo.gpu.headless import HeadlessRenderer
+
+    w, h = size = args.size or VIEW_SIZE
+    x, y = args.probe
+    if not (x < w and y < h):
+        raise UsageError(f"{PROG}: --probe {x},{y}: outside the {w}x{h} screen view (columns "
+                         f"0..{w - 1}, rows 0..{h - 1}; --size sets it)")
+    renderer = HeadlessRenderer()
+    try:
+        (ex,) = renderer.explain(scene, size, [args.probe])
+    except (MeshError, ValueError) as e:
+        raise UsageError(f"{PROG}: --probe {x},{y}: {e}") from None
+    finally:
+        renderer.release()
+    print(json.dumps(to_json(ex)) if args.json else text(ex))
     return 0
 
 
@@ -173,6 +253,12 @@ def parse(argv: Sequence[str]) -> argparse.Namespace:
                                       and 1 <= args.size[1] <= MAX_SIZE):
         raise UsageError(f"{PROG}: --size {args.size[0]}x{args.size[1]}: each side must be "
                          f"1..{MAX_SIZE}")
+    if args.json and args.probe is None:
+        raise UsageError(f"{PROG}: --json goes with --probe X,Y (it prints the probe's "
+                         "explanation as JSON)")
+    if args.view == "components" and args.compare is not None:
+        raise UsageError(f"{PROG}: --view components is a comparison of its own; leave out "
+                         "--compare (or use --view compare)")
     return args
 
 
@@ -182,6 +268,13 @@ def headless_app(argv: Sequence[str], size: tuple[int, int] = WINDOW_SIZE) -> Tu
 
     args = parse(argv)
     return create_app(state_from_args(args, scene_from_args(args)), "headless", size)
+
+
+def _is_context_error(e: Exception) -> bool:
+    # Imported only here: the command line does not load GL libraries before it needs them.
+    from pv112demo.gpu.headless import ContextError
+
+    return isinstance(e, ContextError)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -194,9 +287,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         scene = scene_from_args(args)
         if args.print_shader:
             return _print_shader(scene)
+        check_mesh(scene, args)
+        if args.probe is not None and (args.screenshot is None or args.view != "window"):
+            _probe(args, scene)
+            if args.screenshot is None:
+                return 0
         if args.screenshot is not None:
             return _screenshot(args, scene)
-        mesh_for_model(scene.model, scene.shading.mode)
         if args.window == "headless":
             raise UsageError(f"{PROG}: --window headless draws nothing to look at; use it with "
                              "--screenshot OUT.png --view window")
@@ -211,6 +308,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     except (UsageError, SceneError, MeshError) as e:
         print(str(e), file=sys.stderr)
+        return 2
+    except Exception as e:
+        # What the machine lacks (EGL, GL 3.3, a display a window can open on), in one line;
+        # anything else is a bug of ours and keeps its traceback.
+        if not _is_context_error(e):
+            raise
+        print(f"{PROG}: {printable(str(e), 300)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         return 130

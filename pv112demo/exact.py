@@ -64,6 +64,31 @@ def _torus_proxy() -> tuple[np.ndarray, np.ndarray]:
     return v, np.array(faces)
 
 
+def exact_normal(shape: str, p: np.ndarray) -> np.ndarray:
+    """The outward unit normals of an exact shape at object-space points ``p`` (N, 3).
+
+    As ``shaders/exact.glsl``'s ``surface_normal``: the sphere's is the point itself, the
+    torus's points away from the nearest point of its ring's centre circle.
+
+    Raises:
+        ValueError: the shape has no exact form.
+    """
+    p = np.asarray(p, dtype=np.float64).reshape(-1, 3)
+    if shape == "sphere":
+        n = p.copy()
+    elif shape == "torus":
+        rho = np.hypot(p[:, 0], p[:, 1])
+        safe = np.where(rho > 0, rho, 1.0)
+        ring = np.stack([np.where(rho > 0, p[:, 0] / safe, 1.0) * TORUS_RING_RADIUS,
+                         np.where(rho > 0, p[:, 1] / safe, 0.0) * TORUS_RING_RADIUS,
+                         np.zeros(len(p))], axis=1)
+        n = p - ring
+    else:
+        raise ValueError(f"no exact form for {shape!r} (only {', '.join(EXACT_SHAPES)})")
+    length = np.linalg.norm(n, axis=1, keepdims=True)
+    return n / np.where(length > 0, length, 1.0)
+
+
 @functools.cache
 def proxy_mesh(shape: str) -> Mesh:
     """The convex proxy of an exact shape: counter-clockwise seen from outside.

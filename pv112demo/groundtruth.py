@@ -2,9 +2,10 @@
 
 For the analytic sphere (radius 1) and torus (ring 0.75, tube 0.25, about z, as the built-in
 shapes), every pixel's ray through its centre (as GL samples) is intersected with the exact
-surface in object space (through the inverse model matrix), and the exact point and normal
-are lit by the core. A mesh render is then compared with this image: the difference is what
-tessellation, interpolation and float32 cost.
+surface in object space (the model matrix T R S inverted: a scaled sphere is an exact
+ellipsoid), and the exact point and normal are lit by the core. A mesh render is then
+compared with this image: the difference is what tessellation, interpolation and float32
+cost.
 """
 
 from __future__ import annotations
@@ -14,11 +15,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pv112demo.exact import EXACT_SHAPES
+from pv112demo.exact import EXACT_SHAPES, exact_normal
 from pv112demo.meshes import TORUS_RING_RADIUS, TORUS_TUBE_RADIUS
 from pv112demo.normals import normal_matrix
 from pv112demo.scene import Scene
-from pv112demo.shading import shade
+from pv112demo.shading import safe_normalize, shade
 from pv112demo.transforms import eye_to_world, model_matrix
 
 
@@ -144,15 +145,6 @@ def _bounding_entry(o: np.ndarray, d: np.ndarray, radius: float) -> np.ndarray:
     return t
 
 
-def _torus_normal(p: np.ndarray) -> np.ndarray:
-    rho = np.hypot(p[:, 0], p[:, 1])
-    safe = np.where(rho > 0, rho, 1.0)
-    center = np.stack([p[:, 0] / safe * TORUS_RING_RADIUS, p[:, 1] / safe * TORUS_RING_RADIUS,
-                       np.zeros(len(p))], axis=1)
-    n = p - center
-    return n / np.linalg.norm(n, axis=1, keepdims=True)
-
-
 def ground_truth(scene: Scene, size: tuple[int, int]) -> GroundTruth:
     """Ray-cast the scene's exact sphere or torus and light it with the core.
 
@@ -170,6 +162,8 @@ def ground_truth(scene: Scene, size: tuple[int, int]) -> GroundTruth:
     eye, d = pixel_rays(scene, size)
     d = d.reshape(-1, 3)
     model = model_matrix(scene.model)
+    # object space: the rays mapped by M^-1 (T R S: a scaled sphere is an exact ellipsoid);
+    # directions renormalized, so t counts object-space units
     inverse = np.linalg.inv(model)
     o_obj = inverse[:3, :3] @ eye + inverse[:3, 3]
     d_obj = d @ inverse[:3, :3].T
@@ -184,16 +178,13 @@ def ground_truth(scene: Scene, size: tuple[int, int]) -> GroundTruth:
          else _torus_hit(o_obj, d_obj, t_min, t_max))
     covered = np.isfinite(t)
     p_obj = o_obj + np.where(covered, t, 0.0)[:, None] * d_obj
-    if shape == "sphere":
-        n_obj = p_obj / np.linalg.norm(np.where(covered[:, None], p_obj, 1.0), axis=1,
-                                       keepdims=True)
-    else:
-        n_obj = np.where(covered[:, None], _torus_normal(np.where(covered[:, None], p_obj,
-                                                                  1.0)), 0.0)
+    n_obj = np.where(covered[:, None],
+                     exact_normal(shape, np.where(covered[:, None], p_obj, 1.0)), 0.0)
     front = np.sum(n_obj * d_obj, axis=1) < 0.0
     p = p_obj @ model[:3, :3].T + model[:3, 3]
-    n = n_obj @ normal_matrix(model).T
-    n /= np.linalg.norm(np.where(covered[:, None], n, 1.0), axis=1, keepdims=True)
+    # The exact surface's normal: always the inverse transpose (the truth, whatever matrix
+    # the scene's renderer is told to use).
+    n = safe_normalize(n_obj @ normal_matrix(model).T)
     color = np.zeros((w * h, 4))
     color[:, :3] = scene.shading.background
     color[:, 3] = 1.0

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import sys
 from dataclasses import dataclass
 from typing import Any
 
@@ -19,20 +20,72 @@ from typing import Any
 COORD_LIMIT = 1.0e6
 #: Upper limit of each attenuation coefficient.
 ATTENUATION_LIMIT = 1.0e6
+#: The largest integer a float64 holds (about 1.8e308): a TOML integer beyond it is refused.
+FLOAT_MAX_INT = int(sys.float_info.max)
+
+#: The longest text a message quotes of one value (a string, a path, a list): a file can hold
+#: a 50 MB string, and a message is one short line.
+SHOW_LIMIT = 80
+#: Integers with more digits than this are described, not written out (Python refuses to
+#: write those of more than 4300 digits at all, and no scene value needs more than a few).
+SHOW_DIGITS = 30
 
 
+def printable(text: str, limit: int = SHOW_LIMIT) -> str:
+    r"""``text`` safe for a one-line message: controls escaped, at most ``limit`` characters.
 
-def show(value: Any) -> str:
-    """A value as TOML would write it, for messages."""
+    Control characters, line and paragraph separators and bytes that were not UTF-8 (a file
+    name's surrogate escapes) are written as ``\xNN`` / ``\uNNNN``; a longer text keeps its
+    beginning and end around "...".
+    """
+    out = []
+    for ch in text:
+        code = ord(ch)
+        if ch.isprintable() or ch == " ":
+            out.append(ch)
+        elif 0xDC80 <= code <= 0xDCFF:  # a byte os.fsdecode could not decode
+            out.append(f"\\x{code - 0xDC00:02x}")
+        elif code < 0x100:
+            out.append(f"\\x{code:02x}")
+        elif code < 0x10000:
+            out.append(f"\\u{code:04x}")
+        else:
+            out.append(f"\\U{code:08x}")
+    if len(out) > limit:
+        head = max(1, (limit * 2) // 3)
+        tail = max(1, limit - head - 3)
+        out = [*out[:head], "...", *out[-tail:]]
+    return "".join(out)
+
+
+def show(value: Any, limit: int = SHOW_LIMIT, _depth: int = 0) -> str:
+    """A value as TOML would write it, for messages: one line, at most about ``limit`` long."""
     if isinstance(value, bool):
         return "true" if value else "false"
+    if isinstance(value, int) and abs(value) >= 10**SHOW_DIGITS:
+        # Counted without str(): at least e digits, e + 1 when it reaches 10^e.
+        digits = int((abs(value).bit_length() - 1) * math.log10(2)) + 1
+        digits += abs(value) >= 10**digits
+        return f"<an integer of about {digits} digits>"
     if isinstance(value, str):
-        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        quoted = value[: limit + 1].replace("\\", "\\\\").replace('"', '\\"')
+        if len(value) > limit:
+            return f'"{printable(quoted[:limit], limit)}..." ({len(value)} characters)'
+        return f'"{printable(quoted, 2 * limit)}"'
     if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(show(v) for v in value) + "]"
+        if _depth >= 3 and value:  # arrays nested thousands deep are legal TOML
+            return "[...]"
+        parts, length = [], 0
+        for v in value:
+            text = show(v, limit, _depth + 1)
+            length += len(text) + 2
+            if length > limit and parts:
+                return "[" + ", ".join(parts) + f", ... ({len(value)} elements)]"
+            parts.append(text)
+        return "[" + ", ".join(parts) + "]"
     if isinstance(value, dict):
         return "{...}"
-    return repr(value)
+    return printable(repr(value), limit)
 
 
 class KindError(Exception):
@@ -48,6 +101,8 @@ def _number(x: Any, allowed: str) -> float:
     # bool is an int in Python; `true` where a number belongs is a mistake, not 1.0.
     if isinstance(x, bool) or not isinstance(x, (int, float)):
         raise KindError("not a number", allowed)
+    if isinstance(x, int) and abs(x) > FLOAT_MAX_INT:
+        raise KindError("too large for a float (TOML allows integers no float holds)", allowed)
     if isinstance(x, float) and math.isnan(x):
         raise KindError("NaN is not a value", allowed)
     if isinstance(x, float) and math.isinf(x):
@@ -100,6 +155,26 @@ class Real:
         if not self.check(x):
             raise KindError("out of range", self.allowed)
         return x
+
+
+@dataclass(frozen=True)
+class NonZero(Real):
+    """A number in [low, high] whose magnitude is at least ``least``: a scale factor.
+
+    Negative values are allowed (a mirror); zero and anything nearer to it than ``least`` is
+    refused, since a zero scale flattens the model and its normals have no direction.
+    """
+
+    least: float = 0.0
+
+    @property
+    def allowed(self) -> str:
+        """What the kind allows, for messages."""
+        return f"{super().allowed}, magnitude at least {fmt(self.least)} (not 0)"
+
+    def check(self, x: float) -> bool:
+        """Whether x (finite) is allowed."""
+        return super().check(x) and abs(x) >= self.least
 
 
 @dataclass(frozen=True)
@@ -172,6 +247,38 @@ class Choice:
 
 
 @dataclass(frozen=True)
+class Subset:
+    """Any subset of a fixed set of strings, given as a list; kept in the set's own order.
+
+    The order of the set, not of the file, is what is stored, so two files naming the same
+    subset load to equal scenes (and the shader cache sees one key).
+    """
+
+    options: tuple[str, ...]
+
+    @property
+    def allowed(self) -> str:
+        """What the kind allows, for messages."""
+        return "a list of any of " + ", ".join(f'"{o}"' for o in self.options) + \
+            ", each at most once"
+
+    def parse(self, value: Any) -> tuple[str, ...]:
+        """The value, checked; raises KindError."""
+        if not isinstance(value, (list, tuple)):
+            raise KindError("not a list", self.allowed)
+        for v in value:
+            if not isinstance(v, str):
+                raise KindError(f"holds {show(v)}, not a string", self.allowed)
+            try:
+                Choice(self.options).parse(v)  # an unknown name: with a "did you mean"
+            except KindError as p:
+                raise KindError(f"{show(v)} is {p.problem}", self.allowed) from None
+        if len(set(value)) != len(value):
+            raise KindError("names a term twice", self.allowed)
+        return tuple(o for o in self.options if o in value)
+
+
+@dataclass(frozen=True)
 class OptionalText:
     """A string, or absent (None)."""
 
@@ -181,6 +288,28 @@ class OptionalText:
         """The value, checked; raises KindError."""
         if not isinstance(value, str) or not value:
             raise KindError("not a non-empty string", self.allowed)
+        return value
+
+
+@dataclass(frozen=True)
+class Whole:
+    """One integer in [low, high]."""
+
+    low: int
+    high: int
+    note: str = ""
+
+    @property
+    def allowed(self) -> str:
+        """What the kind allows, for messages."""
+        return f"an integer {self.low}..{self.high}" + (f" ({self.note})" if self.note else "")
+
+    def parse(self, value: Any) -> int:
+        """The value, checked; raises KindError."""
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise KindError("not an integer", self.allowed)
+        if not self.low <= value <= self.high:
+            raise KindError("out of range", self.allowed)
         return value
 
 

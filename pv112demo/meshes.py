@@ -16,6 +16,8 @@ cylinder   radius 1, y in [-1, 1], smooth side, two flat caps            2, 2, 2
 cone       base radius 1 at y = -1, apex at y = +1, flat base            2, 2, 2
 teapot     Newell's 32 Bezier patches, y up, spout towards +x            2, 0.98, 1.24
 soccer     truncated icosahedron on the unit sphere, per-vertex colours  2, 2, ~2
+prism      low regular prism, y in [-0.25, 0.25], a corner at +x; caps are  2, 0.5, <= 2
+           fans from that corner (average / area / angle differ there)
 ========== ============================================================= ================
 
 The extents are those of the exact surfaces; a coarse tessellation's vertices lie on the
@@ -35,6 +37,10 @@ Meshes are immutable: the dataclass is frozen and every array is read-only, beca
 from __future__ import annotations
 
 import functools
+import io
+import json
+import os
+import struct
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -42,13 +48,29 @@ from typing import Any
 import numpy as np
 
 from pv112demo import normals as nrm
-from pv112demo.scene import SHAPES, Model
+from pv112demo.kinds import printable
+from pv112demo.scene import FILE_NORMAL_MODES, SHAPE_NORMAL_MODES, SHAPES, Model
+from pv112demo.userfiles import (
+    UserFileError,
+    display_path,
+    read_user_file,
+    size_text,
+    stat_user_file,
+    user_path,
+)
 
 #: File types :func:`load_mesh_file` reads (through trimesh).
 SUPPORTED_SUFFIXES = (".obj", ".stl", ".ply", ".off", ".glb", ".gltf")
-#: Normal modes for each kind of model (see ``scene.NORMAL_MODES``).
-SHAPE_NORMALS = ("auto", "analytic", "average", "area", "angle")
-FILE_NORMALS = ("auto", "average", "area", "angle", "file")
+#: The most triangles a mesh file may have: a 2-million-triangle file loads in seconds and
+#: draws interactively on llvmpipe only with per-vertex lighting; far beyond that a file is
+#: refused (simplify it first) rather than exhausting memory.
+MESH_TRIANGLE_LIMIT = 4_000_000
+#: The largest mesh file (or file it refers to, an MTL or a glTF buffer) read: an OBJ of
+#: MESH_TRIANGLE_LIMIT triangles is about 250 MB.
+MESH_FILE_LIMIT = 512 << 20
+#: Normal modes for each kind of model: the scene's (their one home).
+SHAPE_NORMALS = SHAPE_NORMAL_MODES
+FILE_NORMALS = FILE_NORMAL_MODES
 
 SOCCER_WHITE = (1.0, 1.0, 1.0, 1.0)
 SOCCER_BLACK = (0.1, 0.1, 0.1, 1.0)
@@ -164,8 +186,40 @@ def weld(vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     scale = max(1.0, float(np.abs(v).max()))  # unitized meshes: 1, so the quantum is absolute
     with np.errstate(under="ignore"):
         key = np.rint(v * (1.0 / (WELD_QUANTUM * scale))).astype(np.int64)
-    _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
-    return v[first], inverse.reshape(-1)
+    first, inverse = _unique_rows(key)
+    return v[first], inverse
+
+
+def _mix(h: np.ndarray) -> np.ndarray:
+    """A 64-bit finalizer (splitmix64's): scrambles every bit into every other."""
+    h = h ^ (h >> np.uint64(31))
+    h = h * np.uint64(0xBF58476D1CE4E5B9)
+    return h ^ (h >> np.uint64(29))
+
+
+def _unique_rows(key: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(index of each distinct row's first occurrence, inverse), as np.unique(axis=0).
+
+    np.unique sorts the rows as opaque 24-byte records, which takes most of a large mesh's
+    load time (6 million rows: 5 s); sorting one 64-bit hash per row is several times faster.
+    The hash only groups: rows are compared afterwards, and a collision falls back to
+    np.unique. (The hash mixes non-linearly: a linear one, e.g. x * A ^ y * B ^ z * C,
+    collides on symmetric meshes such as the torus.) Distinct rows come in hash order.
+    """
+    k = np.ascontiguousarray(key, dtype=np.int64).view(np.uint64)
+    a, b = np.uint64(0x9E3779B97F4A7C15), np.uint64(0xC2B2AE3D27D4EB4F)
+    h = _mix((_mix(k[:, 0] * a) + k[:, 1]) * b + k[:, 2])  # uint64 arithmetic wraps
+    order = np.argsort(h, kind="stable")  # stable: each group's first index is its smallest
+    hs = h[order]
+    new = np.empty(len(h), dtype=bool)
+    new[0] = True
+    np.not_equal(hs[1:], hs[:-1], out=new[1:])
+    inverse = np.empty(len(h), dtype=np.int64)
+    inverse[order] = np.cumsum(new) - 1
+    first = order[new]
+    if not np.array_equal(key[first][inverse], key):
+        _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    return first, inverse.reshape(-1)
 
 
 def welded_vertex_normals(vertices: np.ndarray, faces: np.ndarray,
@@ -645,10 +699,49 @@ def _soccer(subdivisions: int) -> tuple:
     return v, f, v.copy(), colors
 
 
+#: The prism's half height: low, so its side faces are small next to its caps.
+PRISM_HALF_HEIGHT = 0.25
+#: The prism's vertex (top corner at +x) where average, area and angle weighting differ most
+#: clearly: the n - 2 long thin triangles of the cap's fan meet there (all the cap's area,
+#: a 180 - 360 / n degree corner) next to four side triangles (little area, two right
+#: angles). For 8 sides the three normals lean 31.6, 14.0 and 50.9 degrees from +y.
+WEIGHTING_VERTEX = 0
+
+
+def _prism(sides: int) -> tuple:
+    # Corner k at angle 2 pi k / n about y from +x; every face has vertices of its own (flat,
+    # exact normals, as the cube). Caps: fans from corner 0. Side quads: split by the diagonal
+    # through the top corner nearer to corner 0, so the mesh is mirror-symmetric about z = 0
+    # and corner 0's top copy is in both triangles of its two quads.
+    k = np.arange(sides)
+    angle = 2.0 * np.pi * k / sides
+    ring = np.stack([np.cos(angle), np.zeros(sides), np.sin(angle)], -1)
+    top, bottom = ring + [0.0, PRISM_HALF_HEIGHT, 0.0], ring - [0.0, PRISM_HALF_HEIGHT, 0.0]
+    fan = np.stack([np.zeros(sides - 2, int), k[1:-1], k[2:]], -1)
+    tris = [top[fan], bottom[fan]]
+    for j in range(sides):
+        j1 = (j + 1) % sides
+        a, b, c, d = top[j], top[j1], bottom[j1], bottom[j]
+        # j in the first half: the diagonal from top j; else from top j + 1 (the mirror)
+        if 2 * j < sides - 1 or (2 * j == sides - 1 and sides % 2 == 0):
+            tris.append(np.array([[a, d, c], [a, c, b]]))
+        else:
+            tris.append(np.array([[b, a, d], [b, d, c]]))
+    t = np.concatenate(tris)
+    # Convex and centred: a triangle faces out iff its normal points away from the centre.
+    n = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
+    inward = np.einsum("ij,ij->i", n, t.sum(axis=1)) < 0
+    t[inward] = t[inward][:, [0, 2, 1]]  # the first corner stays first (corner 0 is vertex 0)
+    n[inward] = -n[inward]
+    v = t.reshape(-1, 3)
+    normals = np.repeat(_unit(n), 3, axis=0)
+    return v, np.arange(len(v)).reshape(-1, 3), normals
+
+
 _BUILDERS = {
     "torus": _torus, "sphere": _sphere, "icosphere": _icosphere, "cube": _cube,
     "plane": _plane, "cylinder": _cylinder, "cone": _cone, "teapot": _teapot,
-    "soccer": _soccer,
+    "soccer": _soccer, "prism": _prism,
 }
 
 
@@ -686,9 +779,68 @@ def build_shape(shape: str, tessellation: tuple[int, ...] | None = None) -> Mesh
 # --------------------------------------------------------------------------------------------
 
 
-def _reason(e: BaseException) -> str:
+def _reason(e: BaseException, kind: str) -> str:
+    """What trimesh's exception means, or its first line where that is clear enough.
+
+    trimesh fails on a damaged file with whatever its parser hit (an IndexError, a failed
+    unpack, a missing optional module it would use for some other variant of the format):
+    those say nothing about the file, so the message says what they mean.
+    """
     text = str(e).strip().splitlines()
-    return text[0] if text and text[0] else type(e).__name__
+    first = text[0] if text and text[0] else type(e).__name__
+    if isinstance(e, ImportError) or "No module named" in first:
+        return (f"not a {kind} file it can read (trimesh wanted an optional module for it: "
+                f"{printable(first, 60)})")
+    if isinstance(e, json.JSONDecodeError):
+        return f"not a valid {kind} file (damaged JSON: {printable(first, 80)})"
+    if isinstance(e, (IndexError, struct.error)) or "unpack" in first:
+        return f"not a valid {kind} file (truncated or damaged?)"
+    if isinstance(e, (FileNotFoundError, UserFileError)):
+        return f"a file it refers to cannot be read: {printable(first, 100)}"
+    return printable(first, 120)
+
+
+def _obj_zero_index_line(data: bytes) -> int | None:
+    """The line (1-based) of the first OBJ face using vertex index 0, or None.
+
+    OBJ counts vertices from 1 (negative indices count back from the last): a 0 is an error
+    that trimesh silently turns into another face. Vectorized, as a file can have millions
+    of faces: a " 0" token followed by a separator, on a line that starts with "f ".
+    """
+    a = np.frombuffer(data + b"\n", dtype=np.uint8)
+    blank = (a == ord(" ")) | (a == ord("\t"))
+    after = blank | (a == ord("/")) | (a == ord("\n")) | (a == ord("\r"))
+    zeros = np.flatnonzero(blank[:-2] & (a[1:-1] == ord("0")) & after[2:]) + 1
+    if not len(zeros):
+        return None
+    newlines = np.flatnonzero(a == ord("\n"))
+    line = np.searchsorted(newlines, zeros)  # newlines before each zero: its line - 1
+    starts = np.where(line > 0, newlines[np.maximum(line - 1, 0)] + 1, 0)
+    face = (a[starts] == ord("f")) & blank[np.minimum(starts + 1, len(a) - 1)]
+    hits = line[face]
+    return int(hits[0]) + 1 if len(hits) else None
+
+
+def _precheck(data: bytes, suffix: str, name: str) -> None:
+    """Problems a file's bytes show before trimesh parses them (faster, and clearer)."""
+    if not data:
+        raise MeshError(f"{name}: empty mesh: cannot read anything from a file of 0 bytes")
+    if suffix == ".obj":
+        line = _obj_zero_index_line(data)
+        if line is not None:
+            raise MeshError(f"{name}: line {line}: face index 0 (OBJ counts vertices from 1)")
+    elif suffix == ".stl" and len(data) >= 84 and not (
+            data[:5].lower() == b"solid" and b"facet" in data[:4096]):
+        count = struct.unpack_from("<I", data, 80)[0]
+        if count > MESH_TRIANGLE_LIMIT:
+            raise MeshError(f"{name}: {count} triangles; at most {MESH_TRIANGLE_LIMIT} "
+                            "(simplify the mesh first)")
+        if len(data) < 84 + 50 * count:
+            raise MeshError(f"{name}: truncated binary STL: its header says {count} triangles "
+                            f"({size_text(84 + 50 * count)}), the file has "
+                            f"{size_text(len(data))}")
+    elif suffix == ".glb" and len(data) < 20:
+        raise MeshError(f"{name}: not a valid GLB file ({len(data)} bytes; truncated?)")
 
 
 def _material_color(material: Any) -> np.ndarray | None:
@@ -762,16 +914,42 @@ def _part(geom: Any, transform: np.ndarray | None, name: str) -> _Part:
     return _Part(v, f, n, colors)
 
 
-def _read_parts(path: Path, name: str) -> list[_Part]:
+def _resolver(folder: Path) -> Any:
+    """The resolver trimesh reads the files a mesh refers to (MTL, textures, glTF buffers).
+
+    It reads them as the mesh itself is read (regular files only, never blocking, at most
+    MESH_FILE_LIMIT), inside the mesh's folder as trimesh allows.
+    """
+    from trimesh.resolvers import FilePathResolver
+
+    class SafeResolver(FilePathResolver):
+        def get(self, name: str) -> bytes:
+            for candidate in (name.strip(), name.strip().lstrip("/"), os.path.split(name)[-1]):
+                try:
+                    path = self.absolute(candidate)
+                except ValueError:
+                    continue
+                if path.exists():
+                    return read_user_file(path, "file a mesh refers to", MESH_FILE_LIMIT)
+            self.absolute(name)  # raises trimesh's clear error for a name outside the folder
+            raise FileNotFoundError(name)
+
+    return SafeResolver(str(folder) + os.sep)
+
+
+def _read_parts(data: bytes, path: Path, name: str) -> list[_Part]:
     import trimesh
 
+    kind = path.suffix.lstrip(".").upper()
+    _precheck(data, path.suffix.lower(), name)
     try:
         # trimesh's own arithmetic on arbitrary input is none of ours to police: its result
         # is checked below (finite, in range).
         with np.errstate(all="ignore"):
-            loaded = trimesh.load(str(path), process=False)
+            loaded = trimesh.load(io.BytesIO(data), file_type=path.suffix.lower().lstrip("."),
+                                  resolver=_resolver(path.parent), process=False)
     except Exception as e:  # trimesh raises anything (ValueError, IndexError, struct.error...)
-        raise MeshError(f"{name}: cannot read: {_reason(e)}") from None
+        raise MeshError(f"{name}: cannot read: {_reason(e, kind)}") from None
     if isinstance(loaded, trimesh.Scene):
         items = []
         for node in loaded.graph.nodes_geometry:
@@ -780,6 +958,10 @@ def _read_parts(path: Path, name: str) -> list[_Part]:
     else:
         items = [(loaded, None)]
     parts, others = [], []
+    triangles = sum(len(g.faces) for g, _ in items if isinstance(g, trimesh.Trimesh))
+    if triangles > MESH_TRIANGLE_LIMIT:
+        raise MeshError(f"{name}: {triangles} triangles; at most {MESH_TRIANGLE_LIMIT} "
+                        "(simplify the mesh first)")
     for geom, transform in items:
         if isinstance(geom, trimesh.Trimesh):
             if len(geom.faces):
@@ -794,8 +976,7 @@ def _read_parts(path: Path, name: str) -> list[_Part]:
     if not parts:
         if others:
             raise MeshError(f"{name}: no triangles ({others[0]})")
-        raise MeshError(f"{name}: empty mesh (nothing read; not a valid "
-                        f"{path.suffix.lstrip('.').upper()} file?)")
+        raise MeshError(f"{name}: empty mesh (nothing read; not a valid {kind} file?)")
     return parts
 
 
@@ -822,21 +1003,25 @@ def load_mesh_file(path: str | Path, normals: str = "auto") -> Mesh:
         MeshError: one line naming the file: missing, unsupported type, unreadable, empty,
             no triangles, non-finite coordinates, zero extent, or no normals for "file".
     """
-    path = Path(path)
-    name = str(path)
+    try:
+        path = user_path(path)
+    except UserFileError as e:
+        raise MeshError(str(e)) from None
+    name = display_path(path)
     if normals not in FILE_NORMALS:
         hint = " (a mesh file has no analytic normals)" if normals == "analytic" else ""
         raise MeshError(f"{name}: normals = '{normals}' is not allowed for a file{hint} "
                         f"(allowed: {', '.join(FILE_NORMALS)})")
     suffix = path.suffix.lower()
     if suffix not in SUPPORTED_SUFFIXES:
-        raise MeshError(f"{name}: unsupported file type '{path.suffix or '(none)'}' "
-                        f"(supported: {', '.join(SUPPORTED_SUFFIXES)})")
-    if not path.exists():
-        raise MeshError(f"{name}: no such file")
-    if path.is_dir():
-        raise MeshError(f"{name}: is a directory, not a mesh file")
-    parts = _read_parts(path, name)
+        raise MeshError(f"{name}: unsupported file type '{printable(path.suffix, 20) or '(none)'}'"
+                        f" (supported: {', '.join(SUPPORTED_SUFFIXES)})")
+    try:
+        data = read_user_file(path, "mesh file", MESH_FILE_LIMIT)
+    except UserFileError as e:
+        raise MeshError(str(e)) from None
+    parts = _read_parts(data, path, name)
+    del data
     offsets = np.cumsum([0] + [len(p.vertices) for p in parts])
     v = np.concatenate([p.vertices for p in parts])
     f = np.concatenate([p.faces + o for p, o in zip(parts, offsets[:-1], strict=True)])
@@ -889,6 +1074,16 @@ def _file_cached(path: str, mtime_ns: int, size: int, normals: str) -> Mesh:
     return load_mesh_file(path, normals)
 
 
+def mesh_key(model: Model, mode: str = "gouraud") -> tuple:
+    """What decides which mesh :func:`mesh_for_model` gives: shape or file, normals, tessellation.
+
+    Equal keys mean the same vertices and triangles: the renderer's buffers and a probed
+    triangle's index follow it.
+    """
+    tess = model.tessellation_or_default(mode) if model.path is None else None
+    return (model.shape, model.path, model.normals, tess)
+
+
 def mesh_for_model(model: Model, mode: str = "gouraud") -> Mesh:
     """The mesh a scene's model draws, with its normals mode applied; cached.
 
@@ -908,14 +1103,23 @@ def mesh_for_model(model: Model, mode: str = "gouraud") -> Mesh:
                             f"built-in shape (allowed: {', '.join(SHAPE_NORMALS)})")
         tess = tuple(int(t) for t in model.tessellation_or_default(mode))
         return _shape_cached(model.shape, tess, model.normals)
-    path = Path(model.path).expanduser()
     try:
-        st = path.stat()
-    except FileNotFoundError:
-        raise MeshError(f"{path}: no such file") from None
-    except OSError as e:
-        raise MeshError(f"{path}: cannot read: {e.strerror}") from None
-    return _file_cached(str(path.resolve()), st.st_mtime_ns, st.st_size, model.normals)
+        path, st = stat_user_file(model.path, "mesh file")
+    except UserFileError as e:
+        raise MeshError(str(e)) from None
+    return _file_cached(str(path), st.st_mtime_ns, st.st_size, model.normals)
+
+
+def check_picked_vertex(model: Model, mesh: Mesh, name: str = "scene") -> None:
+    """A scene's ``model.picked_vertex`` must name a vertex of its mesh (or be -1).
+
+    Raises:
+        MeshError: one line naming the scene, the key, the value and the allowed range.
+    """
+    k, count = model.picked_vertex, len(mesh.vertices)
+    if not -1 <= k < count:
+        raise MeshError(f"{name}: model.picked_vertex = {k}: out of range (allowed: -1.."
+                        f"{count - 1}: this model has {count} vertices; -1: none)")
 
 
 def clear_cache() -> None:

@@ -19,8 +19,7 @@ uniform mat3 normal_matrix;   // inverse transpose of model's 3x3 (surface.vert'
 uniform mat4 view_projection; // (surface.vert's)
 uniform vec3 view_eye;        // the eye of the camera drawing this view, world
 uniform vec3 object_eye;      // the same eye in object space (inverse model matrix, on the CPU)
-
-in vec3 v_object;             // this fragment's proxy point, object space (surface.vert)
+// (v_object: this fragment's proxy point in object space, surface.frag's input.)
 
 #ifdef EXACT_TORUS
 const int EXACT_NEWTON_STEPS = 2;
@@ -177,9 +176,10 @@ float polish(vec3 o, vec3 d, float s) {
 }
 
 // This fragment's point on the exact surface: world position, normal (outward, any length, as
-// a mesh's interpolated one), facing (the ray meets the outside), and gl_FragDepth written;
-// false: the ray misses (discard the fragment).
-bool exact_surface(vec3 proxy_world, out vec3 P, out vec3 N, out bool front) {
+// a mesh's interpolated one), facing (the ray meets the outside), the point in object space,
+// and gl_FragDepth written; false: the ray misses (discard the fragment).
+bool exact_surface(vec3 proxy_world, out vec3 P, out vec3 N, out bool front,
+                   out vec3 object_point) {
     vec3 o = v_object;
     vec3 d = o - object_eye;
     float reach = length(d);  // the eye is at s = -reach
@@ -195,7 +195,8 @@ bool exact_surface(vec3 proxy_world, out vec3 P, out vec3 N, out bool front) {
         vec4 clip = view_projection * vec4(P, 1.0);
         float depth = clip.z / clip.w;
         if (!(clip.w > 0.0 && depth >= -1.0 && depth <= 1.0)) continue;  // near / far clipped
-        vec3 n_obj = surface_normal(o + s * d);
+        object_point = o + s * d;
+        vec3 n_obj = surface_normal(object_point);
         front = dot(n_obj, d) < 0.0;
         // Not normalized (as a mesh's interpolated normal is not): lighting.glsl's
         // safe_normalize does it, scaled first, so a tiny model's huge normal matrix cannot

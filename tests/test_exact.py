@@ -257,7 +257,7 @@ def test_the_world_view_draws_the_exact_surface(headless, monkeypatch):
     inv = np.linalg.inv(world_view_matrix(scene.world_view))
     seen = dataclasses.replace(scene, camera=Camera(
         tuple(inv[:3, 3]), tuple(inv[:3, 3] - inv[:3, 2]), tuple(inv[:3, 1]),
-        scene.world_view.fovy, views.WORLD_NEAR, views.WORLD_FAR),
+        scene.world_view.fovy, *views.world_clip(scene)),
         shading=dataclasses.replace(scene.shading, background=views.WORLD_BACKGROUND))
     assert np.allclose(eye_to_world(seen.camera)[:3, :3], inv[:3, :3], atol=1e-9)
     gt = ground_truth(seen, size)
@@ -329,3 +329,33 @@ def test_the_surface_field():
     assert Model(shape="torus", surface="exact").surface_in("toon") == "exact"
     assert Model(shape="torus", surface="mesh").surface_in("phong") == "mesh"
     assert Model(shape="cube").surface_in("phong") == "mesh"
+
+
+def test_the_probe_reads_the_exact_point_and_follows_it(headless):
+    """The G-buffer of an exact surface is the probe's: the exact point, anchored on it."""
+    from pv112demo.explain import EXACT_TRIANGLE, anchor_fits
+    from pv112demo.gpu.probe import follow
+    from pv112demo.transforms import axis_angle_quaternion, quaternion_multiply
+
+    scene = exact_scene("torus")
+    gt = ground_truth(scene, SIZE)
+    ys, xs = np.nonzero(gt.covered)
+    pixels = [(int(xs[k]), int(ys[k])) for k in (len(xs) // 5, len(xs) // 2, 4 * len(xs) // 5)]
+    for ex, (x, y) in zip(headless.explain(scene, SIZE, pixels), pixels):
+        assert ex.hit and ex.anchor.triangle == EXACT_TRIANGLE and anchor_fits(scene, ex.anchor)
+        assert np.linalg.norm(ex.position - gt.position[y, x]) <= RELATIVE
+        n = np.asarray(ex.normal) / np.linalg.norm(ex.normal)
+        assert np.linalg.norm(n - gt.normal[y, x]) <= RELATIVE
+    # Turned away from the eye: followed on the exact surface, its facing the truth's.
+    away = scene.copy()
+    q = quaternion_multiply(axis_angle_quaternion((0, 1, 0), 180.0), scene.model.orientation)
+    away.model = dataclasses.replace(away.model, orientation=q)
+    headless.render(away, "screen", SIZE)
+    hidden = follow(headless.renderer, headless.prober, away, headless.target, ex.anchor)
+    m = renderer_module.model_matrix(away.model)
+    assert np.allclose(hidden.position, m[:3, :3] @ np.asarray(ex.anchor.object_position)
+                       + m[:3, 3], atol=1e-12)
+    assert not hidden.from_draw
+    # Another surface (the mesh) does not hold the anchor.
+    mesh = dataclasses.replace(scene, model=dataclasses.replace(scene.model, surface="mesh"))
+    assert not anchor_fits(mesh, ex.anchor)

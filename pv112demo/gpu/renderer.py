@@ -14,6 +14,7 @@ import moderngl
 import numpy as np
 
 from pv112demo.exact import proxy_mesh
+from pv112demo.gpu.normal_overlay import NormalOverlay
 from pv112demo.gpu.programs import (
     UNLIT_MODES,
     FeatureKey,
@@ -22,10 +23,10 @@ from pv112demo.gpu.programs import (
     set_exact_uniforms,
     set_lighting_uniforms,
 )
-from pv112demo.meshes import Mesh, mesh_for_model
-from pv112demo.normals import normal_matrix
-from pv112demo.scene import Model, Scene
-from pv112demo.transforms import gl_bytes, model_matrix
+from pv112demo.meshes import Mesh, mesh_for_model, mesh_key
+from pv112demo.normals import model_normal_matrix
+from pv112demo.scene import Scene
+from pv112demo.transforms import gl_bytes, is_mirror, model_matrix
 
 #: Interleaved vertex layout: position, normal, colour (white where the mesh has none).
 VERTEX_FORMAT = "3f 3f 4f"
@@ -81,16 +82,12 @@ class _MeshKey:
     flat: bool
 
 
-def _model_key(model: Model, mode: str) -> tuple:
-    tess = model.tessellation_or_default(mode) if model.path is None else None
-    return (model.shape, model.path, model.normals, tess)
-
-
 class Renderer:
     """Owns the program cache and the model's GPU mesh; draws the model for a camera.
 
     Attributes:
         programs: The compile cache (one program per feature key).
+        normal_overlay: The drawn normals (``model.show_normals``, ``model.picked_vertex``).
     """
 
     def __init__(self, ctx: moderngl.Context) -> None:
@@ -98,10 +95,11 @@ class Renderer:
         self.programs = ProgramCache(ctx)
         self._meshes: dict[_MeshKey, GpuMesh] = {}
         self._proxies: dict[str, GpuMesh] = {}
+        self.normal_overlay = NormalOverlay(ctx)
 
     def gpu_mesh(self, scene: Scene, flat: bool = False) -> GpuMesh:
         """The scene model's mesh on the GPU (unindexed with face normals for flat shading)."""
-        key = _MeshKey(_model_key(scene.model, scene.shading.mode), flat)
+        key = _MeshKey(mesh_key(scene.model, scene.shading.mode), flat)
         gm = self._meshes.get(key)
         if gm is None:
             # Only the current model (smooth and flat) is kept: switching models frees the old.
@@ -142,7 +140,7 @@ class Renderer:
         """Draw the model into the bound framebuffer.
 
         Args:
-            scene: The scene (model, orientation, lights, materials, shading mode).
+            scene: The scene (model and its transform, lights, materials, shading mode).
             view: 4x4 world-to-eye matrix of the camera looking.
             projection: 4x4 projection of that camera.
             mode: Override the shading mode ("gbuffer", "constant" for tests and benchmarks).
@@ -158,33 +156,41 @@ class Renderer:
         m = model_matrix(scene.model)
         prog["model"].write(gl_bytes(m))
         if "normal_matrix" in prog:
-            prog["normal_matrix"].write(np.ascontiguousarray(normal_matrix(m).T, "f4").tobytes())
+            prog["normal_matrix"].write(gl_bytes(model_normal_matrix(scene.model, m)))
         prog["view_projection"].write(gl_bytes(projection @ view))
         if "constant_color" in prog:
             prog["constant_color"].value = tuple(constant_color)
         set_lighting_uniforms(prog, scene, key)
         vao = self.mesh_for(scene, key).vao(prog)
-        if not key.exact:
-            vao.render(moderngl.TRIANGLES)
-            return key
-        set_exact_uniforms(prog, m, view)
-        # Only the convex proxy's back faces: each pixel's ray leaves it exactly once, from
-        # outside or from inside (exact.py), so each pixel is intersected once.
-        # (The views draw with culling off, as GL's default; it is off again afterwards.)
         ctx = self.ctx
-        ctx.enable(moderngl.CULL_FACE)
-        ctx.cull_face = "front"
+        # A mirror turns the outside's counter-clockwise triangles clockwise on screen: they
+        # stay the front faces (front material, culling) by declaring clockwise the front.
+        ctx.front_face = "cw" if is_mirror(m) else "ccw"
+        if key.exact:
+            set_exact_uniforms(prog, m, view)
+            # Only the convex proxy's back faces: each pixel's ray leaves it exactly once,
+            # from outside or from inside (exact.py), so each pixel is intersected once. (The
+            # views draw with culling off, as GL's default; it is off again afterwards.)
+            ctx.enable(moderngl.CULL_FACE)
+            ctx.cull_face = "front"
         try:
             vao.render(moderngl.TRIANGLES)
         finally:
-            ctx.cull_face = "back"
-            ctx.disable(moderngl.CULL_FACE)
+            ctx.front_face = "ccw"
+            if key.exact:
+                ctx.cull_face = "back"
+                ctx.disable(moderngl.CULL_FACE)
         return key
 
+    def draw_normals(self, scene: Scene, view: np.ndarray, projection: np.ndarray) -> int:
+        """Draw the normals the scene asks to see (after the model); returns how many."""
+        return self.normal_overlay.draw(scene, view, projection)
+
     def release(self) -> None:
-        """Free programs and meshes."""
+        """Free programs, meshes and the drawn normals."""
         for gm in [*self._meshes.values(), *self._proxies.values()]:
             gm.release()
         self._meshes.clear()
         self._proxies.clear()
         self.programs.release()
+        self.normal_overlay.release()

@@ -6,6 +6,9 @@
   background): the model lit exactly as the eye sees it, plus the gizmos of
   :mod:`pv112demo.gpu.gizmos`.
 
+Both draw the normals the scene asks to see (:mod:`pv112demo.gpu.normal_overlay`) over the
+model.
+
 Both draw into a :class:`RenderTarget` (an RGBA8 texture and a depth buffer) that the window
 shows with ``imgui.image`` and that screenshots read back.
 """
@@ -17,14 +20,22 @@ import math
 import moderngl
 import numpy as np
 
-from pv112demo.gpu.gizmos import build_gizmos
-from pv112demo.gpu.programs import load_source
+from pv112demo.gpu.gizmos import build_gizmos, light_anchor
+from pv112demo.gpu.programs import UNLIT_MODES, load_source
 from pv112demo.gpu.renderer import Renderer
 from pv112demo.scene import Scene
+from pv112demo.shading import light_in_world
 from pv112demo.transforms import gl_bytes, perspective, view_matrix, world_view_matrix
 
 WORLD_BACKGROUND = (0.0, 0.0, 0.0)
-WORLD_NEAR, WORLD_FAR = 0.05, 500.0
+#: The world view's near plane, unless its far plane must be so far that depth precision
+#: needs a farther one (far / near is at most WORLD_DEPTH_RATIO).
+WORLD_NEAR = 0.05
+#: far / near of the world view: a 24-bit depth buffer still separates the gizmos cleanly.
+WORLD_DEPTH_RATIO = 1.0e4
+#: Every model lies within this distance of the origin (the cube [-1, 1]^3: files are
+#: unitized to extent 2, and so are the built-in shapes).
+MODEL_RADIUS = math.sqrt(3.0)
 
 
 class RenderTarget:
@@ -89,32 +100,82 @@ def screen_camera(scene: Scene, aspect: float) -> tuple[np.ndarray, np.ndarray]:
     return view_matrix(cam), perspective(cam.fovy, aspect, cam.near, cam.far)
 
 
+def to_pixels(view: np.ndarray, projection: np.ndarray, size: tuple[int, int],
+              points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Where world points appear in a view of ``size`` drawn with these matrices.
+
+    Returns:
+        (N, 2) pixel coordinates (column, row from the top; pixel centres at .5) and (N,)
+        whether each point is in front of the camera (the others' coordinates mean nothing).
+    """
+    p = np.asarray(points, float).reshape(-1, 3)
+    clip = np.hstack([p, np.ones((len(p), 1))]) @ (projection @ view).T
+    in_front = clip[:, 3] > 1e-12
+    w = np.where(in_front, clip[:, 3], 1.0)
+    x = (clip[:, 0] / w + 1.0) / 2.0 * size[0]
+    y = (1.0 - clip[:, 1] / w) / 2.0 * size[1]
+    return np.stack([x, y], axis=1), in_front
+
+
+def world_clip(scene: Scene) -> tuple[float, float]:
+    """(near, far) of the outside camera, derived from what the scene draws.
+
+    The camera orbits the origin at ``world_view.distance``, so a point r from the origin is
+    at most distance + r away. The far plane is beyond the model always, and beyond the eye,
+    the centre, the eye's far plane and every light as drawn while far / near stays within
+    WORLD_DEPTH_RATIO of WORLD_NEAR; when the model alone needs more, the near plane moves
+    out (nothing is that close to a camera so far away).
+    """
+    d = scene.world_view.distance
+    cam = scene.camera
+    reach = [MODEL_RADIUS, float(np.linalg.norm(cam.center)),
+             float(np.linalg.norm(cam.eye)) + cam.far]
+    reach += [float(np.linalg.norm(light_anchor(light_in_world(light, scene).position)[0]))
+              for _, light in scene.enabled_lights()]
+    must = 1.01 * (d + MODEL_RADIUS)
+    far = min(1.01 * (d + max(reach)), WORLD_NEAR * WORLD_DEPTH_RATIO)
+    far = max(far, must)
+    return max(WORLD_NEAR, far / WORLD_DEPTH_RATIO), far
+
+
 def world_camera(scene: Scene, aspect: float) -> tuple[np.ndarray, np.ndarray]:
-    """(view, projection) of the outside camera."""
+    """(view, projection) of the outside camera (clip planes: :func:`world_clip`)."""
     wv = scene.world_view
-    return world_view_matrix(wv), perspective(wv.fovy, aspect, WORLD_NEAR, WORLD_FAR)
+    return world_view_matrix(wv), perspective(wv.fovy, aspect, *world_clip(scene))
 
 
-def _begin(target: RenderTarget, background: tuple[float, ...], alpha: float = 1.0) -> None:
+def _begin(target: RenderTarget, background: tuple[float, ...], alpha: float = 1.0,
+           scissor: tuple[int, int, int, int] | None = None) -> None:
     ctx = target.ctx
     target.fbo.use()
     ctx.viewport = (0, 0, *target.size)
     ctx.scissor = None
     ctx.enable_only(moderngl.DEPTH_TEST)
     ctx.depth_func = "<"
-    target.fbo.clear(*background[:3], alpha, depth=1.0)
+    target.fbo.clear(*background[:3], alpha, depth=1.0, viewport=scissor)
+    ctx.scissor = scissor
 
 
 def render_screen_view(renderer: Renderer, scene: Scene, target: RenderTarget,
-                       mode: str | None = None, general: bool = False) -> None:
-    """Draw what the scene's eye sees into ``target``."""
+                       mode: str | None = None, general: bool = False,
+                       scissor: tuple[int, int, int, int] | None = None) -> None:
+    """Draw what the scene's eye sees into ``target``.
+
+    ``scissor`` (x, y from the bottom, width, height) limits clearing and drawing to a box:
+    the probe rasterizes only the pixels it reads.
+    """
     if mode == "gbuffer":
-        _begin(target, (0.0, 0.0, 0.0), alpha=0.0)  # alpha 0 marks uncovered pixels
+        _begin(target, (0.0, 0.0, 0.0), alpha=0.0, scissor=scissor)  # alpha 0: not covered
     else:
-        _begin(target, scene.shading.background)
+        _begin(target, scene.shading.background, scissor=scissor)
     w, h = target.size
     view, proj = screen_camera(scene, w / h)
-    renderer.draw_model(scene, view, proj, mode=mode, general=general)
+    try:
+        renderer.draw_model(scene, view, proj, mode=mode, general=general)
+        if mode not in UNLIT_MODES:  # the G-buffer and the benchmark's floor are the model alone
+            renderer.draw_normals(scene, view, proj)
+    finally:
+        target.ctx.scissor = None
 
 
 class WorldViewRenderer:
@@ -146,6 +207,7 @@ class WorldViewRenderer:
         view, proj = world_camera(scene, w / h)
         if scene.world_view.show_model:
             renderer.draw_model(scene, view, proj)
+            renderer.draw_normals(scene, view, proj)
         inv = np.linalg.inv(view)
         right, up = inv[:3, 0], inv[:3, 1]
         # Labels keep a constant size on screen: scale with the distance to the origin.

@@ -15,6 +15,7 @@ from __future__ import annotations
 import logging
 import os
 import time
+import warnings
 import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -22,26 +23,38 @@ from pathlib import Path
 
 import moderngl_window as mglw
 import numpy as np
-from imgui_bundle import imgui
+from imgui_bundle import imgui, implot
 
-from pv112demo.gpu.headless import save_png
-from pv112demo.scene import Scene
+from pv112demo.gpu.headless import MESA_HINT, ContextError
+from pv112demo.meshes import MeshError
+from pv112demo.scene import TERMS, Scene
 from pv112demo.ui import keys
 from pv112demo.ui.canvas import Canvas, Fill, window_fill
 from pv112demo.ui.command_window import command_window_menu, draw_command_window
 from pv112demo.ui.commands import PAGE_TITLES, command_text
+from pv112demo.ui.explain_panel import (
+    CLICK_SLOP,
+    ProbeSession,
+    draw_explain,
+    draw_vectors,
+    probe_button,
+)
 from pv112demo.ui.files import FileActions
 from pv112demo.ui.imgui_input import ImguiInput
 from pv112demo.ui.imgui_renderer import ImguiRenderer, image
 from pv112demo.ui.layout import Rect, compare_layout, layout
-from pv112demo.ui.menus import models_menu_items
+from pv112demo.ui.menus import compare_menu_items, models_menu_items
 from pv112demo.ui.panels import draw_panel
 from pv112demo.ui.state import AppState
 from pv112demo.ui.view_cache import ViewCache
 
 TITLES = {"material": "Light & Material", "position": "Light Positioning"}
 LABELS = {"screen": "Screen-space view", "world": "World-space view",
-          "commands": "Command manipulation window", "panel": "Controls"}
+          "commands": "Command manipulation window", "panel": "Controls",
+          "explain": "Explain: the lighting equation at the probed pixel"}
+SCREEN_VIEW_TIP = ("drag: rotate the model; shift+drag: move it; ctrl+drag: scale x and y "
+                   "(ctrl+shift: z)\ndouble-click: pick a vertex (its three weighted normals); "
+                   "right-click: models, compare")
 #: Frames drawn after an event, so ImGui's hover and active states settle before idling.
 SETTLE_FRAMES = 3
 FONT_SIZE = 16.0
@@ -91,10 +104,12 @@ class TutorApp(mglw.WindowConfig):
         super().__init__(**kwargs)
         self.state = state
         self.wnd.title = f"{TITLES[state.demo]} - PV112 lighting tutor"
+        # ImGui's CreateContext keeps another window's context current: make ours current
+        # before configuring it (a test's second window would otherwise configure the first's).
         self.imgui_context = imgui.create_context()
-        # ImGui makes a new context current only when none is: a second window in the same
-        # process (tests, the benchmark) would otherwise set up the first one's.
         imgui.set_current_context(self.imgui_context)
+        self.implot_context = implot.create_context()  # the falloff curves (ui/plots.py)
+        implot.set_current_context(self.implot_context)
         io = imgui.get_io()
         io.set_ini_filename("")  # no imgui.ini beside the user's files; the layout is fixed
         io.config_input_text_cursor_blink = False  # a blinking cursor would need frames
@@ -111,6 +126,7 @@ class TutorApp(mglw.WindowConfig):
         self.keys = self.wnd.keys if self.wnd.name != "headless" else _glfw_keys()
         self.input = ImguiInput(self.wnd, keys=self.keys)
         self.views = ViewCache(self.ctx, self.gui)
+        self.probe = ProbeSession(self.ctx)
         self.files = FileActions(state, lambda what: self.views.targets[what].read(),
                                  self.shoot_window)
         self.actions: dict[str, Callable[[], None]] = {
@@ -120,8 +136,14 @@ class TutorApp(mglw.WindowConfig):
             "page_spot": lambda: state.set_page("spot"),
             "page_lmodel": lambda: state.set_page("lmodel"),
             "toggle_panel": state.toggle_panel,
+            "flat_smooth": state.toggle_flat_smooth,
+            "cycle_normals": state.cycle_show_normals,
+            "cycle_weighting": state.cycle_weighting,
             "copy_code": self.copy_code,
             "quit": self.wnd.close,
+            "probe": state.toggle_probe_mode,
+            "escape": self.escape,
+            **{f"term_{t}": (lambda t=t: state.toggle_term(t)) for t in TERMS},
         }
         self.canvas = Canvas(self.ctx, self.gui)
         self.fills: list[Fill] = []
@@ -142,6 +164,13 @@ class TutorApp(mglw.WindowConfig):
         """Run one of the window's actions by name (keys, menus and buttons all do)."""
         self.actions[action]()
 
+    def escape(self) -> None:
+        """Esc: leave probe mode; outside it, quit."""
+        if self.state.probe_mode:
+            self.state.leave_probe_mode()
+        else:
+            self.wnd.close()
+
     # -- frames ---------------------------------------------------------------------------------
 
     def wants_frame(self) -> bool:
@@ -158,6 +187,10 @@ class TutorApp(mglw.WindowConfig):
         self.frames += 1
         self.pending = max(0, self.pending - 1)
         version = self.state.version
+        # Contexts are per window: another window (a test's second app) may have made its own
+        # current.
+        imgui.set_current_context(self.imgui_context)
+        implot.set_current_context(self.implot_context)
         self._apply_scale()
         self.views.render_seconds = 0.0
         self.views.sync = self.sync_phases
@@ -182,8 +215,7 @@ class TutorApp(mglw.WindowConfig):
                                        drawn - built, end - drawn)
         if self.window_shot is not None:
             path, self.window_shot = self.window_shot, None
-            save_png(self.read_window(), path)
-            self.state.message = f"saved {path}"
+            self.files.save_png(self.read_window(), path)  # a failure goes to the status line
             self.wake()
         if self.state.version != version:
             self.wake()  # the UI changed the scene: show the result, then settle
@@ -193,10 +225,9 @@ class TutorApp(mglw.WindowConfig):
         """Draw a frame now (tests, headless screenshots, the benchmark).
 
         Several windows may live in one process (tests, the benchmark's two): this one's GL
-        and ImGui contexts are made current first.
+        context is made current first (on_render makes its ImGui and ImPlot contexts so).
         """
         self.ctx.__enter__()
-        imgui.set_current_context(self.imgui_context)
         self.wnd.use()
         self.on_render(0.0, frame_time)
 
@@ -237,17 +268,22 @@ class TutorApp(mglw.WindowConfig):
                 _window(rects[f"view{k}"], f"{variant.label}###view{k}", view_flags,
                         lambda k=k, v=variant: self.draw_view(f"view{k}", v.scene, "screen"))
         else:
-            rects = layout(st.demo, w, h, st.ui_scale, st.show_panel)
+            rects = layout(st.demo, w, h, st.ui_scale, st.show_panel, explain=st.probe_mode)
             for name in ("screen", "world"):
                 _window(rects[name], LABELS[name], view_flags,
                         lambda name=name: self.draw_view(name))
         # The tutor views' targets stay (coming back is instant); others go with their panels.
         self.views.forget(keep=("screen", "world", *(f"view{k}" for k in range(len(variants)))))
-        title = LABELS["commands"]
-        if st.demo == "material":
-            pages = "/".join(keys.label(f"page_{p}", st.demo) for p in PAGE_TITLES)
-            title += f" - {PAGE_TITLES[st.page]} ({pages})"
-        _window(rects["commands"], title + "###commands", flags, self.draw_commands, self.fills)
+        if "explain" in rects:
+            _window(rects["explain"], LABELS["explain"] + "###explain", flags,
+                    lambda: draw_explain(st, self.probe, self.run), self.fills)
+        else:
+            title = LABELS["commands"]
+            if st.demo == "material":
+                pages = "/".join(keys.label(f"page_{p}", st.demo) for p in PAGE_TITLES)
+                title += f" - {PAGE_TITLES[st.page]} ({pages})"
+            _window(rects["commands"], title + "###commands", flags, self.draw_commands,
+                    self.fills)
         if "panel" in rects:
             _window(rects["panel"], LABELS["panel"] + "###panel", flags, self.draw_panel,
                     self.fills)
@@ -267,34 +303,58 @@ class TutorApp(mglw.WindowConfig):
         # The frustum drawn in the world view has the screen view's shape (drawn first).
         aspect = pixels[0] / pixels[1] if kind == "screen" else self.views.screen_aspect()
         texture = self.views.texture(name, st, pixels, aspect, scene, kind)
+        tutor_view = scene is None  # not a compare panel
+        if tutor_view and kind == "screen":
+            if st.probe_mode:  # the probe reads the picture of this scene: draw it now
+                self.views.render_requested(st, (name,))
+            self.probe.update(st, self.renderer, self.views.targets[name])
         self.wnd.use()
         pos = imgui.get_cursor_screen_pos()
         image(texture, imgui.ImVec2(*size))
-        st.rects[f"view.{name}"] = Rect(pos.x, pos.y, size[0], size[1])
+        rect = st.rects[f"view.{name}"] = Rect(pos.x, pos.y, size[0], size[1])
+        if tutor_view:
+            draw_vectors(self.probe.explanation, st.scene, kind, rect, pixels)
         imgui.set_cursor_screen_pos(pos)
+        imgui.set_next_item_allow_overlap()  # the probe button sits on top of the view
         imgui.invisible_button(f"##mouse_{name}", imgui.ImVec2(*size),
                                imgui.ButtonFlags_.mouse_button_left
                                | imgui.ButtonFlags_.mouse_button_right)
         io = imgui.get_io()
+        if (tutor_view and kind == "screen" and st.probe_mode and imgui.is_item_deactivated()
+                and io.mouse_drag_max_distance_sqr[0] <= CLICK_SLOP ** 2):
+            # a click, not a drag: probe the pixel under the cursor
+            st.probe_click = (int((io.mouse_pos.x - pos.x) * fb.x),
+                              int((io.mouse_pos.y - pos.y) * fb.y))
+            self.wake()
         if imgui.is_item_active() and imgui.is_mouse_dragging(0, 0.0):
             if kind == "screen":
-                st.rotate_model(io.mouse_delta.x, io.mouse_delta.y)
+                st.drag_screen_view(io.mouse_delta.x, io.mouse_delta.y, size[1], io.key_shift,
+                                    io.key_ctrl)
             else:
                 st.orbit(io.mouse_delta.x, io.mouse_delta.y)
+        if kind == "screen" and imgui.is_item_hovered() and imgui.is_mouse_double_clicked(0):
+            st.pick_at(io.mouse_pos.x - pos.x, io.mouse_pos.y - pos.y, size, scene)
         if kind == "world" and imgui.is_item_hovered() and io.mouse_wheel != 0.0:
             st.zoom(io.mouse_wheel)
         if imgui.is_item_hovered() and not imgui.is_item_active():
-            imgui.set_tooltip("drag: rotate the model; right-click: models" if kind == "screen"
-                              else "drag: orbit, wheel: zoom; right-click: menu")
+            imgui.set_tooltip(("click: explain this pixel; " if st.probe_mode else "")
+                              + (SCREEN_VIEW_TIP if kind == "screen"
+                                 else "drag: orbit, wheel: zoom; right-click: menu"))
         if imgui.begin_popup_context_item(f"menu_{name}"):
             self.view_menu(kind)
             imgui.end_popup()
+        if tutor_view and kind == "screen":
+            imgui.set_cursor_screen_pos(imgui.ImVec2(pos.x + 4, pos.y + 4))
+            probe_button(st, self.run)
 
     def view_menu(self, name: str) -> None:
         """The right-click menus of the views (the tutors': models, materials, toggle)."""
         st = self.state
         if name == "screen":
             models_menu_items(st, self.files.ask_mesh)
+            if imgui.begin_menu("Compare side by side"):
+                compare_menu_items(st)
+                imgui.end_menu()
             if st.layout == "compare" and imgui.menu_item("back to the tutor's views", "",
                                                           False)[0]:
                 st.set_compare(None)
@@ -333,7 +393,10 @@ class TutorApp(mglw.WindowConfig):
 
     def info(self) -> str:
         """What the renderer is doing, for the shading page."""
-        key = self.renderer.key_for(self.state.scene)
+        try:
+            key = self.renderer.key_for(self.state.scene)
+        except MeshError:  # the status line says why (ViewCache); the panel still draws
+            return "program: none (the model cannot be built)"
         return (f"program: {key.describe()}\n{self.renderer.programs.compiles} programs compiled"
                 f" so far; last frame {self.last_frame_ms:.1f} ms on "
                 f"{self.ctx.info['GL_RENDERER']}")
@@ -393,9 +456,11 @@ class TutorApp(mglw.WindowConfig):
         self.closed = True
         self.ctx.__enter__()
         imgui.set_current_context(self.imgui_context)
+        self.probe.release()
         self.views.release()
         self.canvas.release()
         self.gui.release()
+        implot.destroy_context(self.implot_context)
         imgui.destroy_context(self.imgui_context)
 
 
@@ -452,16 +517,34 @@ def create_app(state: AppState, window: str = "glfw", size: tuple[int, int] = WI
 
     This is moderngl-window's ``create_window_config_instance`` without its command line:
     our own flags are parsed once, by :mod:`pv112demo.cli`.
+
+    Raises:
+        ContextError: the window or its OpenGL context cannot be made, in one line.
     """
     mglw.setup_basic_logging(TutorApp.log_level)
     window_cls = mglw.get_local_window_cls(window)
-    wnd = window_cls(
-        title=TutorApp.title, size=size, fullscreen=fullscreen, resizable=TutorApp.resizable,
-        visible=True, gl_version=TutorApp.gl_version, aspect_ratio=TutorApp.aspect_ratio,
-        vsync=TutorApp.vsync, samples=TutorApp.samples, cursor=True,
-        backend="egl" if window == "headless" else None,
-        context_creation_func=TutorApp.init_mgl_context,
-    )
+    # glfw says why it failed in warnings (lines of their own on stderr): kept until it is
+    # known whether the window opened, then put into the one line or passed on.
+    with warnings.catch_warnings(record=True) as said:
+        warnings.simplefilter("always")
+        try:
+            wnd = window_cls(
+                title=TutorApp.title, size=size, fullscreen=fullscreen,
+                resizable=TutorApp.resizable, visible=True, gl_version=TutorApp.gl_version,
+                aspect_ratio=TutorApp.aspect_ratio, vsync=TutorApp.vsync,
+                samples=TutorApp.samples, cursor=True,
+                backend="egl" if window == "headless" else None,
+                context_creation_func=TutorApp.init_mgl_context,
+            )
+        except Exception as e:  # glfw, EGL and glcontext raise whatever they raise
+            reasons = [str(w.message) for w in said] + [str(e) or type(e).__name__]
+            reason = " ".join(" ".join(reasons).split())
+            hint = f" {MESA_HINT}" if window == "headless" else ""
+            raise ContextError(f"cannot open a {window} window with OpenGL "
+                               f"{'.'.join(map(str, TutorApp.gl_version))}: {reason}{hint}"
+                               ) from None
+    for w in said:  # the window opened: its warnings are not ours to swallow
+        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
     mglw.activate_context(window=wnd)
     app = TutorApp(state, ctx=wnd.ctx, wnd=wnd, timer=mglw.timers.clock.Timer())
     wnd._config = weakref.ref(app)  # noqa: SLF001 - as moderngl-window does

@@ -16,7 +16,7 @@ import moderngl
 from pv112demo.gpu.renderer import Renderer
 from pv112demo.gpu.views import RenderTarget, WorldViewRenderer, render_screen_view
 from pv112demo.meshes import MeshError
-from pv112demo.scene import Model, Scene
+from pv112demo.scene import Scene
 from pv112demo.ui.imgui_renderer import ImguiRenderer
 from pv112demo.ui.state import AppState
 
@@ -84,13 +84,21 @@ class ViewCache:
                                  None if scene is None else state.version)
         return self.texture_ids[name]
 
-    def render_requested(self, state: AppState) -> None:
+    def render_requested(self, state: AppState, names: tuple[str, ...] | None = None) -> None:
         """Render the views asked for this frame whose scene, size or shape moved.
 
-        A model that cannot be built (an edited mesh file gone bad) is replaced by the torus
-        and the reason goes to the status line.
+        ``names``: only these now (the probe reads the screen view while the frame is built;
+        a later change in the frame renders it again at the end).
+
+        A model that cannot be built (an edited mesh file gone bad) is not drawn: the view
+        shows its background, the reason goes to the status line, and the scene keeps the
+        model (nothing the user chose is replaced behind their back; choosing another
+        model, or fixing the file, draws again).
         """
-        requested, self._requested = self._requested, {}
+        if names is None:
+            requested, self._requested = self._requested, {}
+        else:
+            requested = {n: self._requested[n] for n in names if n in self._requested}
         for name, (kind, scene, screen_aspect, version) in requested.items():
             target = self.targets.get(name)
             if target is None:
@@ -107,9 +115,9 @@ class ViewCache:
                     self.world_renderer.render(self.renderer, scene or state.scene, target,
                                                screen_aspect)
             except MeshError as e:
-                state.message = str(e)
-                state.scene.model = Model()
-                state.changed()
+                state.message = f"{e} (the model is not drawn; choose another in the Model menu)"
+                background = state.scene.shading.background if kind == "screen" else (0, 0, 0)
+                target.fbo.clear(*background[:3], 1.0, depth=1.0)
             if self.sync:
                 self.ctx.finish()
             self.render_seconds += time.perf_counter() - start
