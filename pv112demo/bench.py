@@ -276,67 +276,115 @@ def exact_table(b: Bench, sizes: tuple[tuple[int, int], ...]) -> list[dict]:
     return out
 
 
-#: The feature chains: each step adds one feature to the key of the step before.
-FEATURE_STEPS = ("1 directional light, no specular", "+ specular", "+ positional (w = 1)",
-                 "+ attenuation", "+ spot", "+ a second light", "+ two-sided",
-                 "+ local viewer", "+ emission", "general (every feature, uniforms decide)")
+@dataclass
+class Chain:
+    """Scenes that each draw one feature more than the one before (the benchmark's chains).
+
+    Attributes:
+        name: What the chain shows.
+        steps: What each step adds.
+        scenes: One scene per step.
+        general_last: The last step is the general program (every feature, uniforms decide)
+            drawing the scene of the step before it.
+    """
+
+    name: str
+    steps: list[str]
+    scenes: list[Scene]
+    general_last: bool = False
 
 
-def feature_chain(shape: str, surface: str, mode: str) -> list[Scene]:
-    """A scene per :data:`FEATURE_STEPS`, each with one feature more than the one before."""
-    scene = bench_scene(shape, 64, mode, surface=surface)
+def _chain(name: str, base: Scene, edits: list[tuple[str, Callable[[Scene], None]]],
+           general_last: bool = False) -> Chain:
+    scenes, steps = [base.copy()], [edits[0][0]]
+    for step, edit in edits[1:]:
+        edit(base)
+        scenes.append(base.copy())
+        steps.append(step)
+    if general_last:
+        scenes.append(base.copy())
+        steps.append("general (every feature, uniforms decide)")
+    return Chain(name, steps, scenes, general_last)
+
+
+def _set_light(**changes) -> Callable[[Scene], None]:
+    return lambda s: s.lights.__setitem__(0, dataclasses.replace(s.lights[0], **changes))
+
+
+def _set(table: str, **changes) -> Callable[[Scene], None]:
+    return lambda s: setattr(s, table, dataclasses.replace(getattr(s, table), **changes))
+
+
+def feature_chains() -> list[Chain]:
+    """The chains: lights and flags (mesh and exact), the equation's terms, drawn normals."""
+    chains = []
+    for shape, surface, mode in (("torus", "mesh", "phong"), ("torus", "mesh", "gouraud"),
+                                 ("sphere", "exact", "phong")):
+        scene = bench_scene(shape, 64, mode, surface=surface)
+        scene.material = dataclasses.replace(Material.from_preset("pewter"),
+                                             specular=(0.0, 0.0, 0.0, 1.0))
+        scene.lights = [Light(position=(-2.0, 2.0, 2.0, 0.0), specular=(1.0, 1.0, 1.0, 1.0))]
+        chains.append(_chain(f"{shape} {surface}, {mode}: lights and flags", scene, [
+            ("1 directional light, no specular", lambda s: None),
+            ("+ specular", _set("material", specular=Material.from_preset("pewter").specular)),
+            ("+ positional (w = 1)", _set_light(position=(-2.0, 2.0, 2.0, 1.0))),
+            ("+ attenuation", _set_light(attenuation=(1.0, 0.05, 0.01))),
+            ("+ spot", _set_light(spot_cutoff=60.0, spot_exponent=4.0,
+                                  spot_direction=(1.0, -1.0, -1.0))),
+            ("+ a second light", lambda s: s.lights.append(
+                Light(position=(1.0, 0.5, 1.0, 0.0), diffuse=(0.3, 0.3, 0.3, 1.0)))),
+            ("+ two-sided", _set("light_model", two_side=True)),
+            ("+ local viewer", _set("light_model", local_viewer=True)),
+            ("+ emission", _set("material", emission=(0.05, 0.02, 0.0, 1.0))),
+        ], general_last=True))
+    scene = bench_scene("torus", 64, "phong")
     scene.material = dataclasses.replace(Material.from_preset("pewter"),
-                                         specular=(0.0, 0.0, 0.0, 1.0))
-    scene.lights = [Light(position=(-2.0, 2.0, 2.0, 0.0), specular=(1.0, 1.0, 1.0, 1.0))]
-    chain = [scene.copy()]
-    edits: list[Callable[[Scene], None]] = [
-        lambda s: setattr(s, "material", dataclasses.replace(
-            s.material, specular=Material.from_preset("pewter").specular)),
-        lambda s: s.lights.__setitem__(0, dataclasses.replace(
-            s.lights[0], position=(-2.0, 2.0, 2.0, 1.0))),
-        lambda s: s.lights.__setitem__(0, dataclasses.replace(
-            s.lights[0], attenuation=(1.0, 0.05, 0.01))),
-        lambda s: s.lights.__setitem__(0, dataclasses.replace(
-            s.lights[0], spot_cutoff=60.0, spot_exponent=4.0, spot_direction=(1.0, -1.0, -1.0))),
-        lambda s: s.lights.append(Light(position=(1.0, 0.5, 1.0, 0.0),
-                                        diffuse=(0.3, 0.3, 0.3, 1.0))),
-        lambda s: setattr(s, "light_model", dataclasses.replace(s.light_model, two_side=True)),
-        lambda s: setattr(s, "light_model", dataclasses.replace(s.light_model,
-                                                                 local_viewer=True)),
-        lambda s: setattr(s, "material", dataclasses.replace(
-            s.material, emission=(0.05, 0.02, 0.0, 1.0))),
-    ]
-    for edit in edits:
-        edit(scene)
-        chain.append(scene.copy())
-    return chain
+                                         emission=(0.05, 0.02, 0.0, 1.0))
+    scene.shading = dataclasses.replace(scene.shading, terms=())
+    chains.append(_chain("torus mesh, phong: the equation's terms ([shading] terms)", scene, [
+        ("no term (black)", lambda s: None),
+        ("+ ambient", _set("shading", terms=("ambient",))),
+        ("+ diffuse", _set("shading", terms=("ambient", "diffuse"))),
+        ("+ specular", _set("shading", terms=("ambient", "diffuse", "specular"))),
+        ("+ global ambient", _set("shading", terms=("global_ambient", "ambient", "diffuse",
+                                                    "specular"))),
+        ("+ emission", _set("shading", terms=("emission", "global_ambient", "ambient",
+                                              "diffuse", "specular"))),
+    ]))
+    chains.append(_chain("torus mesh 64x64, gouraud: drawn normals", bench_scene(
+        "torus", 64, "gouraud"), [
+        ("no normals drawn", lambda s: None),
+        ("+ face normals", _set("model", show_normals="face")),
+        ("+ vertex normals (both)", _set("model", show_normals="both")),
+    ]))
+    return chains
 
 
 def feature_table(b: Bench) -> list[dict]:
     """Skipping what a scene does not need: each step of a chain against the step before.
 
-    The chain's keys and a second copy of its first (the same key twice: how far this run's
+    The chain's steps and a second copy of its first (the same key twice: how far this run's
     noise moves a ratio that is 1) in one set of interleaved rounds.
     """
     out = []
-    for shape, surface, mode in (("torus", "mesh", "phong"), ("torus", "mesh", "gouraud"),
-                                 ("sphere", "exact", "phong")):
-        chain = feature_chain(shape, surface, mode)
-        frames = {step: b.frame(scene) for step, scene in zip(FEATURE_STEPS, chain)}
-        frames[FEATURE_STEPS[-1]] = b.frame(chain[-1], general=True)
-        frames["same key again"] = b.frame(chain[0])
+    for chain in feature_chains():
+        frames = {}
+        for k, (step, scene) in enumerate(zip(chain.steps, chain.scenes)):
+            general = chain.general_last and k == len(chain.steps) - 1
+            frames[step] = b.frame(scene, general=general)
+        frames["same key again"] = b.frame(chain.scenes[0])
         times = b.measure(frames)
-        noise = abs(paired_ratio(times["same key again"], times[FEATURE_STEPS[0]]) - 1.0)
+        noise = abs(paired_ratio(times["same key again"], times[chain.steps[0]]) - 1.0)
         steps = []
-        for k, step in enumerate(FEATURE_STEPS):
-            general = k == len(FEATURE_STEPS) - 1  # the last step: the last scene, general
-            scene = chain[min(k, len(chain) - 1)]
-            key = b.renderer(scene).key_for(scene, general=general)
-            ratio = paired_ratio(times[step], times[FEATURE_STEPS[k - 1]]) if k else None
-            steps.append({"step": step, "key": key.describe(), "ms": times[step].ms,
+        for k, (step, scene) in enumerate(zip(chain.steps, chain.scenes)):
+            general = chain.general_last and k == len(chain.steps) - 1
+            key = b.renderer(scene).key_for(scene, general=general).describe()
+            if scene.model.show_normals != "none":
+                key += f"; normals drawn: {scene.model.show_normals}"
+            ratio = paired_ratio(times[step], times[chain.steps[k - 1]]) if k else None
+            steps.append({"step": step, "key": key, "ms": times[step].ms,
                           "over_previous": ratio})
-        out.append({"shape": shape, "surface": surface, "mode": mode, "steps": steps,
-                    "noise": noise})
+        out.append({"name": chain.name, "steps": steps, "noise": noise})
     return out
 
 
@@ -632,8 +680,7 @@ def feature_report(entries: list[dict]) -> list[str]:
     lines = ["", "## Skip what a scene does not need", "",
              note("features")]
     for e in entries:
-        lines += ["", f"### {e['shape']} {e['surface']}, {e['mode']} (A/A noise "
-                  f"{100 * e['noise']:.1f}%)", "",
+        lines += ["", f"### {e['name']} (A/A noise {100 * e['noise']:.1f}%)", "",
                   "| step | key | ms | x previous | fewer <= more |", "|---|---|---|---|---|"]
         for s in e["steps"]:
             lines.append(f"| {s['step']} | {s['key']} | {s['ms']:.2f} | "

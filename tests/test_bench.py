@@ -28,29 +28,35 @@ def test_interleaved_rounds_alternate_and_take_self_timed_frames():
     assert paired_ratio(a, b) == 2.0
 
 
-def _features(key: FeatureKey) -> set:
+def _features(key: FeatureKey, scene) -> set:
     out = {("lights", n) for n in range(len(key.lights))}
     for i, light in enumerate(key.lights):
         out |= {(i, attr) for attr in ("positional", "spot", "attenuated", "specular")
                 if getattr(light, attr)}
-    return out | {flag for flag in ("two_side", "local_viewer", "emission") if
-                  getattr(key, flag)}
+    out |= {flag for flag in ("two_side", "local_viewer", "emission", "global_ambient",
+                              "ambient", "diffuse") if getattr(key, flag)}
+    normals = {"none": set(), "face": {"face"}, "vertex": {"vertex"},
+               "both": {"face", "vertex"}}[scene.model.show_normals]
+    return out | {("normals", kind) for kind in normals}
 
 
-@pytest.mark.parametrize("shape,surface,mode", [("torus", "mesh", "phong"),
-                                                ("torus", "mesh", "gouraud"),
-                                                ("sphere", "exact", "phong")])
-def test_each_step_of_a_feature_chain_adds_one_feature(shape, surface, mode):
-    chain = bench.feature_chain(shape, surface, mode)
-    assert len(chain) == len(bench.FEATURE_STEPS) - 1  # the last step: general, same scene
-    keys = [feature_key(scene) for scene in chain]
-    for before, after in zip(keys, keys[1:]):
-        assert _features(before) < _features(after)
-        # One feature more: one attribute, or one light more (with whatever it brings).
-        added = {("lights", f[0]) if isinstance(f[0], int) and f[0] >= len(before.lights)
-                 else f for f in _features(after) - _features(before)}
-        assert len(added) == 1, added
-    assert all(key.exact == ("sphere" if surface == "exact" else "") for key in keys)
+@pytest.mark.parametrize("chain", bench.feature_chains(), ids=lambda c: c.name)
+def test_each_step_of_a_feature_chain_adds_one_feature(chain):
+    scenes = chain.scenes[:-1] if chain.general_last else chain.scenes
+    assert len(chain.steps) == len(chain.scenes)
+    keys = [(feature_key(scene), scene) for scene in scenes]
+    for (before, s0), (after, s1) in zip(keys, keys[1:]):
+        assert _features(before, s0) < _features(after, s1)
+        # One feature more: a term or flag (with whatever it needs of the lights), or one
+        # attribute of a light, or one light more (with whatever it brings).
+        added = _features(after, s1) - _features(before, s0)
+        flags = {f for f in added if isinstance(f, str) or f[0] == "normals"}
+        lights = {("lights", f[1]) if f[0] == "lights" else f for f in added - flags}
+        lights = {("lights", f[0]) if isinstance(f[0], int) and f[0] >= len(before.lights)
+                  else f for f in lights}
+        assert len(flags) == 1 if flags else len(lights) == 1, added
+    exact = {key.exact for key, _ in keys}
+    assert len(exact) == 1, "a chain keeps its surface"
 
 
 def test_a_quick_or_partial_run_never_writes_the_committed_results(capsys):
