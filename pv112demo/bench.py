@@ -712,13 +712,15 @@ def window_report(entries: list[dict]) -> list[str]:
     lines = ["", "## The whole app window", "",
              note("window"), "",
              "| demo | window | UI scale | floor ms | UI ms | UI / floor | views ms | drag ms | "
-             "drag / (UI + views) | UI repaints | drag repaints |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "drag / (UI + views) | UI / floor, drag / (UI + views), wall | UI repaints | "
+             "drag repaints |", "|" + "---|" * 12]
     for a in entries:
         size = "x".join(map(str, a["size"]))
-        lines.append(f"| {a['demo']} | {size} | {a['ui_scale']:g} | {a['floor_ms']:.2f} | "
-                     f"{a['ui_ms']:.2f} | {a['ui_over_floor']:.2f}x | {a['views_ms']:.2f} | "
-                     f"{a['drag_ms']:.2f} | {a['drag_over_budget']:.2f}x | "
+        lines.append(f"| {a['demo']} | {size} | {a['ui_scale']:g} | {a['floor_cpu_ms']:.2f} | "
+                     f"{a['ui_cpu_ms']:.2f} | {a['ui_over_floor']:.2f}x | "
+                     f"{a['views_cpu_ms']:.2f} | {a['drag_cpu_ms']:.2f} | "
+                     f"{a['drag_over_budget']:.2f}x | {a['ui_over_floor_wall']:.2f}x, "
+                     f"{a['drag_over_budget_wall']:.2f}x | "
                      f"{100 * a['damage_fraction']['ui']:.0f}% | "
                      f"{100 * a['damage_fraction']['drag']:.0f}% |")
     lines += ["", note("breakdown"),

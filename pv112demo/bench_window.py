@@ -47,25 +47,29 @@ class WindowResult:
     phases: dict[str, dict[str, float]]   # "ui" / "drag" -> phase -> median ms
     damage: dict[str, float]               # "ui" / "drag" -> median repainted fraction
 
-    @property
-    def ui_over_floor(self) -> float:
+    def ui_over_floor(self, cpu: bool = True) -> float:
         """A UI-only frame over the floor, median per round (the target: at most 1.5)."""
-        return paired_ratio(self.times["ui"], self.times["floor"])
+        ui, floor = self.times["ui"], self.times["floor"]
+        return paired_ratio(ui.cpu_timing(), floor.cpu_timing()) if cpu else \
+            paired_ratio(ui, floor)
 
-    @property
-    def drag_over_budget(self) -> float:
+    def drag_over_budget(self, cpu: bool = True) -> float:
         """A drag frame over (a UI-only frame + the views' own render times), per round."""
         t = self.times
-        ratios = [d / (u + v) for d, u, v in zip(t["drag"].samples, t["ui"].samples,
-                                                 t["views"].samples) if u + v > 0]
+        pick = (lambda name: t[name].cpu) if cpu else (lambda name: t[name].samples)
+        ratios = [d / (u + v) for d, u, v in zip(pick("drag"), pick("ui"), pick("views"))
+                  if u + v > 0]
         return statistics.median(ratios) if ratios else float("nan")
 
     def as_dict(self) -> dict:
         """For bench_results.json."""
         return {"demo": self.demo, "size": list(self.size), "ui_scale": self.ui_scale,
                 **{f"{k}_ms": t.ms for k, t in self.times.items()},
+                **{f"{k}_cpu_ms": t.cpu_ms for k, t in self.times.items()},
                 **{f"{k}_spread": t.spread for k, t in self.times.items()},
-                "ui_over_floor": self.ui_over_floor, "drag_over_budget": self.drag_over_budget,
+                "ui_over_floor": self.ui_over_floor(), "drag_over_budget":
+                self.drag_over_budget(), "ui_over_floor_wall": self.ui_over_floor(cpu=False),
+                "drag_over_budget_wall": self.drag_over_budget(cpu=False),
                 "phases_ms": self.phases, "damage_fraction": self.damage}
 
 
@@ -114,8 +118,8 @@ class _Driver:
         if sync:
             self._record("ui")
 
-    def drag(self, sync: bool = False) -> float:
-        """Press on the number, drag it a pixel, let go; returns the drag frame's seconds.
+    def drag(self, sync: bool = False) -> tuple[float, float]:
+        """Press on the number, drag it a pixel, let go; the drag frame's (wall, CPU) seconds.
 
         The press and the release are frames of their own, untimed. The pixel is up and down
         in turn, so the number stays where it was.
@@ -131,11 +135,11 @@ class _Driver:
         app.sync_phases = sync
         dy = -1 if self.up else 1
         self.up = not self.up
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         app.on_mouse_position_event(x, y + dy, 0, dy)
         app.render_frame()
         self.ctx.finish()
-        elapsed = time.perf_counter() - start
+        elapsed = (time.perf_counter() - start, time.process_time() - start_cpu)
         app.sync_phases = False
         if sync:
             self._record("drag")

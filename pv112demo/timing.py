@@ -20,15 +20,24 @@ class Timing:
     """The samples of one measured function, in seconds.
 
     Attributes:
-        samples: One time per round.
+        samples: Wall-clock time, one per round.
+        cpu: The process's CPU time over the same calls (every thread: the software
+            rasterizer's too). A frame preempted by another process waits without spending
+            CPU time: on a loaded machine it is the steadier measure of what a frame costs.
     """
 
     samples: tuple[float, ...]
+    cpu: tuple[float, ...] = ()
 
     @property
     def ms(self) -> float:
-        """The median, in milliseconds."""
+        """The median wall-clock time, in milliseconds."""
         return statistics.median(self.samples) * 1000.0
+
+    @property
+    def cpu_ms(self) -> float:
+        """The median CPU time, in milliseconds."""
+        return statistics.median(self.cpu) * 1000.0 if self.cpu else float("nan")
 
     @property
     def spread(self) -> float:
@@ -38,25 +47,34 @@ class Timing:
         q1, _, q3 = statistics.quantiles(self.samples, n=4)
         return (q3 - q1) / 2.0 / statistics.median(self.samples)
 
+    def cpu_timing(self) -> Timing:
+        """The CPU times as the samples (for :func:`paired_ratio`)."""
+        return Timing(self.cpu, self.cpu)
+
 
 def interleaved(functions: Mapping[str, Callable[[], object]], rounds: int,
                 warmup: int = 2) -> dict[str, Timing]:
     """Time each function once per round, alternating the order; ``warmup`` rounds untimed.
 
     Each function must finish its own work (``ctx.finish()`` for the GPU) before returning. A
-    function that returns a float has timed itself (seconds): one that must prepare untimed
-    work around what it measures (a mouse press before a drag frame).
+    function that returns a pair of floats has timed itself (wall, CPU seconds): one that
+    must prepare untimed work around what it measures (a mouse press before a drag frame).
     """
     names = list(functions)
-    samples: dict[str, list[float]] = {name: [] for name in names}
+    walls: dict[str, list[float]] = {name: [] for name in names}
+    cpus: dict[str, list[float]] = {name: [] for name in names}
     for r in range(warmup + rounds):
         for name in (names if r % 2 == 0 else names[::-1]):
-            start = time.perf_counter()
+            start, start_cpu = time.perf_counter(), time.process_time()
             own = functions[name]()
-            elapsed = own if isinstance(own, float) else time.perf_counter() - start
+            if isinstance(own, tuple):
+                wall, cpu = own
+            else:
+                wall, cpu = time.perf_counter() - start, time.process_time() - start_cpu
             if r >= warmup:
-                samples[name].append(elapsed)
-    return {name: Timing(tuple(s)) for name, s in samples.items()}
+                walls[name].append(wall)
+                cpus[name].append(cpu)
+    return {name: Timing(tuple(walls[name]), tuple(cpus[name])) for name in names}
 
 
 def ratio(a: Timing, b: Timing) -> float:

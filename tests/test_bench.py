@@ -19,11 +19,13 @@ ROOT = bench.ROOT
 
 def test_interleaved_rounds_alternate_and_take_self_timed_frames():
     order = []
-    functions = {"a": lambda: order.append("a"), "b": lambda: (order.append("b"), 0.25)[1],
+    functions = {"a": lambda: order.append("a"),
+                 "b": lambda: (order.append("b"), (0.25, 0.125))[1],
                  "c": lambda: order.append("c")}
     times = interleaved(functions, rounds=4, warmup=1)
     assert order == list("abc" "cba" "abc" "cba" "abc")
-    assert times["b"].samples == (0.25,) * 4 and len(times["a"].samples) == 4
+    assert times["b"].samples == (0.25,) * 4 and times["b"].cpu == (0.125,) * 4
+    assert len(times["a"].samples) == len(times["a"].cpu) == 4
     a, b = Timing((1.0, 2.0, 4.0)), Timing((0.5, 1.0, 1.0))
     assert paired_ratio(a, b) == 2.0
 
@@ -110,7 +112,8 @@ def test_the_window_frame_breakdown_runs_quick_and_prints_numbers(tmp_path, caps
     for demo in ("material", "position"):
         for size, scale in (("1280x720", "1"), ("1920x1080", "2")):
             row = re.search(rf"\| {demo} \| {size} \| {scale} \| ({number}) \| ({number}) \| "
-                            rf"({number})x \| ({number}) \| ({number}) \| ({number})x \|", out)
+                            rf"({number})x \| ({number}) \| ({number}) \| ({number})x \| "
+                            rf"({number})x, ({number})x \|", out)
             assert row, f"no frame ratios for {demo} {size}"
             for frame in ("ui", "drag"):
                 parts = re.search(rf"\| {demo} \| {size} @{scale} \| {frame} \|"
