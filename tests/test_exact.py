@@ -18,18 +18,17 @@ import dataclasses
 
 import numpy as np
 import pytest
-from gpucheck import compare_with_core, gbuffer, near_discontinuity
+from gpucheck import allowed_colours, compare_with_core, gbuffer
 from scenegen import random_scene
 
 from pv112demo import groundtruth
 from pv112demo import scene as scenes
 from pv112demo.exact import EXACT_SHAPES, proxy_mesh
-from pv112demo.gpu import renderer as renderer_module
 from pv112demo.gpu.programs import defines, feature_key
 from pv112demo.groundtruth import ground_truth
 from pv112demo.scene import Camera, Light, LightModel, Material, Model, Scene, Shading
 from pv112demo.shading import shade
-from pv112demo.transforms import quaternion_matrix
+from pv112demo.transforms import model_matrix
 
 pytestmark = pytest.mark.gl
 
@@ -82,8 +81,6 @@ def grazing_distance(scene: Scene, model: np.ndarray, pixels: list[tuple[int, in
 def check_against_truth(headless, scene: Scene, size=SIZE, scale: float = 1.0,
                         model: np.ndarray | None = None) -> dict:
     """Every pixel of the G-buffer and of the lit image against the float64 truth."""
-    from pv112demo.transforms import model_matrix
-
     model = model_matrix(scene.model) if model is None else model
     gt = ground_truth(scene, size)
     gb = gbuffer(headless, scene, size)
@@ -115,20 +112,23 @@ def check_against_truth(headless, scene: Scene, size=SIZE, scale: float = 1.0,
     assert (n_err * graze_weight).max() <= RELATIVE, (
         f"normal error {n_err.max():.2e} (at |cos| {cos[np.argmax(n_err)]:.3f})")
     assert (gb.front[both] == gt.front[both]).all(), "facing"
-    # The colour: within 1/255 of the core's exact colour (8-bit rounding and float32), except
-    # where float32 and float64 may take the two sides of a step of the equation.
+    # The colour: within 1/255 of the core's exact colour (8-bit rounding and float32); where
+    # float32 and float64 may take the two sides of a step of the equation, that light's term
+    # is loosened (gpucheck.allowed_colours), and few such pixels are allowed.
     with np.errstate(under="ignore"):
         lit = shade(scene, p_gt, gt.normal[both], gt.front[both])
-    err = np.abs(image[both] - gt.color[both]).max(axis=1) * 255.0
-    ok = ~(near_discontinuity(scene, lit) & (err > 1.0))
-    assert err[ok].max() <= 1.0, f"colour error {err[ok].max():.3f}/255"
+        allowed = allowed_colours(scene, lit)
+    err = allowed.error(image[both]) * 255.0
+    loosened = allowed.loosened & (allowed.exact_error(image[both]) * 255.0 > 1.0)
+    assert err.max() <= 1.0, f"colour error {err.max():.3f}/255"
+    assert loosened.sum() <= 0.005 * both.sum() + 2, f"{loosened.sum()} px on a step"
     background = ~(gb.covered | gt.covered)
     assert (np.abs(image[background][:, :3] - scene.shading.background).max(initial=0.0)
             <= 0.5 / 255 + 1e-9), "a speck where nothing is"
     return {"covered": int(gt.covered.sum()), "silhouette": len(pixels),
             "position": float(p_err.max()), "normal": float(n_err.max()),
             "normal_not_grazing": float(n_err[cos >= 0.1].max(initial=0.0)),
-            "colour": float(err[ok].max())}
+            "colour": float(err.max())}
 
 
 @pytest.mark.parametrize("shape", EXACT_SHAPES)
@@ -194,21 +194,17 @@ def test_near_clipping_shows_what_lies_behind(headless):
 
 @pytest.mark.parametrize("scale", [1e-20, 1e-3, 1.0, 1e3, 1e20])
 @pytest.mark.parametrize("shape", EXACT_SHAPES)
-def test_tiny_and_huge_scales(headless, monkeypatch, shape, scale):
+def test_tiny_and_huge_scales(headless, shape, scale):
     """The model and the camera scaled together (and moved): the same picture at any scale.
 
-    A model matrix T R S with a non-uniform S too, as the model transform will allow: the
-    intersection is done in object space, through the inverse model matrix.
+    The model's own T R S (glTranslatef, glScalef), non-uniform too: the intersection is done
+    in object space, through the inverse model matrix. (A scene file allows scale factors
+    1e-3..1e3; 1e-20 and 1e20 are the stress suite's extremes, drawn all the same.)
     """
     offset = np.array([0.3, -0.2, 0.1]) * scale
-    stretch = np.array([1.0, 1.3, 0.8])
     base = exact_scene(shape)
-    rot = quaternion_matrix(base.model.orientation)
-    model = np.eye(4)
-    model[:3, :3] = rot @ np.diag(stretch * scale)
-    model[:3, 3] = offset
-    monkeypatch.setattr(renderer_module, "model_matrix", lambda m: model)
-    monkeypatch.setattr(groundtruth, "model_matrix", lambda m: model)
+    base.model = dataclasses.replace(base.model, scale=tuple(np.array([1.0, 1.3, 0.8]) * scale),
+                                     translation=tuple(offset))
     cam = base.camera
     scene = dataclasses.replace(
         base,
@@ -218,7 +214,7 @@ def test_tiny_and_huge_scales(headless, monkeypatch, shape, scale):
                                                        + scale * np.array(light.position[:3])),
                                                      light.position[3]))
                 for light in base.lights])
-    check_against_truth(headless, scene, scale=scale, model=model)
+    check_against_truth(headless, scene, scale=scale)
 
 
 def test_a_far_eye_and_a_narrow_view(headless):
@@ -235,8 +231,7 @@ def test_a_far_eye_and_a_narrow_view(headless):
 def test_random_scenes_light_the_exact_points_as_the_core(headless, shape, seed):
     scene = random_scene(np.random.default_rng(100 + seed), modes=("phong", "toon"))
     scene.model = Model(shape=shape, orientation=scene.model.orientation, surface="exact")
-    c = compare_with_core(headless, scene, SIZE)
-    assert c.finite and c.max_error <= 1.0 and c.excluded <= 0.01 * c.covered + 2, str(c)
+    compare_with_core(headless, scene, SIZE).check(min_share=0.01, loosened_share=0.01)
 
 
 def test_the_world_view_draws_the_exact_surface(headless, monkeypatch):
@@ -352,7 +347,7 @@ def test_the_probe_reads_the_exact_point_and_follows_it(headless):
     away.model = dataclasses.replace(away.model, orientation=q)
     headless.render(away, "screen", SIZE)
     hidden = follow(headless.renderer, headless.prober, away, headless.target, ex.anchor)
-    m = renderer_module.model_matrix(away.model)
+    m = model_matrix(away.model)
     assert np.allclose(hidden.position, m[:3, :3] @ np.asarray(ex.anchor.object_position)
                        + m[:3, 3], atol=1e-12)
     assert not hidden.from_draw

@@ -158,11 +158,12 @@ def _begin(target: RenderTarget, background: tuple[float, ...], alpha: float = 1
 
 def render_screen_view(renderer: Renderer, scene: Scene, target: RenderTarget,
                        mode: str | None = None, general: bool = False,
-                       scissor: tuple[int, int, int, int] | None = None) -> None:
+                       scissor: tuple[int, int, int, int] | None = None,
+                       model_matrix: np.ndarray | None = None) -> None:
     """Draw what the scene's eye sees into ``target``.
 
     ``scissor`` (x, y from the bottom, width, height) limits clearing and drawing to a box:
-    the probe rasterizes only the pixels it reads.
+    the probe rasterizes only the pixels it reads. ``model_matrix``: see ``draw_model``.
     """
     if mode == "gbuffer":
         _begin(target, (0.0, 0.0, 0.0), alpha=0.0, scissor=scissor)  # alpha 0: not covered
@@ -171,7 +172,8 @@ def render_screen_view(renderer: Renderer, scene: Scene, target: RenderTarget,
     w, h = target.size
     view, proj = screen_camera(scene, w / h)
     try:
-        renderer.draw_model(scene, view, proj, mode=mode, general=general)
+        renderer.draw_model(scene, view, proj, mode=mode, general=general,
+                            model_matrix=model_matrix)
         if mode not in UNLIT_MODES:  # the G-buffer and the benchmark's floor are the model alone
             renderer.draw_normals(scene, view, proj)
     finally:
@@ -219,7 +221,10 @@ class WorldViewRenderer:
         self._draw(g.array("triangles"), moderngl.TRIANGLES)
         self._draw(g.array("lines"), moderngl.LINES)
         ctx.enable(moderngl.BLEND)
-        ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
+        # The view stays opaque (alpha 1): the window draws it blended over its background,
+        # so a translucent gizmo must blend its colour, not lower the target's alpha.
+        ctx.blend_func = (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA, moderngl.ZERO,
+                          moderngl.ONE)
         target.fbo.depth_mask = False
         self._draw(g.array("translucent"), moderngl.TRIANGLES)
         target.fbo.depth_mask = True
