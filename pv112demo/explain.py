@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from pv112demo.exact import exact_normal
 from pv112demo.meshes import Mesh, mesh_key
 from pv112demo.normals import model_transform
 from pv112demo.scene import TERMS, Scene
@@ -123,14 +124,37 @@ def _corners(scene: Scene, mesh: Mesh, triangle: int) -> tuple[np.ndarray, ...]:
     return obj, obj @ m[:3, :3].T + m[:3, 3], mesh.normals[face] @ nm.T, colors
 
 
+#: The triangle index the G-buffer gives a point of an exact surface (it has no triangles).
+EXACT_TRIANGLE = -1
+
+
+def exact_key(scene: Scene) -> tuple:
+    """What an anchor on the scene's exact surface is on (in place of a mesh's key)."""
+    return ("exact", scene.model.shape)
+
+
+def _exact_point(scene: Scene, position: np.ndarray, normal: np.ndarray, front: bool,
+                 anchor: Anchor, from_draw: bool) -> SurfacePoint:
+    # No triangle, no corners: only Gouraud (always the mesh) explains corners; the point
+    # stands for them.
+    p, n = np.asarray(position, float), np.asarray(normal, float)
+    return SurfacePoint(p, n, bool(front), None, anchor, np.repeat(p[None], 3, axis=0),
+                        np.repeat(n[None], 3, axis=0), None, from_draw=from_draw)
+
+
 def surface_point(scene: Scene, mesh: Mesh, position: np.ndarray, normal: np.ndarray,
                   front: bool, color: np.ndarray, object_position: np.ndarray,
                   triangle: int) -> SurfacePoint:
     """The point a G-buffer pixel shows (``mesh``: the mesh drawn, unindexed in flat mode).
 
     The weights are solved from the interpolated object position: the rasterizer interpolates
-    it with the same (perspective-correct) weights as every other varying.
+    it with the same (perspective-correct) weights as every other varying. A point of an
+    exact surface (``triangle`` :data:`EXACT_TRIANGLE`) is anchored by its object position.
     """
+    if triangle == EXACT_TRIANGLE:
+        anchor = Anchor(EXACT_TRIANGLE, (1.0, 0.0, 0.0),
+                        tuple(float(c) for c in object_position), exact_key(scene))
+        return _exact_point(scene, position, normal, front, anchor, from_draw=True)
     obj, corners, corner_normals, corner_colors = _corners(scene, mesh, triangle)
     weights = barycentric(np.asarray(object_position, float), *obj)
     anchor = Anchor(int(triangle), tuple(float(w) for w in weights),
@@ -145,8 +169,17 @@ def anchored_point(scene: Scene, mesh: Mesh, anchor: Anchor) -> SurfacePoint:
     """An anchored point through the scene's current model transform (as the vertex shader).
 
     Facing: the triangle's winding as the eye sees it now (counter-clockwise is front; a
-    mirroring model matrix turns that around, as the renderer's front face does).
+    mirroring model matrix turns that around, as the renderer's front face does). On an
+    exact surface: its exact normal through the normal matrix, the outside facing the eye.
     """
+    if anchor.triangle == EXACT_TRIANGLE:
+        m, nm = model_transform(scene.model)
+        obj = np.asarray(anchor.object_position, float)
+        n_obj = exact_normal(scene.model.shape, obj)[0]
+        position = m[:3, :3] @ obj + m[:3, 3]
+        to_eye = np.linalg.solve(m[:3, :3], np.asarray(scene.camera.eye, float) - m[:3, 3])
+        return _exact_point(scene, position, nm @ n_obj, bool(n_obj @ (to_eye - obj) > 0.0),
+                            anchor, from_draw=False)
     _, corners, corner_normals, corner_colors = _corners(scene, mesh, anchor.triangle)
     w = np.asarray(anchor.weights)
     position = w @ corners
@@ -160,7 +193,13 @@ def anchored_point(scene: Scene, mesh: Mesh, anchor: Anchor) -> SurfacePoint:
 
 
 def anchor_fits(scene: Scene, anchor: Anchor) -> bool:
-    """Whether the anchor's triangle index still means the same triangle (same mesh)."""
+    """Whether the anchor still means the same point of what the scene draws.
+
+    A triangle index means the same triangle on the same mesh; an exact surface's point is
+    the same while the scene draws that exact surface.
+    """
+    if anchor.triangle == EXACT_TRIANGLE:
+        return anchor.mesh == exact_key(scene) and scene.model.exact_in(scene.shading.mode)
     return anchor.mesh == mesh_key(scene.model, scene.shading.mode)
 
 

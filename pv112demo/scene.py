@@ -101,6 +101,11 @@ SHOW_NORMALS = ("none", "face", "vertex", "both")
 #: A scale factor: non-zero (a mirror is a negative factor), at most 1000 either way; the
 #: smallest magnitude keeps the model matrix far from singular (a ratio of at most 1e6).
 SCALE_FACTOR = NonZero(-1.0e3, 1.0e3, least=1.0e-3)
+#: ``model.surface``: the triangle mesh, or the exact surface intersected per fragment.
+SURFACES = ("mesh", "exact")
+#: The shading modes an exact surface is drawn in (per fragment); the others are about the
+#: mesh (Gouraud interpolates its vertices' colours, flat shows its faces).
+EXACT_MODES = ("phong", "toon")
 
 
 @dataclass(frozen=True)
@@ -115,6 +120,11 @@ class ShapeInfo:
         fragment_default: The default for per-fragment (phong) shading: the coarsest
             tessellation whose picture is within 1/255 of the exact surface (BENCHMARKS.md);
             measured for the torus and the sphere, the other shapes keep ``default``.
+        exact: Whether the shape has an exact form the shaders intersect per fragment
+            (``model.surface = "exact"``: :mod:`pv112demo.exact`, ``shaders/exact.glsl``).
+        fragment_surface: What per-fragment (phong) shading draws when the scene leaves
+            ``model.surface`` out: "exact" where the benchmark found the exact surface both
+            within 1/255 and faster than the finest mesh that is (BENCHMARKS.md), else "mesh".
     """
 
     params: tuple[str, ...]
@@ -122,6 +132,8 @@ class ShapeInfo:
     low: tuple[int, ...]
     high: tuple[int, ...]
     fragment_default: tuple[int, ...] | None = None
+    exact: bool = False
+    fragment_surface: str = "mesh"
 
     def allowed(self, shape: str) -> str:
         """What a tessellation of this shape may be, for messages."""
@@ -138,8 +150,10 @@ class ShapeInfo:
 
 #: The built-in shapes, with their tessellation (see :mod:`pv112demo.meshes`).
 SHAPES: dict[str, ShapeInfo] = {
-    "torus": ShapeInfo(("sides", "rings"), (28, 28), (3, 3), (1024, 1024), (256, 256)),
-    "sphere": ShapeInfo(("slices", "stacks"), (32, 16), (3, 2), (2048, 1024), (384, 192)),
+    "torus": ShapeInfo(("sides", "rings"), (28, 28), (3, 3), (1024, 1024), (256, 256),
+                       exact=True, fragment_surface="exact"),
+    "sphere": ShapeInfo(("slices", "stacks"), (32, 16), (3, 2), (2048, 1024), (384, 192),
+                        exact=True, fragment_surface="exact"),
     "icosphere": ShapeInfo(("subdivisions",), (3,), (0,), (7,)),
     "cube": ShapeInfo(("divisions",), (1,), (1,), (512,)),
     "plane": ShapeInfo(("x_divisions", "y_divisions"), (32, 32), (1, 1), (1024, 1024)),
@@ -334,6 +348,28 @@ class Model:
     picked_vertex: int = _f(-1, Whole(-1, MAX_VERTEX_INDEX, "-1: none"),
                             "the vertex whose average, area and angle normals are drawn "
                             "together (-1: none)")
+    surface: str | None = _f(None, Choice(SURFACES),
+                             "mesh: the triangles; exact: per fragment, the eye's ray meets "
+                             "the true sphere or torus (its exact point and normal are lit; "
+                             "phong and toon only: Gouraud and flat are about the mesh); left "
+                             "out: exact with phong where the shape has it, else the mesh")
+
+    def surface_in(self, mode: str) -> str:
+        """"exact" or "mesh": what shading ``mode`` draws (the scene's, else the default).
+
+        Left out, per-fragment (phong) shading draws the shape's ``fragment_surface``
+        (chosen by the benchmark); toon keeps the mesh as it keeps the coarse tessellation
+        (its bands are the point), and so do Gouraud and flat.
+        """
+        if self.path is not None or not SHAPES[self.shape].exact or mode not in EXACT_MODES:
+            return "mesh"
+        if self.surface is not None:
+            return self.surface
+        return SHAPES[self.shape].fragment_surface if mode == "phong" else "mesh"
+
+    def exact_in(self, mode: str) -> bool:
+        """Whether this model is drawn as its exact surface in shading ``mode``."""
+        return self.surface_in(mode) == "exact"
 
     def tessellation_or_default(self, mode: str = "gouraud") -> tuple[int, ...]:
         """The tessellation to use: the scene's, else the shape's default for the mode.
@@ -552,6 +588,12 @@ class _Reader:
         if model.path is not None and shape_given:
             raise self.fail("model.path", model.path, "given together with model.shape",
                             "either shape or path")
+        if model.surface == "exact" and (model.path is not None
+                                         or not SHAPES[model.shape].exact):
+            exact = ", ".join(name for name, info in SHAPES.items() if info.exact)
+            raise self.fail("model.surface", model.surface,
+                            f"{'a mesh file' if model.path else model.shape} has no exact form",
+                            f'"mesh"; "exact" for {exact}')
         if model.path is None:
             if model.normals not in SHAPE_NORMAL_MODES:
                 raise self.fail("model.normals", model.normals,

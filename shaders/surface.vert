@@ -2,8 +2,9 @@
 // here (front and back colour, as fixed-function GL does with two-sided lighting); the
 // per-fragment modes (phong, flat, toon) and the G-buffer pass the world position and normal
 // on; the G-buffer also the object-space position (the probe solves the triangle's barycentric
-// weights from it). Defines: SHADING_GOURAUD | SHADING_PHONG | SHADING_FLAT | SHADING_TOON | SHADING_CONSTANT
-// | GBUFFER, plus features.glsl's.
+// weights from it), and so does an exact surface (exact.glsl starts its ray there). Defines:
+// SHADING_GOURAUD | SHADING_PHONG | SHADING_FLAT | SHADING_TOON | SHADING_CONSTANT | GBUFFER,
+// EXACT_SURFACE, plus features.glsl's.
 
 in vec3 in_position;
 in vec3 in_normal;
@@ -28,8 +29,8 @@ out vec3 v_normal;
 #endif
 out vec4 v_color;
 #endif
-#ifdef GBUFFER
-out vec3 v_object;
+#if defined(GBUFFER) || defined(EXACT_SURFACE)
+out vec3 v_object;           // object space: the probe's point, or the proxy's (exact.glsl)
 #endif
 
 void main() {
@@ -48,7 +49,7 @@ void main() {
     v_normal = N;
     v_color = color;
 #endif
-#ifdef GBUFFER
+#if defined(GBUFFER) || defined(EXACT_SURFACE)
     v_object = in_position;
 #endif
     gl_Position = view_projection * world;

@@ -13,12 +13,14 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
+from pv112demo.exact import proxy_mesh
 from pv112demo.gpu.normal_overlay import NormalOverlay
 from pv112demo.gpu.programs import (
     UNLIT_MODES,
     FeatureKey,
     ProgramCache,
     feature_key,
+    set_exact_uniforms,
     set_lighting_uniforms,
 )
 from pv112demo.meshes import Mesh, mesh_for_model, mesh_key
@@ -93,6 +95,7 @@ class Renderer:
         self.ctx = ctx
         self.programs = ProgramCache(ctx)
         self._meshes: dict[_MeshKey, GpuMesh] = {}
+        self._proxies: dict[str, GpuMesh] = {}
         self.normal_overlay = NormalOverlay(ctx)
 
     def gpu_mesh(self, scene: Scene, flat: bool = False) -> GpuMesh:
@@ -116,9 +119,21 @@ class Renderer:
     def key_for(self, scene: Scene, mode: str | None = None, general: bool = False) -> FeatureKey:
         """The feature key the scene draws with (mode overrides the scene's shading mode)."""
         mode = mode or scene.shading.mode
-        mesh = self.gpu_mesh(scene, flat=self.flat_mesh(scene, mode))
+        if scene.model.exact_in(scene.shading.mode if mode in UNLIT_MODES else mode):
+            colors = False  # the exact shapes have no colours of their own (nor a mesh built)
+        else:
+            colors = self.gpu_mesh(scene, flat=self.flat_mesh(scene, mode)).has_colors
         return feature_key(scene, mode=mode, general=general,
-                           color_material=mesh.has_colors and scene.model.vertex_colors)
+                           color_material=colors and scene.model.vertex_colors)
+
+    def mesh_for(self, scene: Scene, key: FeatureKey) -> GpuMesh:
+        """What ``key`` rasterizes: the exact surface's proxy, or the model's triangles."""
+        if key.exact:
+            gm = self._proxies.get(key.exact)
+            if gm is None:
+                gm = self._proxies[key.exact] = GpuMesh(self.ctx, proxy_mesh(key.exact))
+            return gm
+        return self.gpu_mesh(scene, flat=self.flat_mesh(scene, key.mode))
 
     def draw_model(self, scene: Scene, view: np.ndarray, projection: np.ndarray,
                    mode: str | None = None, general: bool = False,
@@ -150,14 +165,25 @@ class Renderer:
         if "constant_color" in prog:
             prog["constant_color"].value = tuple(constant_color)
         set_lighting_uniforms(prog, scene, key)
-        vao = self.gpu_mesh(scene, flat=self.flat_mesh(scene, mode)).vao(prog)
+        vao = self.mesh_for(scene, key).vao(prog)
+        ctx = self.ctx
         # A mirror turns the outside's counter-clockwise triangles clockwise on screen: they
         # stay the front faces (front material, culling) by declaring clockwise the front.
-        self.ctx.front_face = "cw" if is_mirror(m) else "ccw"
+        ctx.front_face = "cw" if is_mirror(m) else "ccw"
+        if key.exact:
+            set_exact_uniforms(prog, m, view)
+            # Only the convex proxy's back faces: each pixel's ray leaves it exactly once,
+            # from outside or from inside (exact.py), so each pixel is intersected once. (The
+            # views draw with culling off, as GL's default; it is off again afterwards.)
+            ctx.enable(moderngl.CULL_FACE)
+            ctx.cull_face = "front"
         try:
             vao.render(moderngl.TRIANGLES)
         finally:
-            self.ctx.front_face = "ccw"
+            ctx.front_face = "ccw"
+            if key.exact:
+                ctx.cull_face = "back"
+                ctx.disable(moderngl.CULL_FACE)
         return key
 
     def draw_normals(self, scene: Scene, view: np.ndarray, projection: np.ndarray) -> int:
@@ -166,8 +192,9 @@ class Renderer:
 
     def release(self) -> None:
         """Free programs, meshes and the drawn normals."""
-        for gm in self._meshes.values():
+        for gm in [*self._meshes.values(), *self._proxies.values()]:
             gm.release()
         self._meshes.clear()
+        self._proxies.clear()
         self.programs.release()
         self.normal_overlay.release()

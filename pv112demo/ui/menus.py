@@ -25,7 +25,7 @@ def models_menu_items(state: AppState, open_mesh: Callable[[], None],
                       widget: Callable = imgui.menu_item) -> None:
     """The built-in shapes and "open file...", as menu items or (``imgui.selectable``) in a combo.
 
-    Choosing a shape keeps the model's rotation and its mesh-colour switch.
+    Choosing a shape keeps the model's transform and drawn normals (:func:`shape_model`).
     """
     item = _selectable if widget is imgui.selectable else _menu_item
     model = state.scene.model
@@ -40,11 +40,13 @@ def models_menu_items(state: AppState, open_mesh: Callable[[], None],
 def shape_model(model: Model, shape: str) -> Model:
     """``model`` with another built-in shape: its transform and drawn normals kept.
 
-    The tessellation and normals start at the shape's defaults; the prism starts with the
-    lecture's averaged normals and its fan corner picked, as it is there to show weighting.
+    Its exact surface too, where the new shape has one. The tessellation and normals start
+    at the shape's defaults; the prism starts with the lecture's averaged normals and its fan
+    corner picked, as it is there to show weighting.
     """
     new = dataclasses.replace(model, shape=shape, path=None, normals="auto", tessellation=None,
-                              picked_vertex=-1)
+                              picked_vertex=-1,
+                              surface=model.surface if SHAPES[shape].exact else None)
     if shape == "prism":
         new = dataclasses.replace(new, normals="average", picked_vertex=WEIGHTING_VERTEX)
     return new
