@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from imgui_bundle import imgui
-from test_app import app_factory, center, drag, press, settle  # noqa: F401 - a fixture
+from test_app import center, drag, press, settle
 
 from pv112demo.ui.canvas import MAX_RECTS, Canvas, merge
 
