@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from pv112demo import fields
+from pv112demo.i18n import N_, _
 from pv112demo.kinds import show
 from pv112demo.scene import Scene, SceneError, validate_scene
 
@@ -25,12 +26,12 @@ MAX_VALUES = 8
 #: One-click comparisons of the lecture (the window's panel and view menu offer them):
 #: what a student should see side by side, as ``PATH=V1,V2,...``.
 PRESETS: dict[str, str] = {
-    "normal matrix: right vs wrong (slide 5)": "model.normal_matrix=inverse_transpose,model",
-    "normal matrix: right, wrong, none": "model.normal_matrix=inverse_transpose,model,none",
-    "vertex normals: average, area, angle (slide 3)": "model.normals=average,area,angle",
-    "flat vs smooth (slides 2, 3)": "shading.mode=flat,phong",
-    "shininess 8, 64, 128 (slide 11)": "material.shininess=8,64,128",
-    "specular: Blinn vs Phong (slides 11, 12)": "shading.specular=blinn,phong",
+    N_("normal matrix: right vs wrong (slide 5)"): "model.normal_matrix=inverse_transpose,model",
+    N_("normal matrix: right, wrong, none"): "model.normal_matrix=inverse_transpose,model,none",
+    N_("vertex normals: average, area, angle (slide 3)"): "model.normals=average,area,angle",
+    N_("flat vs smooth (slides 2, 3)"): "shading.mode=flat,phong",
+    N_("shininess 8, 64, 128 (slide 11)"): "material.shininess=8,64,128",
+    N_("specular: Blinn vs Phong (slides 11, 12)"): "shading.specular=blinn,phong",
 }
 
 
@@ -58,18 +59,23 @@ class Compare:
 
     def __post_init__(self) -> None:
         if not 1 <= len(self.values) <= MAX_VALUES:
-            raise SceneError(f"compare {self.path}: {len(self.values)} values "
-                             f"(allowed: 1 to {MAX_VALUES})")
+            raise SceneError(_("compare {path}: {values} values (allowed: 1 to "
+                               "{limit})").format(
+                path=self.path, values=len(self.values), limit=MAX_VALUES))
         if self.labels is not None and len(self.labels) != len(self.values):
-            raise SceneError(f"compare {self.path}: {len(self.labels)} labels for "
-                             f"{len(self.values)} values")
+            raise SceneError(_("compare {path}: {labels} labels for {values} "
+                               "values").format(
+                path=self.path, labels=len(self.labels),
+                values=len(self.values)))
 
     def label(self, k: int) -> str:
-        """The label of panel k."""
+        """The label of panel k: the given one (translated where shown), or the path and value.
+
+        The path and value read as typed, the same in every language.
+        """
         if self.labels is not None:
             return self.labels[k]
-        name = self.path.rsplit(".", 1)[-1]
-        return f"{name} = {_plain(self.values[k])}"
+        return f"{self.path} = {_plain(self.values[k])}"
 
     def variants(self, scene: Scene) -> list[Variant]:
         """The scene once per value (copies; ``scene`` is not changed).
@@ -97,7 +103,8 @@ class Compare:
 COMPONENTS = Compare("shading.terms", (("global_ambient", "ambient"), ("diffuse",),
                                        ("specular",),
                                        ("global_ambient", "ambient", "diffuse", "specular")),
-                     ("ambient (global + lights)", "diffuse", "specular", "sum"))
+                     (N_("ambient (global + lights)"), N_("diffuse"), N_("specular"),
+                      N_("sum")))
 
 
 def _plain(value: Any) -> str:
@@ -138,11 +145,12 @@ def parse_compare(text: str, labels: Sequence[str] | None = None) -> Compare:
     path, sep, values = text.partition("=")
     path = path.strip()
     if not sep or not path or not values.strip():
-        raise SceneError(f"compare '{text}': expected PATH=V1,V2,... "
-                         "(e.g. material.shininess=8,64,128)")
+        raise SceneError(_("compare '{text}': expected PATH=V1,V2,... (e.g. "
+                           "material.shininess=8,64,128)").format(
+            text=text))
     try:
         fields.info(path)
     except fields.FieldPathError as e:
-        raise SceneError(f"compare: {e}") from None
+        raise SceneError(_('compare: {e}').format(e=e)) from None
     parsed = tuple(fields.parse_value(path, v) for v in split_values(values))
     return Compare(path, parsed, tuple(labels) if labels is not None else None)

@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from pv112demo.i18n import N_, _
 from pv112demo.meshes import Mesh, mesh_key
 from pv112demo.normals import model_transform
 from pv112demo.scene import TERMS, Scene
@@ -36,12 +37,19 @@ from pv112demo.shading import light_in_world, shade, specular_factor
 from pv112demo.transforms import is_mirror
 
 #: How each term is called in the explanation (and by the keys 1..5 in the window).
-TERM_LABELS = {"emission": "emission", "global_ambient": "global ambient",
-               "ambient": "ambient", "diffuse": "diffuse", "specular": "specular"}
-EQUATION = ("color = emission + global_ambient * Ka + sum over lights of "
-            "attenuation * spot * (ambient + diffuse + specular)")
-MODE_NAMES = {"gouraud": "Gouraud (per vertex)", "phong": "Phong (per fragment)",
-              "flat": "flat (face normals)", "toon": "toon (four bands)"}
+TERM_LABELS = {"emission": N_("emission"), "global_ambient": N_("global ambient"),
+               "ambient": N_("ambient"), "diffuse": N_("diffuse"), "specular": N_("specular")}
+EQUATION = N_("color = emission + global_ambient * Ka + sum over lights of "
+              "attenuation * spot * (ambient + diffuse + specular)")
+MODE_NAMES = {"gouraud": N_("Gouraud (per vertex)"), "phong": N_("Phong (per fragment)"),
+              "flat": N_("flat (face normals)"), "toon": N_("toon (four bands)")}
+#: The lines' names that are words (``Row.label``; shown translated, tests read them as is).
+ROW_LABELS = (N_("probe"), N_("drawn"), N_("equation"), N_("attenuation"), N_("spot"),
+              N_("sum"), N_("sum (unclamped)"), N_("clamped"), N_("lights"), N_("toon"),
+              N_("mix"), N_("Gouraud"))
+#: Light kinds (``light_kind``), shown translated.
+LIGHT_KINDS = {"directional": N_("directional light"), "point": N_("point light"),
+               "spot": N_("spot light"), "directional spot": N_("directional spot light")}
 
 
 # ============================================================================================
@@ -147,7 +155,7 @@ def anchored_point(scene: Scene, mesh: Mesh, anchor: Anchor) -> SurfacePoint:
     Facing: the triangle's winding as the eye sees it now (counter-clockwise is front; a
     mirroring model matrix turns that around, as the renderer's front face does).
     """
-    _, corners, corner_normals, corner_colors = _corners(scene, mesh, anchor.triangle)
+    _obj, corners, corner_normals, corner_colors = _corners(scene, mesh, anchor.triangle)
     w = np.asarray(anchor.weights)
     position = w @ corners
     normal = w @ corner_normals
@@ -392,105 +400,124 @@ class Row:
     level: int = 0
 
 
+def _deg_text(cos: float) -> str:
+    return _("{angle} deg").format(angle=_deg(cos).split()[0])
+
+
 def rows(ex: Explanation) -> list[Row]:
-    """The explanation line by line, in the equation's order."""
-    where = "" if ex.pixel is None else f"pixel ({ex.pixel[0]}, {ex.pixel[1]})"
+    """The explanation line by line, in the equation's order (in the language in use)."""
+    where = "" if ex.pixel is None else _("pixel ({x}, {y})").format(x=ex.pixel[0],
+                                                                    y=ex.pixel[1])
     if not ex.hit:
-        out = [Row("probe", f"{where}: the background, no surface")]
+        out = [Row("probe", _("{where}: the background, no surface").format(where=where))]
         if ex.drawn is not None:
             out.append(Row("drawn", f"{tuple(int(c) for c in ex.drawn)}", ex.drawn / 255.0))
         return out
-    side = "front face" if ex.front else "back face"
+    side = _("front face") if ex.front else _("back face")
     if ex.flipped:
-        side += " (two-sided: the back material and the normal turned around)"
-    out = [Row("probe", f"{where}, {MODE_NAMES.get(ex.mode, ex.mode)}, {side}"
-               + ("" if ex.from_draw else "; hidden from the eye now, followed on the model")),
-           Row("V", f"point {_v(ex.position)}"),
-           Row("N", f"normal {_v(ex.normal)}" + (" = the triangle's face normal"
-                                                 if ex.mode == "flat" else "")),
-           Row("E", f"towards the eye {_v(ex.E)}")]
+        side += " " + _("(two-sided: the back material and the normal turned around)")
+    mode = _(MODE_NAMES[ex.mode]) if ex.mode in MODE_NAMES else ex.mode
+    out = [Row("probe", f"{where}, {mode}, {side}"
+               + ("" if ex.from_draw else
+                  _("; hidden from the eye now, followed on the model"))),
+           Row("V", _("point {v}").format(v=_v(ex.position))),
+           Row("N", _("normal {v}").format(v=_v(ex.normal)) + (
+               " " + _("= the triangle's face normal") if ex.mode == "flat" else "")),
+           Row("E", _("towards the eye {v}").format(v=_v(ex.E)))]
     if ex.mode == "toon":
         out += _toon_rows(ex)
     else:
         out += _equation_rows(ex)
         out.append(Row("sum (unclamped)", _v(ex.unclamped)))
-        per_fragment = "; what per-fragment shading would draw here" \
+        per_fragment = _("; what per-fragment shading would draw here") \
             if ex.mode == "gouraud" else ""
-        out.append(Row("clamped", f"to [0, 1]: {_v(ex.equation[:3])} -> 8-bit "
-                       f"{tuple(int(c) for c in to8(ex.equation[:3]))}{per_fragment}",
-                       ex.equation[:3]))
+        out.append(Row("clamped", _("to [0, 1]: {v} -> 8-bit {rgb}").format(
+            v=_v(ex.equation[:3]), rgb=tuple(int(c) for c in to8(ex.equation[:3])))
+            + per_fragment, ex.equation[:3]))
     if ex.mode == "gouraud":
         out += _gouraud_rows(ex)
     out += _result_rows(ex)
     return out
 
 
+def _light_rows(ex: Explanation, lx: LightExplanation, on: set[str]) -> list[Row]:
+    """The lines of one light: where, attenuation, spot, its three terms, its sum."""
+    spec_name = "R.E" if ex.specular_model == "phong" else "n.H"
+    kind = _(LIGHT_KINDS.get(lx.kind, lx.kind))
+    where = (_("{kind} from the direction {v}") if lx.distance is None else
+             _("{kind} at {v}")).format(kind=kind, v=_v(lx.where))
+    out = [Row(f"GL_LIGHT{lx.index}", where)]
+    if lx.distance is None:
+        out.append(Row("attenuation", _("1 (directional: no distance)"), level=1))
+    else:
+        k0, k1, k2 = (_n(c) for c in lx.k)
+        d = _n(lx.distance)
+        out.append(Row("attenuation", f"d = {d}: 1 / (Kc + Kl d + Kq d^2) = 1 / ({k0} + "
+                       f"{k1} * {d} + {k2} * {d}^2) = {_n(lx.attenuation)}", level=1))
+    if not lx.is_spot:
+        out.append(Row("spot", _("1 (not a spot: cutoff 180)"), level=1))
+    else:
+        inside = lx.spot_cos >= lx.cos_cutoff
+        verdict = (_("inside: {value}").format(
+            value=f"{_n(max(lx.spot_cos, 0.0))}^{_n(lx.spot_exponent)} = {_n(lx.spot)}")
+            if inside else _("outside the cone: 0"))
+        out.append(Row("spot", _("-L.S = {cos} ({angle} off the axis) {cmp} cos({cutoff}) = "
+                                 "{cos_cutoff}: {verdict}").format(
+            cos=f"{lx.spot_cos:.4f}", angle=_deg_text(lx.spot_cos),
+            cmp=">=" if inside else "<", cutoff=_n(lx.cutoff),
+            cos_cutoff=f"{lx.cos_cutoff:.4f}", verdict=verdict), level=1))
+    out.append(Row("ambient", f"Ka * Ia = {_v(ex.Ka)} * {_v(lx.Ia)}", lx.ambient,
+                   "ambient", "ambient" in on, level=1))
+    out.append(Row("diffuse", f"max(n.L, 0) * Kd * Id: n.L = {lx.n_dot_l:.4f} "
+                   f"({_deg_text(lx.n_dot_l)}) * {_v(ex.Kd)} * {_v(lx.Id)}", lx.diffuse,
+                   "diffuse", "diffuse" in on, level=1))
+    if lx.n_dot_l > 0:
+        lobe = (f"{spec_name} = {lx.spec_dot:.4f} ({_deg_text(lx.spec_dot)}), "
+                f"max({spec_name}, 0)^Se = {_n(max(lx.spec_dot, 0.0))}^{_n(ex.shininess)}"
+                f" = {_n(lx.spec_power)}")
+    else:
+        lobe = _("n.L <= 0: the light is behind, no highlight (f = 0)")
+    out.append(Row("specular", f"{lobe} * Ks {_v(ex.Ks)} * Is {_v(lx.Is)}", lx.specular,
+                   "specular", "specular" in on, level=1))
+    out.append(Row("sum", _("attenuation * spot * (ambient + diffuse + specular)") + " = "
+                   f"{_n(lx.attenuation)} * {_n(lx.spot)} * "
+                   f"{_v(lx.ambient + lx.diffuse + lx.specular)}", lx.contribution,
+                   level=1))
+    return out
+
+
 def _equation_rows(ex: Explanation) -> list[Row]:
     on = set(ex.terms)
-    out = [Row("equation", EQUATION)]
+    out = [Row("equation", _(EQUATION))]
     out.append(Row("emission", "Ke", ex.emission, "emission", "emission" in on))
     out.append(Row("global ambient", f"{_v(ex.light_model_ambient)} * Ka {_v(ex.Ka)}",
                    ex.global_ambient, "global_ambient", "global_ambient" in on))
-    spec_name = "R.E" if ex.specular_model == "phong" else "n.H"
     for lx in ex.lights:
-        at = "from the direction" if lx.distance is None else "at"
-        out.append(Row(f"GL_LIGHT{lx.index}", f"{lx.kind} light {at} {_v(lx.where)}"))
-        if lx.distance is None:
-            out.append(Row("attenuation", "1 (directional: no distance)", level=1))
-        else:
-            k0, k1, k2 = (_n(c) for c in lx.k)
-            d = _n(lx.distance)
-            out.append(Row("attenuation", f"d = {d}: 1 / (Kc + Kl d + Kq d^2) = 1 / ({k0} + "
-                           f"{k1} * {d} + {k2} * {d}^2) = {_n(lx.attenuation)}", level=1))
-        if not lx.is_spot:
-            out.append(Row("spot", "1 (not a spot: cutoff 180)", level=1))
-        else:
-            inside = lx.spot_cos >= lx.cos_cutoff
-            verdict = (f"inside: {_n(max(lx.spot_cos, 0.0))}^{_n(lx.spot_exponent)} = "
-                       f"{_n(lx.spot)}" if inside else "outside the cone: 0")
-            out.append(Row("spot", f"-L.S = {lx.spot_cos:.4f} ({_deg(lx.spot_cos)} off the "
-                           f"axis) {'>=' if inside else '<'} cos({_n(lx.cutoff)}) = "
-                           f"{lx.cos_cutoff:.4f}: {verdict}", level=1))
-        out.append(Row("ambient", f"Ka * Ia = {_v(ex.Ka)} * {_v(lx.Ia)}", lx.ambient,
-                       "ambient", "ambient" in on, level=1))
-        out.append(Row("diffuse", f"max(n.L, 0) * Kd * Id: n.L = {lx.n_dot_l:.4f} "
-                       f"({_deg(lx.n_dot_l)}) * {_v(ex.Kd)} * {_v(lx.Id)}", lx.diffuse,
-                       "diffuse", "diffuse" in on, level=1))
-        if lx.n_dot_l > 0:
-            lobe = (f"{spec_name} = {lx.spec_dot:.4f} ({_deg(lx.spec_dot)}), "
-                    f"max({spec_name}, 0)^Se = {_n(max(lx.spec_dot, 0.0))}^{_n(ex.shininess)}"
-                    f" = {_n(lx.spec_power)}")
-        else:
-            lobe = "n.L <= 0: the light is behind, no highlight (f = 0)"
-        out.append(Row("specular", f"{lobe} * Ks {_v(ex.Ks)} * Is {_v(lx.Is)}", lx.specular,
-                       "specular", "specular" in on, level=1))
-        out.append(Row("sum", f"attenuation * spot * (ambient + diffuse + specular) = "
-                       f"{_n(lx.attenuation)} * {_n(lx.spot)} * "
-                       f"{_v(lx.ambient + lx.diffuse + lx.specular)}", lx.contribution,
-                       level=1))
+        out += _light_rows(ex, lx, on)
     if not ex.lights:
-        out.append(Row("lights", "no light is enabled"))
+        out.append(Row("lights", _("no light is enabled")))
     return out
 
 
 def _toon_rows(ex: Explanation) -> list[Row]:
     if not ex.lights:
-        return [Row("toon", "no light: intensity 0, the darkest band")]
+        return [Row("toon", _("no light: intensity 0, the darkest band"))]
     lx = ex.lights[0]
-    return [Row("toon", f"intensity = n.L of GL_LIGHT{lx.index} = {ex.toon_intensity:.4f} "
-                f"({_deg(ex.toon_intensity)}): band {ex.toon_band} of 4 (0 brightest); the "
-                "bands replace the whole equation", ex.color[:3])]
+    return [Row("toon", _("intensity = n.L of GL_LIGHT{i} = {value} ({angle}): band {band} of "
+                          "4 (0 brightest); the bands replace the whole equation").format(
+        i=lx.index, value=f"{ex.toon_intensity:.4f}", angle=_deg_text(ex.toon_intensity),
+        band=ex.toon_band), ex.color[:3])]
 
 
 def _gouraud_rows(ex: Explanation) -> list[Row]:
-    out = [Row("Gouraud", "GL lit the triangle's corners with the equation instead and mixes "
-               "their colours over the triangle")]
+    out = [Row("Gouraud", _("GL lit the triangle's corners with the equation instead and "
+                            "mixes their colours over the triangle"))]
     for k, corner in enumerate(ex.corners):
-        out.append(Row(f"v{k}", f"at {_v(corner['position'])}, N {_v(corner['normal'])}: "
-                       f"weight {ex.weights[k]:.4f}", corner["color"][:3], level=1))
-    out.append(Row("mix", f"w0 v0 + w1 v1 + w2 v2 -> 8-bit "
-                   f"{tuple(int(c) for c in to8(ex.mix[:3]))}: the colour GL draws", ex.mix[:3],
-                   level=1))
+        out.append(Row(f"v{k}", _("at {p}, N {n}: weight {w}").format(
+            p=_v(corner["position"]), n=_v(corner["normal"]), w=f"{ex.weights[k]:.4f}"),
+            corner["color"][:3], level=1))
+    out.append(Row("mix", _("w0 v0 + w1 v1 + w2 v2 -> 8-bit {rgb}: the colour GL draws").format(
+        rgb=tuple(int(c) for c in to8(ex.mix[:3]))), ex.mix[:3], level=1))
     return out
 
 
@@ -498,20 +525,27 @@ def _result_rows(ex: Explanation) -> list[Row]:
     out = []
     if ex.drawn is not None:
         diff = ex.difference()
-        out.append(Row("drawn", f"by the GPU: {tuple(int(c) for c in ex.drawn)}; the core's "
-                       f"{tuple(int(c) for c in ex.color8())}, difference "
-                       f"{tuple(int(c) for c in diff)}", ex.drawn / 255.0))
+        out.append(Row("drawn", _("by the GPU: {drawn}; the core's {core}, difference "
+                                  "{diff}").format(drawn=tuple(int(c) for c in ex.drawn),
+                                                   core=tuple(int(c) for c in ex.color8()),
+                                                   diff=tuple(int(c) for c in diff)),
+                       ex.drawn / 255.0))
     elif not ex.from_draw:
-        out.append(Row("drawn", "not visible in the screen view now"))
+        out.append(Row("drawn", _("not visible in the screen view now")))
     return out
+
+
+def row_label(row: Row) -> str:
+    """A line's name as shown: the word translated ("GL_LIGHT0", "V", "v1" stay)."""
+    return _(row.label)
 
 
 def text(ex: Explanation) -> str:
     """The explanation as plain text (``--probe X,Y``)."""
     lines = []
     for r in rows(ex):
-        label = ("  " * r.level + r.label).ljust(18)
-        off = "" if r.on else "   [left out by [shading] terms]"
+        label = ("  " * r.level + row_label(r)).ljust(18)
+        off = "" if r.on else "   " + _("[left out by [shading] terms]")
         value = "" if r.value is None or r.label in ("clamped", "drawn") else \
             f" = {_v(r.value)}"
         lines.append(f"{label}{r.text}{value}{off}".rstrip())

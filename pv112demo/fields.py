@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from functools import cache
 from typing import Any
 
+from pv112demo.i18n import _
 from pv112demo.kinds import KindError, Numbers, Real, Slider, show
 from pv112demo.scene import Scene, SceneError, tomllib
 
@@ -43,11 +44,13 @@ def parse(path: str) -> tuple[Step, ...]:
         m = _TOKEN.match(path, pos)
         if m is None or (pos == 0 and path.startswith(".")) or (pos > 0 and m.group(1)
                                                                  and path[pos] != "."):
-            raise FieldPathError(f"'{path}' is not a field path (e.g. lights[0].position[3])")
+            raise FieldPathError(_("'{path}' is not a field path (e.g. "
+                                   "lights[0].position[3])").format(path=path))
         steps.append(m.group(1) if m.group(1) else int(m.group(2)))
         pos = m.end()
     if not steps or not isinstance(steps[0], str):
-        raise FieldPathError(f"'{path}' is not a field path (e.g. lights[0].position[3])")
+        raise FieldPathError(_("'{path}' is not a field path (e.g. "
+                               "lights[0].position[3])").format(path=path))
     return tuple(steps)
 
 
@@ -73,7 +76,7 @@ def _step(obj: Any, step: Step, path: str) -> Any:
             raise AttributeError
         return getattr(obj, step)
     except (IndexError, TypeError, AttributeError):
-        raise FieldPathError(f"{path}: no such value in the scene") from None
+        raise FieldPathError(_('{path}: no such value in the scene').format(path=path)) from None
 
 
 @cache
@@ -170,15 +173,17 @@ def info(path: str) -> FieldInfo:
             if field_ is not None and n == len(steps) - 1 and origin is tuple:
                 index = step
                 continue
-            raise FieldPathError(f"{path}: [{step}] indexes nothing that has elements")
+            raise FieldPathError(_("{path}: [{step}] indexes nothing that has elements").format(
+                path=path, step=step))
         if not (isinstance(cls, type) and dataclasses.is_dataclass(cls)) \
                 or step not in _field_names(cls):
-            raise FieldPathError(f"{path}: no value named '{step}' there")
+            raise FieldPathError(_("{path}: no value named '{step}' there").format(
+                path=path, step=step))
         owner = cls
         field_ = next(f for f in dataclasses.fields(cls) if f.name == step)
         cls = _hints(cls)[step]
     if field_ is None or "kind" not in field_.metadata:
-        raise FieldPathError(f"{path}: names a table, not a value")
+        raise FieldPathError(_('{path}: names a table, not a value').format(path=path))
     meta = field_.metadata
     kind, slider = meta["kind"], meta["slider"]
     if isinstance(slider, tuple):
@@ -188,8 +193,9 @@ def info(path: str) -> FieldInfo:
         real = kind
     elif isinstance(kind, Numbers) and index is not None:
         if index >= kind.length:
-            raise FieldPathError(f"{path}: {owner.__name__}.{field_.name} has {kind.length} "
-                                 "elements")
+            raise FieldPathError(_("{path}: {table}.{field} has {n} elements").format(
+                path=path, table=owner.__name__, field=field_.name,
+                n=kind.length))
         real = kind.last if kind.last is not None and index == kind.length - 1 else kind.element
     return FieldInfo(path, owner, field_.name, index, kind, meta["doc"], slider, real)
 
@@ -216,4 +222,5 @@ def parse_value(path: str, text: str) -> Any:
             return fi.real.parse(raw)
         return fi.kind.parse(raw)
     except KindError as p:
-        raise SceneError(f"{path} = {show(raw)}: {p.problem} (allowed: {p.allowed})") from None
+        raise SceneError(_("{path} = {value}: {problem} (allowed: {allowed})").format(
+            path=path, value=show(raw), problem=p.problem, allowed=p.allowed)) from None

@@ -15,6 +15,8 @@ import sys
 from dataclasses import dataclass
 from typing import Any
 
+from pv112demo.i18n import N_, _, n_
+
 #: Coordinates (positions, directions) are limited to this magnitude: far beyond any scene a
 #: lecture needs, and small enough that squared distances stay far from float64 overflow.
 COORD_LIMIT = 1.0e6
@@ -66,7 +68,7 @@ def show(value: Any, limit: int = SHOW_LIMIT, _depth: int = 0) -> str:
         # Counted without str(): at least e digits, e + 1 when it reaches 10^e.
         digits = int((abs(value).bit_length() - 1) * math.log10(2)) + 1
         digits += abs(value) >= 10**digits
-        return f"<an integer of about {digits} digits>"
+        return _("<an integer of about {n} digits>").format(n=digits)
     if isinstance(value, str):
         quoted = value[: limit + 1].replace("\\", "\\\\").replace('"', '\\"')
         if len(value) > limit:
@@ -100,13 +102,14 @@ class KindError(Exception):
 def _number(x: Any, allowed: str) -> float:
     # bool is an int in Python; `true` where a number belongs is a mistake, not 1.0.
     if isinstance(x, bool) or not isinstance(x, (int, float)):
-        raise KindError("not a number", allowed)
+        raise KindError(_("not a number"), allowed)
     if isinstance(x, int) and abs(x) > FLOAT_MAX_INT:
-        raise KindError("too large for a float (TOML allows integers no float holds)", allowed)
+        raise KindError(_("too large for a float (TOML allows integers no float holds)"),
+                        allowed)
     if isinstance(x, float) and math.isnan(x):
-        raise KindError("NaN is not a value", allowed)
+        raise KindError(_("NaN is not a value"), allowed)
     if isinstance(x, float) and math.isinf(x):
-        raise KindError("infinity is not a value", allowed)
+        raise KindError(_("infinity is not a value"), allowed)
     return float(x)
 
 
@@ -129,17 +132,17 @@ class Real:
     @property
     def allowed(self) -> str:
         """What the kind allows, for messages."""
-        lo = f"greater than {fmt(self.low)}" if self.low_open else None
-        hi = f"less than {fmt(self.high)}" if self.high_open else None
+        lo = _("greater than {x}").format(x=fmt(self.low)) if self.low_open else None
+        hi = _("less than {x}").format(x=fmt(self.high)) if self.high_open else None
         if lo or hi:
-            text = " and ".join(
-                p for p in (lo or f"at least {fmt(self.low)}", hi or f"at most {fmt(self.high)}")
-            )
+            text = _("{low} and {high}").format(
+                low=lo or _("at least {x}").format(x=fmt(self.low)),
+                high=hi or _("at most {x}").format(x=fmt(self.high)))
         else:
             text = f"{fmt(self.low)}..{fmt(self.high)}"
         if self.extra:
-            text += ", or " + ", ".join(fmt(e) for e in self.extra)
-        return text + (f" ({self.note})" if self.note else "")
+            text += _(", or {values}").format(values=", ".join(fmt(e) for e in self.extra))
+        return text + (f" ({_(self.note)})" if self.note else "")
 
     def check(self, x: float) -> bool:
         """Whether x (finite) is allowed."""
@@ -153,7 +156,7 @@ class Real:
         """The value, checked; raises KindError."""
         x = _number(value, self.allowed)
         if not self.check(x):
-            raise KindError("out of range", self.allowed)
+            raise KindError(_("out of range"), self.allowed)
         return x
 
 
@@ -170,7 +173,8 @@ class NonZero(Real):
     @property
     def allowed(self) -> str:
         """What the kind allows, for messages."""
-        return f"{super().allowed}, magnitude at least {fmt(self.least)} (not 0)"
+        return _("{allowed}, magnitude at least {least} (not 0)").format(
+            allowed=super().allowed, least=fmt(self.least))
 
     def check(self, x: float) -> bool:
         """Whether x (finite) is allowed."""
@@ -184,29 +188,32 @@ class Numbers:
     length: int
     element: Real
     last: Real | None = None
-    what: str = "numbers"
+    what: str = N_("numbers")
 
     @property
     def allowed(self) -> str:
         """What the kind allows, for messages."""
-        text = f"{self.length} {self.what}, each {self.element.allowed}"
         if self.last is not None:
-            text = f"{self.length} {self.what}: the first {self.length - 1} each " \
-                   f"{self.element.allowed}, the last {self.last.allowed}"
-        return text
+            return _("{n} {what}: the first {m} each {element}, the last {last}").format(
+                n=self.length, what=_(self.what), m=self.length - 1,
+                element=self.element.allowed, last=self.last.allowed)
+        return _("{n} {what}, each {element}").format(n=self.length, what=_(self.what),
+                                                      element=self.element.allowed)
 
     def parse(self, value: Any) -> tuple[float, ...]:
         """The value, checked; raises KindError."""
         if not isinstance(value, list):
-            raise KindError("not a list", self.allowed)
+            raise KindError(_("not a list"), self.allowed)
         if len(value) != self.length:
-            raise KindError(f"has {len(value)} elements", self.allowed)
+            raise KindError(n_("has {n} element", "has {n} elements", len(value)).format(
+                n=len(value)), self.allowed)
         out = []
         for i, v in enumerate(value):
             kind = self.last if (self.last is not None and i == self.length - 1) else self.element
             x = _number(v, self.allowed)
             if not kind.check(x):
-                raise KindError(f"element {i} ({fmt(x)}) is out of range", self.allowed)
+                raise KindError(_("element {i} ({x}) is out of range").format(i=i, x=fmt(x)),
+                                self.allowed)
             out.append(x)
         return tuple(out)
 
@@ -215,12 +222,17 @@ class Numbers:
 class Flag:
     """A boolean."""
 
-    allowed: str = "true or false"
+    words: str = N_("true or false")
+
+    @property
+    def allowed(self) -> str:
+        """What the kind allows, for messages."""
+        return _(self.words)
 
     def parse(self, value: Any) -> bool:
         """The value, checked; raises KindError."""
         if not isinstance(value, bool):
-            raise KindError("not a boolean", self.allowed)
+            raise KindError(_("not a boolean"), self.allowed)
         return value
 
 
@@ -238,10 +250,11 @@ class Choice:
     def parse(self, value: Any) -> str:
         """The value, checked; raises KindError."""
         if not isinstance(value, str):
-            raise KindError("not a string", self.allowed)
+            raise KindError(_("not a string"), self.allowed)
         if value not in self.options:
             close = difflib.get_close_matches(value, self.options, n=1)
-            hint = f"unknown (did you mean \"{close[0]}\"?)" if close else "unknown"
+            hint = _("unknown (did you mean \"{name}\"?)").format(name=close[0]) if close \
+                else _("unknown")
             raise KindError(hint, self.allowed)
         return value
 
@@ -259,22 +272,25 @@ class Subset:
     @property
     def allowed(self) -> str:
         """What the kind allows, for messages."""
-        return "a list of any of " + ", ".join(f'"{o}"' for o in self.options) + \
-            ", each at most once"
+        return _("a list of any of {names}, each at most once").format(
+            names=", ".join(f'"{o}"' for o in self.options))
 
     def parse(self, value: Any) -> tuple[str, ...]:
         """The value, checked; raises KindError."""
         if not isinstance(value, (list, tuple)):
-            raise KindError("not a list", self.allowed)
+            raise KindError(_("not a list"), self.allowed)
         for v in value:
             if not isinstance(v, str):
-                raise KindError(f"holds {show(v)}, not a string", self.allowed)
+                raise KindError(_("holds {value}, not a string").format(value=show(v)),
+                                self.allowed)
             try:
                 Choice(self.options).parse(v)  # an unknown name: with a "did you mean"
             except KindError as p:
-                raise KindError(f"{show(v)} is {p.problem}", self.allowed) from None
+                raise KindError(_("{value} is {problem}").format(value=show(v),
+                                                                  problem=p.problem),
+                                self.allowed) from None
         if len(set(value)) != len(value):
-            raise KindError("names a term twice", self.allowed)
+            raise KindError(_("names a term twice"), self.allowed)
         return tuple(o for o in self.options if o in value)
 
 
@@ -282,12 +298,17 @@ class Subset:
 class OptionalText:
     """A string, or absent (None)."""
 
-    allowed: str = "a string"
+    words: str = N_("a string")
+
+    @property
+    def allowed(self) -> str:
+        """What the kind allows, for messages."""
+        return _(self.words)
 
     def parse(self, value: Any) -> str:
         """The value, checked; raises KindError."""
         if not isinstance(value, str) or not value:
-            raise KindError("not a non-empty string", self.allowed)
+            raise KindError(_("not a non-empty string"), self.allowed)
         return value
 
 
@@ -302,14 +323,15 @@ class Whole:
     @property
     def allowed(self) -> str:
         """What the kind allows, for messages."""
-        return f"an integer {self.low}..{self.high}" + (f" ({self.note})" if self.note else "")
+        return _("an integer {low}..{high}").format(low=self.low, high=self.high) + (
+            f" ({_(self.note)})" if self.note else "")
 
     def parse(self, value: Any) -> int:
         """The value, checked; raises KindError."""
         if isinstance(value, bool) or not isinstance(value, int):
-            raise KindError("not an integer", self.allowed)
+            raise KindError(_("not an integer"), self.allowed)
         if not self.low <= value <= self.high:
-            raise KindError("out of range", self.allowed)
+            raise KindError(_("out of range"), self.allowed)
         return value
 
 
@@ -322,15 +344,15 @@ class Integers:
     @property
     def allowed(self) -> str:
         """What the kind allows, for messages."""
-        return f"a list of 1 to {self.max_length} integers"
+        return _("a list of 1 to {n} integers").format(n=self.max_length)
 
     def parse(self, value: Any) -> tuple[int, ...]:
         """The value, checked; raises KindError."""
         if not isinstance(value, list) or not 1 <= len(value) <= self.max_length:
-            raise KindError("not a list of the right length", self.allowed)
+            raise KindError(_("not a list of the right length"), self.allowed)
         for v in value:
             if isinstance(v, bool) or not isinstance(v, int):
-                raise KindError("holds something that is not an integer", self.allowed)
+                raise KindError(_("holds something that is not an integer"), self.allowed)
         return tuple(value)
 
 
@@ -344,12 +366,12 @@ class NumberLists:
     @property
     def allowed(self) -> str:
         """What the kind allows, for messages."""
-        return f"{self.count} lists of {self.inner.allowed}"
+        return _("{n} lists of {inner}").format(n=self.count, inner=self.inner.allowed)
 
     def parse(self, value: Any) -> tuple[tuple[float, ...], ...]:
         """The value, checked; raises KindError."""
         if not isinstance(value, list) or len(value) != self.count:
-            raise KindError(f"not a list of {self.count} lists", self.allowed)
+            raise KindError(_("not a list of {n} lists").format(n=self.count), self.allowed)
         out = []
         for v in value:
             try:
@@ -364,11 +386,12 @@ UNIT = Real(0.0, 1.0)
 #: (denormal) while the float64 core would not, and the two pictures would disagree.
 ATTENUATION_COEFFICIENT = Real(1.0e-30, ATTENUATION_LIMIT, extra=(0.0,))
 COORD = Real(-COORD_LIMIT, COORD_LIMIT)
-COLOR3 = Numbers(3, UNIT, what="numbers (RGB)")
-COLOR4 = Numbers(4, UNIT, what="numbers (RGBA)")
+COLOR3 = Numbers(3, UNIT, what=N_("numbers (RGB)"))
+COLOR4 = Numbers(4, UNIT, what=N_("numbers (RGBA)"))
 VEC3 = Numbers(3, COORD)
-POSITION = Numbers(4, COORD, last=Real(0.0, 1.0, note="0 directional, 0 < w <= 1 positional"),
-                   what="numbers (x, y, z, w)")
+POSITION = Numbers(4, COORD, last=Real(0.0, 1.0, note=N_("0 directional, 0 < w <= 1 "
+                                                          "positional")),
+                   what=N_("numbers (x, y, z, w)"))
 
 
 

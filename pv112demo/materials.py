@@ -11,9 +11,26 @@ import csv
 from dataclasses import dataclass
 from functools import lru_cache
 
+from pv112demo.i18n import N_, _
 from pv112demo.resources import DATA_DIR
 
 RGBA = tuple[float, float, float, float]
+
+#: How the menus call each preset (translated where shown); the names are the files' keys.
+LABELS = {
+    "brass": N_("brass"), "bronze": N_("bronze"), "polished_bronze": N_("polished bronze"),
+    "chrome": N_("chrome"), "copper": N_("copper"), "polished_copper": N_("polished copper"),
+    "gold": N_("gold"), "polished_gold": N_("polished gold"), "pewter": N_("pewter"),
+    "silver": N_("silver"), "polished_silver": N_("polished silver"),
+    "emerald": N_("emerald"), "jade": N_("jade"), "obsidian": N_("obsidian"),
+    "pearl": N_("pearl"), "ruby": N_("ruby"), "turquoise": N_("turquoise"),
+    "black_plastic": N_("black plastic"), "black_rubber": N_("black rubber"),
+    "cyan_plastic": N_("cyan plastic"), "green_plastic": N_("green plastic"),
+    "red_plastic": N_("red plastic"), "white_plastic": N_("white plastic"),
+    "yellow_plastic": N_("yellow plastic"), "cyan_rubber": N_("cyan rubber"),
+    "green_rubber": N_("green rubber"), "red_rubber": N_("red rubber"),
+    "white_rubber": N_("white rubber"), "yellow_rubber": N_("yellow rubber"),
+}
 
 
 @dataclass(frozen=True)
@@ -38,8 +55,8 @@ class Preset:
 
     @property
     def label(self) -> str:
-        """Human-readable name, as the tutor's menu shows it ("polished bronze")."""
-        return self.name.replace("_", " ")
+        """Human-readable name, as the tutor's menu shows it ("polished bronze"), translated."""
+        return _(LABELS.get(self.name, self.name.replace("_", " ")))
 
 
 def _rgba(row: dict[str, str], prefix: str) -> RGBA:

@@ -48,6 +48,7 @@ from typing import Any
 import numpy as np
 
 from pv112demo import normals as nrm
+from pv112demo.i18n import N_, _
 from pv112demo.kinds import printable
 from pv112demo.scene import FILE_NORMAL_MODES, SHAPE_NORMAL_MODES, SHAPES, Model
 from pv112demo.userfiles import (
@@ -123,18 +124,20 @@ class Mesh:
         v = _readonly(self.vertices, np.float64).reshape(-1, 3)
         f = np.asarray(self.faces).reshape(-1, 3)
         if len(f) and (f.min() < 0 or f.max() >= len(v)):
-            raise MeshError(f"{self.name}: face index out of range")
+            raise MeshError(_('{name}: face index out of range').format(name=self.name))
         f = _readonly(f, np.int32 if len(v) < 2**31 else np.int64)
         n = _readonly(self.normals, np.float64).reshape(-1, 3)
         if n.shape != v.shape:
-            raise MeshError(f"{self.name}: {len(n)} normals for {len(v)} vertices")
+            raise MeshError(_("{name}: {normals} normals for {vertices} vertices").format(
+                name=self.name, normals=len(n), vertices=len(v)))
         object.__setattr__(self, "vertices", v)
         object.__setattr__(self, "faces", f)
         object.__setattr__(self, "normals", n)
         if self.colors is not None:
             c = _readonly(self.colors, np.float64).reshape(-1, 4)
             if len(c) != len(v):
-                raise MeshError(f"{self.name}: {len(c)} colours for {len(v)} vertices")
+                raise MeshError(_("{name}: {colours} colours for {vertices} vertices").format(
+                    name=self.name, colours=len(c), vertices=len(v)))
             object.__setattr__(self, "colors", c)
 
     @property
@@ -245,15 +248,16 @@ def _unitize(v: np.ndarray, name: str) -> np.ndarray:
         # Pre-scaling by the largest coordinate keeps everything in range (1e300 included).
         m = float(np.abs(v).max())
         if m == 0.0:
-            raise MeshError(f"{name}: all vertices at one point (zero extent)")
+            raise MeshError(_('{name}: all vertices at one point (zero extent)').format(name=name))
         w = v / m
         lo, hi = w.min(axis=0), w.max(axis=0)
         extent = float((hi - lo).max())
         if extent == 0.0:
-            raise MeshError(f"{name}: all vertices at one point (zero extent)")
+            raise MeshError(_('{name}: all vertices at one point (zero extent)').format(name=name))
         if extent < 1e-12:
-            raise MeshError(f"{name}: extent {extent * m:.3g} is too small against coordinates "
-                            f"of {m:.3g}: float64 cannot resolve the shape")
+            raise MeshError(_("{name}: extent {extent} is too small against coordinates of {m}: "
+                              "float64 cannot resolve the shape").format(
+                name=name, extent=f"{extent * m:.3g}", m=f"{m:.3g}"))
         return (w - (lo + hi) / 2) * (2.0 / extent)
 
 
@@ -348,7 +352,7 @@ def _subdivide_sphere(v: np.ndarray, f: np.ndarray, levels: int,
     vertex copies (the soccer ball's borders) stay separate. ``tags`` (one per vertex) are
     inherited by the midpoints.
     """
-    for _ in range(levels):
+    for _level in range(levels):
         e = np.sort(f[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
         key = e[:, 0] * len(v) + e[:, 1]
         _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
@@ -600,7 +604,7 @@ def _teapot(divisions: int) -> tuple:
     # tends to. (Any other vanishing cross product is caught too; Newell's data has none.)
     collapsed = _collapsed_edges(patches)
     bad = np.linalg.norm(n, axis=-1) <= 1e-12 * (np.sum(du * du, -1) + np.sum(dv * dv, -1))
-    for k, edge, _ in collapsed:
+    for k, edge, _rest in collapsed:
         bad[k][edge] = True
     if bad.any():
         pi, ai, bi = np.nonzero(bad)
@@ -759,7 +763,8 @@ def build_shape(shape: str, tessellation: tuple[int, ...] | None = None) -> Mesh
         MeshError: an unknown shape, or a tessellation outside the shape's ranges.
     """
     if shape not in SHAPES:
-        raise MeshError(f"unknown shape '{shape}' (known: {', '.join(SHAPES)})")
+        raise MeshError(_("unknown shape '{shape}' (known: {known})").format(
+            shape=shape, known=', '.join(SHAPES)))
     info = SHAPES[shape]
     tess = info.default if tessellation is None else tuple(tessellation)
     if len(tess) != len(info.params) or not all(
@@ -767,7 +772,8 @@ def build_shape(shape: str, tessellation: tuple[int, ...] | None = None) -> Mesh
             for t, lo, hi in zip(tess, info.low, info.high, strict=True)):
         ranges = ", ".join(f"{p} {lo}..{hi}" for p, lo, hi in
                            zip(info.params, info.low, info.high, strict=True))
-        raise MeshError(f"{shape}: tessellation {list(tess)} does not fit ({ranges})")
+        raise MeshError(_("{shape}: tessellation {tessellation} does not fit ({ranges})").format(
+            shape=shape, tessellation=list(tess), ranges=ranges))
     built = _BUILDERS[shape](*(int(t) for t in tess))
     v, f, n = built[:3]
     colors = built[3] if len(built) > 3 else None
@@ -789,14 +795,15 @@ def _reason(e: BaseException, kind: str) -> str:
     text = str(e).strip().splitlines()
     first = text[0] if text and text[0] else type(e).__name__
     if isinstance(e, ImportError) or "No module named" in first:
-        return (f"not a {kind} file it can read (trimesh wanted an optional module for it: "
-                f"{printable(first, 60)})")
+        return _("not a {kind} file it can read (trimesh wanted an optional module for it: "
+                 "{module})").format(kind=kind, module=printable(first, 60))
     if isinstance(e, json.JSONDecodeError):
-        return f"not a valid {kind} file (damaged JSON: {printable(first, 80)})"
+        return _("not a valid {kind} file (damaged JSON: {what})").format(
+            kind=kind, what=printable(first, 80))
     if isinstance(e, (IndexError, struct.error)) or "unpack" in first:
-        return f"not a valid {kind} file (truncated or damaged?)"
+        return _("not a valid {kind} file (truncated or damaged?)").format(kind=kind)
     if isinstance(e, (FileNotFoundError, UserFileError)):
-        return f"a file it refers to cannot be read: {printable(first, 100)}"
+        return _("a file it refers to cannot be read: {what}").format(what=printable(first, 100))
     return printable(first, 120)
 
 
@@ -824,23 +831,28 @@ def _obj_zero_index_line(data: bytes) -> int | None:
 def _precheck(data: bytes, suffix: str, name: str) -> None:
     """Problems a file's bytes show before trimesh parses them (faster, and clearer)."""
     if not data:
-        raise MeshError(f"{name}: empty mesh: cannot read anything from a file of 0 bytes")
+        raise MeshError(_("{name}: empty mesh: cannot read anything from a file of 0 bytes").format(
+            name=name))
     if suffix == ".obj":
         line = _obj_zero_index_line(data)
         if line is not None:
-            raise MeshError(f"{name}: line {line}: face index 0 (OBJ counts vertices from 1)")
+            raise MeshError(_("{name}: line {line}: face index 0 (OBJ counts vertices from "
+                              "1)").format(name=name, line=line))
     elif suffix == ".stl" and len(data) >= 84 and not (
             data[:5].lower() == b"solid" and b"facet" in data[:4096]):
         count = struct.unpack_from("<I", data, 80)[0]
         if count > MESH_TRIANGLE_LIMIT:
-            raise MeshError(f"{name}: {count} triangles; at most {MESH_TRIANGLE_LIMIT} "
-                            "(simplify the mesh first)")
+            raise MeshError(_("{name}: {count} triangles; at most {limit} (simplify the mesh "
+                              "first)").format(
+                name=name, count=count, limit=MESH_TRIANGLE_LIMIT))
         if len(data) < 84 + 50 * count:
-            raise MeshError(f"{name}: truncated binary STL: its header says {count} triangles "
-                            f"({size_text(84 + 50 * count)}), the file has "
-                            f"{size_text(len(data))}")
+            raise MeshError(_("{name}: truncated binary STL: its header says {count} triangles "
+                              "({header_size}), the file has {file_size}").format(
+                name=name, count=count, header_size=size_text(84 + 50 * count),
+                file_size=size_text(len(data))))
     elif suffix == ".glb" and len(data) < 20:
-        raise MeshError(f"{name}: not a valid GLB file ({len(data)} bytes; truncated?)")
+        raise MeshError(_("{name}: not a valid GLB file ({size} bytes; truncated?)").format(
+            name=name, size=len(data)))
 
 
 def _material_color(material: Any) -> np.ndarray | None:
@@ -877,9 +889,10 @@ def _part(geom: Any, transform: np.ndarray | None, name: str) -> _Part:
     if n is not None and n.shape != v.shape:
         n = None
     if len(f) and (f.min() < 0 or f.max() >= len(v)):
-        raise MeshError(f"{name}: face index out of range")
+        raise MeshError(_('{name}: face index out of range').format(name=name))
     if not np.isfinite(v).all():
-        raise MeshError(f"{name}: non-finite vertex coordinates (NaN or infinity)")
+        raise MeshError(_("{name}: non-finite vertex coordinates (NaN or infinity)").format(
+            name=name))
     colors = None
     visual = geom.visual
     kind = getattr(visual, "kind", None)
@@ -902,12 +915,14 @@ def _part(geom: Any, transform: np.ndarray | None, name: str) -> _Part:
         with np.errstate(all="ignore"):
             v = v @ m[:3, :3].T + m[:3, 3]
         if not np.isfinite(v).all():
-            raise MeshError(f"{name}: non-finite vertex coordinates after the node transform")
+            raise MeshError(_("{name}: non-finite vertex coordinates after the node "
+                              "transform").format(name=name))
         if n is not None:
             try:
                 n = nrm.transform_normals(m, n)
             except nrm.SingularMatrixError:
-                raise MeshError(f"{name}: a node transform is singular (flattens a part)") \
+                raise MeshError(_("{name}: a node transform is singular (flattens a part)").format(
+                    name=name)) \
                     from None
         if np.linalg.det(m[:3, :3]) < 0:
             f = f[:, ::-1]  # a mirroring transform turns the winding round
@@ -949,7 +964,8 @@ def _read_parts(data: bytes, path: Path, name: str) -> list[_Part]:
             loaded = trimesh.load(io.BytesIO(data), file_type=path.suffix.lower().lstrip("."),
                                   resolver=_resolver(path.parent), process=False)
     except Exception as e:  # trimesh raises anything (ValueError, IndexError, struct.error...)
-        raise MeshError(f"{name}: cannot read: {_reason(e, kind)}") from None
+        raise MeshError(_("{name}: cannot read: {reason}").format(
+            name=name, reason=_reason(e, kind))) from None
     if isinstance(loaded, trimesh.Scene):
         items = []
         for node in loaded.graph.nodes_geometry:
@@ -960,8 +976,9 @@ def _read_parts(data: bytes, path: Path, name: str) -> list[_Part]:
     parts, others = [], []
     triangles = sum(len(g.faces) for g, _ in items if isinstance(g, trimesh.Trimesh))
     if triangles > MESH_TRIANGLE_LIMIT:
-        raise MeshError(f"{name}: {triangles} triangles; at most {MESH_TRIANGLE_LIMIT} "
-                        "(simplify the mesh first)")
+        raise MeshError(_("{name}: {triangles} triangles; at most {limit} (simplify the mesh "
+                          "first)").format(
+            name=name, triangles=triangles, limit=MESH_TRIANGLE_LIMIT))
     for geom, transform in items:
         if isinstance(geom, trimesh.Trimesh):
             if len(geom.faces):
@@ -975,8 +992,9 @@ def _read_parts(data: bytes, path: Path, name: str) -> list[_Part]:
             others.append("lines only?")
     if not parts:
         if others:
-            raise MeshError(f"{name}: no triangles ({others[0]})")
-        raise MeshError(f"{name}: empty mesh (nothing read; not a valid {kind} file?)")
+            raise MeshError(_('{name}: no triangles ({what})').format(name=name, what=others[0]))
+        raise MeshError(_("{name}: empty mesh (nothing read; not a valid {kind} file?)").format(
+            name=name, kind=kind))
     return parts
 
 
@@ -1009,15 +1027,18 @@ def load_mesh_file(path: str | Path, normals: str = "auto") -> Mesh:
         raise MeshError(str(e)) from None
     name = display_path(path)
     if normals not in FILE_NORMALS:
-        hint = " (a mesh file has no analytic normals)" if normals == "analytic" else ""
-        raise MeshError(f"{name}: normals = '{normals}' is not allowed for a file{hint} "
-                        f"(allowed: {', '.join(FILE_NORMALS)})")
+        hint = " " + _("(a mesh file has no analytic normals)") if normals == "analytic" else ""
+        raise MeshError(_("{name}: normals = '{normals}' is not allowed for a file{hint} "
+                          "(allowed: {allowed})").format(
+            name=name, normals=normals, hint=hint, allowed=', '.join(FILE_NORMALS)))
     suffix = path.suffix.lower()
     if suffix not in SUPPORTED_SUFFIXES:
-        raise MeshError(f"{name}: unsupported file type '{printable(path.suffix, 20) or '(none)'}'"
-                        f" (supported: {', '.join(SUPPORTED_SUFFIXES)})")
+        raise MeshError(_("{name}: unsupported file type '{suffix}' (supported: "
+                          "{supported})").format(
+            name=name, suffix=printable(path.suffix, 20) or _("(none)"),
+            supported=', '.join(SUPPORTED_SUFFIXES)))
     try:
-        data = read_user_file(path, "mesh file", MESH_FILE_LIMIT)
+        data = read_user_file(path, N_("mesh file"), MESH_FILE_LIMIT)
     except UserFileError as e:
         raise MeshError(str(e)) from None
     parts = _read_parts(data, path, name)
@@ -1028,9 +1049,11 @@ def load_mesh_file(path: str | Path, normals: str = "auto") -> Mesh:
     v = _unitize(v, name)
     have_n = [p.normals is not None for p in parts]
     if normals == "file" and not all(have_n):
-        which = "" if len(parts) == 1 else f" (in {have_n.count(False)} of {len(parts)} parts)"
-        raise MeshError(f"{name}: has no vertex normals{which}; use normals = \"auto\" or "
-                        "\"average\"")
+        which = "" if len(parts) == 1 else " " + _("(in {n} of {m} parts)").format(
+            n=have_n.count(False), m=len(parts))
+        raise MeshError(_("{name}: has no vertex normals{which}; use normals = \"auto\" or "
+                          "\"average\"").format(
+            name=name, which=which))
     if normals in ("file", "auto") and all(have_n):
         n = np.concatenate([p.normals for p in parts])
         length = np.linalg.norm(n, axis=1)
@@ -1099,12 +1122,13 @@ def mesh_for_model(model: Model, mode: str = "gouraud") -> Mesh:
     """
     if model.path is None:
         if model.normals not in SHAPE_NORMALS:
-            raise MeshError(f"{model.shape}: normals = '{model.normals}' is not allowed for a "
-                            f"built-in shape (allowed: {', '.join(SHAPE_NORMALS)})")
+            raise MeshError(_("{shape}: normals = '{normals}' is not allowed for a built-in "
+                              "shape (allowed: {allowed})").format(
+                shape=model.shape, normals=model.normals, allowed=', '.join(SHAPE_NORMALS)))
         tess = tuple(int(t) for t in model.tessellation_or_default(mode))
         return _shape_cached(model.shape, tess, model.normals)
     try:
-        path, st = stat_user_file(model.path, "mesh file")
+        path, st = stat_user_file(model.path, N_("mesh file"))
     except UserFileError as e:
         raise MeshError(str(e)) from None
     return _file_cached(str(path), st.st_mtime_ns, st.st_size, model.normals)
@@ -1118,8 +1142,9 @@ def check_picked_vertex(model: Model, mesh: Mesh, name: str = "scene") -> None:
     """
     k, count = model.picked_vertex, len(mesh.vertices)
     if not -1 <= k < count:
-        raise MeshError(f"{name}: model.picked_vertex = {k}: out of range (allowed: -1.."
-                        f"{count - 1}: this model has {count} vertices; -1: none)")
+        raise MeshError(_("{name}: model.picked_vertex = {k}: out of range (allowed: -1..{last}: "
+                          "this model has {count} vertices; -1: none)").format(
+            name=name, k=k, last=count - 1, count=count))
 
 
 def clear_cache() -> None:

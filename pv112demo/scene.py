@@ -28,6 +28,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover - exercised only on Python 3.10
     import tomli as tomllib
 
+from pv112demo.i18n import N_, _, n_
 from pv112demo.kinds import (
     ATTENUATION_COEFFICIENT,
     COLOR3,
@@ -127,7 +128,8 @@ class ShapeInfo:
         """What a tessellation of this shape may be, for messages."""
         ranges = ", ".join(f"{p} {lo}..{hi}" for p, lo, hi in
                            zip(self.params, self.low, self.high, strict=True))
-        return f"{len(self.params)} integers for {shape}: {ranges}"
+        return n_("{n} integer for {shape}: {ranges}", "{n} integers for {shape}: {ranges}",
+                  len(self.params)).format(n=len(self.params), shape=shape, ranges=ranges)
 
     def fits(self, tessellation: Sequence[Any]) -> bool:
         """Whether ``tessellation`` has one integer per parameter, each in its range."""
@@ -169,7 +171,7 @@ def _f(default: Any, kind: Any, doc: str = "",
 #: Sliders shared by many fields.
 COLOR_SLIDER = Slider(0.0, 1.0, 0.01)
 SHININESS = Real(0.0, 128.0)
-SPOT_CUTOFF = Real(0.0, 90.0, extra=(180.0,), note="180 = not a spot")
+SPOT_CUTOFF = Real(0.0, 90.0, extra=(180.0,), note=N_("180 = not a spot"))
 FLAG_SLIDER = Slider(0.0, 1.0, 1.0)
 
 
@@ -182,21 +184,21 @@ FLAG_SLIDER = Slider(0.0, 1.0, 1.0)
 class Camera:
     """``gluLookAt(eye, center, up)`` and ``gluPerspective(fovy, aspect, near, far)``."""
 
-    eye: Vec3 = _f((0.0, 0.0, 3.0), VEC3, "gluLookAt eye: where the viewer stands",
+    eye: Vec3 = _f((0.0, 0.0, 3.0), VEC3, N_("gluLookAt eye: where the viewer stands"),
                    Slider(-10.0, 10.0, 0.01))
-    center: Vec3 = _f((0.0, 0.0, 0.0), VEC3, "gluLookAt center: the point looked at",
+    center: Vec3 = _f((0.0, 0.0, 0.0), VEC3, N_("gluLookAt center: the point looked at"),
                       Slider(-10.0, 10.0, 0.01))
-    up: Vec3 = _f((0.0, 1.0, 0.0), VEC3, "gluLookAt up: which way is up on screen",
+    up: Vec3 = _f((0.0, 1.0, 0.0), VEC3, N_("gluLookAt up: which way is up on screen"),
                   Slider(-2.0, 2.0, 0.01))
     # Below 0.001 degrees the projection's scale (1 / tan(fovy / 2)) heads for float32's
     # overflow (at 5e-324 it is infinite): a blank view, not a narrower lens.
     fovy: float = _f(60.0, Real(1.0e-3, 180.0, high_open=True),
-                     "gluPerspective fovy: vertical field of view, degrees",
-                     Slider(5.0, 170.0, 1.0, "%.1f deg"))
+                     N_("gluPerspective fovy: vertical field of view, degrees"),
+                     Slider(5.0, 170.0, 1.0, N_("%.1f deg")))
     # far / near is limited too (DEPTH_RATIO_LIMIT, see camera_problem).
-    near: float = _f(0.5, Real(1.0e-6, COORD_LIMIT), "near clipping plane distance",
+    near: float = _f(0.5, Real(1.0e-6, COORD_LIMIT), N_("near clipping plane distance"),
                      Slider(0.01, 100.0, 0.01))
-    far: float = _f(8.0, Real(1.0e-6, COORD_LIMIT), "far clipping plane distance",
+    far: float = _f(8.0, Real(1.0e-6, COORD_LIMIT), N_("far clipping plane distance"),
                     Slider(0.01, 100.0, 0.01))
 
 
@@ -205,14 +207,14 @@ class LightModel:
     """``glLightModel``: global ambient, local viewer, two-sided lighting."""
 
     ambient: Vec4 = _f((0.2, 0.2, 0.2, 1.0), COLOR4,
-                       "GL_LIGHT_MODEL_AMBIENT: light arriving from nowhere in particular",
+                       N_("GL_LIGHT_MODEL_AMBIENT: light arriving from nowhere in particular"),
                        COLOR_SLIDER)
     local_viewer: bool = _f(False, Flag(),
-                            "GL_LIGHT_MODEL_LOCAL_VIEWER: specular uses the true direction to "
-                            "the eye (else the eye is infinitely far along +z)", FLAG_SLIDER)
+                            N_("GL_LIGHT_MODEL_LOCAL_VIEWER: specular uses the true direction to "
+                            "the eye (else the eye is infinitely far along +z)"), FLAG_SLIDER)
     two_side: bool = _f(False, Flag(),
-                        "GL_LIGHT_MODEL_TWO_SIDE: back faces use the back material and a "
-                        "flipped normal", FLAG_SLIDER)
+                        N_("GL_LIGHT_MODEL_TWO_SIDE: back faces use the back material and a "
+                        "flipped normal"), FLAG_SLIDER)
 
 
 @dataclass
@@ -224,30 +226,31 @@ class Light:
     """
 
     position: Vec4 = _f((0.0, 0.0, 1.0, 0.0), POSITION,
-                        "GL_POSITION: homogeneous; w = 0 directional, w > 0 positional",
+                        N_("GL_POSITION: homogeneous; w = 0 directional, w > 0 positional"),
                         # a dragged w flips 0 / 1 as in the tutors; the panel's w is continuous
-                        (*(Slider(-5.0, 5.0, 0.01),) * 3, Slider(0.0, 1.0, 1.0, "w = %.3f")))
+                        (*(Slider(-5.0, 5.0, 0.01),) * 3, Slider(0.0, 1.0, 1.0, N_("w = %.3f"))))
     space: str = _f("world", Choice(LIGHT_SPACES),
-                    "world: set after gluLookAt (fixed in the world); "
-                    "eye: set before it (moves with the viewer)")
-    ambient: Vec4 = _f((0.0, 0.0, 0.0, 1.0), COLOR4, "GL_AMBIENT: light's ambient colour",
+                    N_("world: set after gluLookAt (fixed in the world); "
+                    "eye: set before it (moves with the viewer)"))
+    ambient: Vec4 = _f((0.0, 0.0, 0.0, 1.0), COLOR4, N_("GL_AMBIENT: light's ambient colour"),
                        COLOR_SLIDER)
-    diffuse: Vec4 = _f((1.0, 1.0, 1.0, 1.0), COLOR4, "GL_DIFFUSE: light's diffuse colour",
+    diffuse: Vec4 = _f((1.0, 1.0, 1.0, 1.0), COLOR4, N_("GL_DIFFUSE: light's diffuse colour"),
                        COLOR_SLIDER)
-    specular: Vec4 = _f((1.0, 1.0, 1.0, 1.0), COLOR4, "GL_SPECULAR: light's specular colour",
+    specular: Vec4 = _f((1.0, 1.0, 1.0, 1.0), COLOR4, N_("GL_SPECULAR: light's specular colour"),
                         COLOR_SLIDER)
-    spot_direction: Vec3 = _f((0.0, 0.0, -1.0), VEC3, "GL_SPOT_DIRECTION: axis of the cone",
+    spot_direction: Vec3 = _f((0.0, 0.0, -1.0), VEC3, N_("GL_SPOT_DIRECTION: axis of the cone"),
                               Slider(-1.0, 1.0, 0.01))
     spot_exponent: float = _f(0.0, Real(0.0, 128.0),
-                              "GL_SPOT_EXPONENT: fall-off from the cone's axis",
+                              N_("GL_SPOT_EXPONENT: fall-off from the cone's axis"),
                               Slider(0.0, 128.0, 1.0, "%.1f"))
-    spot_cutoff: float = _f(180.0, SPOT_CUTOFF, "GL_SPOT_CUTOFF: half-angle of the cone, degrees",
-                            Slider(0.0, 90.0, 1.0, "cutoff %.1f deg"))
+    spot_cutoff: float = _f(180.0, SPOT_CUTOFF,
+                            N_("GL_SPOT_CUTOFF: half-angle of the cone, degrees"),
+                            Slider(0.0, 90.0, 1.0, N_("cutoff %.1f deg")))
     attenuation: Vec3 = _f((1.0, 0.0, 0.0), Numbers(3, ATTENUATION_COEFFICIENT,
                                                       what="numbers (constant, linear, quadratic)"),
-                           "1 / (Kc + Kl d + Kq d^2), positional lights only",
+                           N_("1 / (Kc + Kl d + Kq d^2), positional lights only"),
                            Slider(0.0, 5.0, 0.01, "%.3f"))
-    enabled: bool = _f(True, Flag(), "glEnable(GL_LIGHTi)", FLAG_SLIDER)
+    enabled: bool = _f(True, Flag(), N_("glEnable(GL_LIGHTi)"), FLAG_SLIDER)
 
     @property
     def is_directional(self) -> bool:
@@ -269,13 +272,13 @@ def _black_light() -> dict[str, Any]:
 class Material:
     """``glMaterial`` for one side. Defaults are GL's."""
 
-    ambient: Vec4 = _f((0.2, 0.2, 0.2, 1.0), COLOR4, "GL_AMBIENT: Ka", COLOR_SLIDER)
+    ambient: Vec4 = _f((0.2, 0.2, 0.2, 1.0), COLOR4, N_("GL_AMBIENT: Ka"), COLOR_SLIDER)
     diffuse: Vec4 = _f((0.8, 0.8, 0.8, 1.0), COLOR4,
-                       "GL_DIFFUSE: Kd (its alpha is the lit colour's alpha)", COLOR_SLIDER)
-    specular: Vec4 = _f((0.0, 0.0, 0.0, 1.0), COLOR4, "GL_SPECULAR: Ks", COLOR_SLIDER)
+                       N_("GL_DIFFUSE: Kd (its alpha is the lit colour's alpha)"), COLOR_SLIDER)
+    specular: Vec4 = _f((0.0, 0.0, 0.0, 1.0), COLOR4, N_("GL_SPECULAR: Ks"), COLOR_SLIDER)
     emission: Vec4 = _f((0.0, 0.0, 0.0, 1.0), COLOR4,
-                        "GL_EMISSION: Ke, light the surface gives off", COLOR_SLIDER)
-    shininess: float = _f(0.0, SHININESS, "GL_SHININESS: specular exponent Se",
+                        N_("GL_EMISSION: Ke, light the surface gives off"), COLOR_SLIDER)
+    shininess: float = _f(0.0, SHININESS, N_("GL_SHININESS: specular exponent Se"),
                           Slider(0.0, 128.0, 1.0, "%.2f"))
 
     @classmethod
@@ -303,37 +306,37 @@ class Model:
     classic mistake, slide 5) and drawn (``show_normals``, ``picked_vertex``).
     """
 
-    shape: str = _f("torus", Choice(tuple(SHAPES)), "a built-in shape")
-    path: str | None = _f(None, OptionalText("a path to an OBJ, STL, PLY, OFF or GLB file"),
-                          "a mesh file (relative to the scene file); replaces shape")
+    shape: str = _f("torus", Choice(tuple(SHAPES)), N_("a built-in shape"))
+    path: str | None = _f(None, OptionalText(N_("a path to an OBJ, STL, PLY, OFF or GLB file")),
+                          N_("a mesh file (relative to the scene file); replaces shape"))
     normals: str = _f("auto", Choice(NORMAL_MODES),
-                      "analytic (exact, built-in shapes), average (lecture), area, angle, file; "
-                      "auto = analytic for shapes, the file's when it has them, else average")
-    tessellation: tuple[int, ...] | None = _f(None, Integers(2),
-                                              "the shape's subdivision; its default if left out")
+                      N_("analytic (exact, built-in shapes), average (lecture), area, angle, file; "
+                      "auto = analytic for shapes, the file's when it has them, else average"))
+    tessellation: tuple[int, ...] | None = _f(
+        None, Integers(2), N_("the shape's subdivision; its default if left out"))
     orientation: Vec4 = _f((1.0, 0.0, 0.0, 0.0), Numbers(4, Real(-1.0e3, 1.0e3)),
-                           "model rotation as a quaternion (w, x, y, z)")
+                           N_("model rotation as a quaternion (w, x, y, z)"))
     vertex_colors: bool = _f(True, Flag(),
-                             "use the mesh's own colours where it has them (GL_COLOR_MATERIAL, "
-                             "ambient and diffuse)")
+                             N_("use the mesh's own colours where it has them (GL_COLOR_MATERIAL, "
+                             "ambient and diffuse)"))
     scale: Vec3 = _f((1.0, 1.0, 1.0), Numbers(3, SCALE_FACTOR, what="factors (x, y, z)"),
-                     "glScalef: the model's scale along its own axes (negative: a mirror, "
-                     "which flips the triangles' winding)", Slider(-3.0, 3.0, 0.01))
-    translation: Vec3 = _f((0.0, 0.0, 0.0), VEC3, "glTranslatef: where the model's origin goes",
+                     N_("glScalef: the model's scale along its own axes (negative: a mirror, "
+                     "which flips the triangles' winding)"), Slider(-3.0, 3.0, 0.01))
+    translation: Vec3 = _f((0.0, 0.0, 0.0), VEC3, N_("glTranslatef: where the model's origin goes"),
                            Slider(-5.0, 5.0, 0.01))
     normal_matrix: str = _f("inverse_transpose", Choice(NORMAL_MATRICES),
-                            "how normals are transformed: inverse_transpose = (M^-1)^T (right), "
+                            N_("how normals are transformed: inverse_transpose = (M^-1)^T (right), "
                             "model = the 3x3 of M itself (wrong under a non-uniform scale), "
-                            "none = not at all (left in model space)")
+                            "none = not at all (left in model space)"))
     show_normals: str = _f("none", Choice(SHOW_NORMALS),
-                           "draw normals as lines: face (from each triangle's centroid), vertex "
-                           "(from each vertex), both or none")
+                           N_("draw normals as lines: face (from each triangle's centroid), vertex "
+                           "(from each vertex), both or none"))
     normal_length: float = _f(0.15, Real(0.0, 10.0, low_open=True),
-                              "length of the drawn normals, world units",
+                              N_("length of the drawn normals, world units"),
                               Slider(0.01, 1.0, 0.005, "%.3f"))
-    picked_vertex: int = _f(-1, Whole(-1, MAX_VERTEX_INDEX, "-1: none"),
-                            "the vertex whose average, area and angle normals are drawn "
-                            "together (-1: none)")
+    picked_vertex: int = _f(-1, Whole(-1, MAX_VERTEX_INDEX, N_("-1: none")),
+                            N_("the vertex whose average, area and angle normals are drawn "
+                            "together (-1: none)"))
 
     def tessellation_or_default(self, mode: str = "gouraud") -> tuple[int, ...]:
         """The tessellation to use: the scene's, else the shape's default for the mode.
@@ -358,33 +361,34 @@ class Shading:
     """How the equation is evaluated and drawn."""
 
     mode: str = _f("gouraud", Choice(SHADING_MODES),
-                   "gouraud: per vertex (fixed-function GL); phong: per fragment; "
-                   "flat: face normals; toon: the lecture's four bands")
+                   N_("gouraud: per vertex (fixed-function GL); phong: per fragment; "
+                   "flat: face normals; toon: the lecture's four bands"))
     specular: str = _f("blinn", Choice(SPECULAR_MODELS),
-                       "blinn: (N.H)^s as GL; phong: (R.Eye)^s as the lecture's slide")
-    background: Vec3 = _f((0.2, 0.2, 0.2), COLOR3, "screen view clear colour")
+                       N_("blinn: (N.H)^s as GL; phong: (R.Eye)^s as the lecture's slide"))
+    background: Vec3 = _f((0.2, 0.2, 0.2), COLOR3, N_("screen view clear colour"))
     toon_thresholds: Vec3 = _f(TOON_THRESHOLDS, Numbers(3, UNIT),
-                               "intensity = N.L above which each band starts, descending",
+                               N_("intensity = N.L above which each band starts, descending"),
                                COLOR_SLIDER)
     toon_colors: tuple[Vec3, ...] = _f(TOON_COLORS, NumberLists(4, COLOR3),
-                                       "the four band colours, brightest first")
+                                       N_("the four band colours, brightest first"))
     terms: tuple[str, ...] = _f(TERMS, Subset(TERMS),
-                                "the terms of the equation drawn (slide 6: each alone or summed); "
-                                "toon's bands replace the whole equation and ignore them")
+                                N_("the terms of the equation drawn (slide 6: each alone or "
+                                   "summed); toon's bands replace the whole equation and ignore "
+                                   "them"))
 
 
 @dataclass
 class WorldView:
     """The outside camera of the world-space view (orbit about the origin)."""
 
-    distance: float = _f(6.0, Real(0.1, 1.0e4), "distance from the origin",
+    distance: float = _f(6.0, Real(0.1, 1.0e4), N_("distance from the origin"),
                          Slider(0.5, 50.0, 0.01))
-    yaw: float = _f(-45.0, Real(-360.0, 360.0), "rotation about y, degrees",
+    yaw: float = _f(-45.0, Real(-360.0, 360.0), N_("rotation about y, degrees"),
                     Slider(-180.0, 180.0, 0.4, "%.0f"))
-    pitch: float = _f(0.0, Real(-89.0, 89.0), "rotation about x, degrees",
+    pitch: float = _f(0.0, Real(-89.0, 89.0), N_("rotation about x, degrees"),
                       Slider(-89.0, 89.0, 0.4, "%.0f"))
-    fovy: float = _f(60.0, Real(1.0, 179.0), "vertical field of view, degrees")
-    show_model: bool = _f(True, Flag(), "draw the model in the world view")
+    fovy: float = _f(60.0, Real(1.0, 179.0), N_("vertical field of view, degrees"))
+    show_model: bool = _f(True, Flag(), N_("draw the model in the world view"))
 
 
 @dataclass
@@ -459,20 +463,23 @@ class _Reader:
         self.base_dir = base_dir
 
     def fail(self, key: str, value: Any, problem: str, allowed: str) -> SceneError:
-        return SceneError(f"{self.name}: {key} = {show(value)}: {problem} (allowed: {allowed})")
+        return SceneError(_("{name}: {key} = {value}: {problem} (allowed: {allowed})").format(
+            name=self.name, key=key, value=show(value), problem=problem, allowed=allowed))
 
     def unknown(self, key: str, where: str, allowed: Sequence[str]) -> SceneError:
         close = difflib.get_close_matches(key[:100], allowed, n=1)
-        hint = f"; did you mean '{close[0]}'?" if close else ""
-        table = f" in [{where}]" if where else ""
-        return SceneError(f"{self.name}: unknown key '{printable(key)}'{table}{hint} "
-                          f"(allowed: {', '.join(allowed)})")
+        hint = _("; did you mean '{key}'?").format(key=close[0]) if close else ""
+        table = _(" in [{table}]").format(table=where) if where else ""
+        return SceneError(_("{name}: unknown key '{key}'{table}{hint} (allowed: {allowed})")
+                          .format(name=self.name, key=printable(key), table=table, hint=hint,
+                                  allowed=", ".join(allowed)))
 
     def table(self, cls: type, data: Any, where: str, defaults: dict[str, Any] | None = None,
               extra: tuple[str, ...] = ()) -> tuple[Any, dict[str, Any]]:
         """Build ``cls`` from a TOML table; returns (object, the extra keys' raw values)."""
         if not isinstance(data, dict):
-            raise self.fail(where, data, "not a table", f"a [{where}] table")
+            raise self.fail(where, data, _("not a table"), _("a [{table}] table").format(
+                table=where))
         fields = {f.name: f for f in dataclasses.fields(cls)}
         allowed = (*extra, *fields)
         for key in data:
@@ -497,7 +504,7 @@ class _Reader:
             except KindError as p:
                 raise self.fail(f"{where}.preset", name, p.problem, p.allowed) from None
             defaults = dataclasses.asdict(Material.from_preset(name))
-        mat, _ = self.table(Material, data, where, defaults, extra=("preset",))
+        mat, _extra = self.table(Material, data, where, defaults, extra=("preset",))
         return mat
 
     def scene(self, doc: dict[str, Any]) -> Scene:
@@ -511,15 +518,16 @@ class _Reader:
             if cls is Material:
                 parts[key] = self.material(doc[key], key)
             else:
-                parts[key], _ = self.table(cls, doc[key], key)
+                parts[key], _extra = self.table(cls, doc[key], key)
         if "lights" in doc:
             raw = doc["lights"]
             if not isinstance(raw, list):
-                raise self.fail("lights", raw, "not an array of tables",
-                                f"[[lights]] tables, at most {MAX_LIGHTS}")
+                raise self.fail("lights", raw, _("not an array of tables"),
+                                _("[[lights]] tables, at most {n}").format(n=MAX_LIGHTS))
             if len(raw) > MAX_LIGHTS:
-                raise self.fail("lights", f"<{len(raw)} lights>", "too many lights",
-                                f"at most {MAX_LIGHTS} (GL_LIGHT0..GL_LIGHT7)")
+                raise self.fail("lights", _("<{n} lights>").format(n=len(raw)),
+                                _("too many lights"),
+                                _("at most {n} (GL_LIGHT0..GL_LIGHT7)").format(n=MAX_LIGHTS))
             parts["lights"] = [
                 self.table(Light, item, f"lights[{i}]", None if i == 0 else _black_light())[0]
                 for i, item in enumerate(raw)
@@ -531,7 +539,7 @@ class _Reader:
             except UserFileError as e:
                 problem = str(e).split(": ", 1)[-1]
                 raise self.fail("model.path", scene.model.path, problem,
-                                "a path to a mesh file") from None
+                                _("a path to a mesh file")) from None
             if self.base_dir is not None:
                 if not path.is_absolute():
                     path = self.base_dir / path
@@ -550,34 +558,35 @@ class _Reader:
             raise self.fail(key, value, what, allowed)
         model = scene.model
         if model.path is not None and shape_given:
-            raise self.fail("model.path", model.path, "given together with model.shape",
-                            "either shape or path")
+            raise self.fail("model.path", model.path, _("given together with model.shape"),
+                            _("either shape or path"))
         if model.path is None:
             if model.normals not in SHAPE_NORMAL_MODES:
                 raise self.fail("model.normals", model.normals,
-                                "a built-in shape has no file normals",
+                                _("a built-in shape has no file normals"),
                                 Choice(SHAPE_NORMAL_MODES).allowed)
             info = SHAPES[model.shape]
             tess = model.tessellation
             if tess is not None and not info.fits(tess):
-                raise self.fail("model.tessellation", list(tess), "does not fit the shape",
+                raise self.fail("model.tessellation", list(tess), _("does not fit the shape"),
                                 info.allowed(model.shape))
         else:
             if model.normals not in FILE_NORMAL_MODES:
                 raise self.fail("model.normals", model.normals,
-                                "a mesh file has no analytic normals",
+                                _("a mesh file has no analytic normals"),
                                 Choice(FILE_NORMAL_MODES).allowed)
             if model.tessellation is not None:
                 raise self.fail("model.tessellation", list(model.tessellation),
-                                "a mesh file has no tessellation", "leave it out for a file")
+                                _("a mesh file has no tessellation"),
+                                _("leave it out for a file"))
         q = model.orientation
         if math.sqrt(sum(c * c for c in q)) < 1e-6:
-            raise self.fail("model.orientation", q, "is (almost) zero",
-                            "a non-zero quaternion (w, x, y, z)")
+            raise self.fail("model.orientation", q, _("is (almost) zero"),
+                            _("a non-zero quaternion (w, x, y, z)"))
         th = scene.shading.toon_thresholds
         if not th[0] >= th[1] >= th[2]:
-            raise self.fail("shading.toon_thresholds", th, "not descending",
-                            "3 numbers in 0..1, first >= second >= third")
+            raise self.fail("shading.toon_thresholds", th, _("not descending"),
+                            _("3 numbers in 0..1, first >= second >= third"))
 
 
 def camera_problem(cam: Camera) -> tuple[str, Any, str, str] | None:
@@ -588,24 +597,27 @@ def camera_problem(cam: Camera) -> tuple[str, Any, str, str] | None:
     view = tuple(c - e for c, e in zip(cam.center, cam.eye))
     norm_view = math.sqrt(sum(v * v for v in view))
     if norm_view <= 1e-9 * max(1.0, *map(abs, cam.eye)):
-        return "camera.center", cam.center, "equals camera.eye", "a point other than the eye"
+        return ("camera.center", cam.center, _("equals camera.eye"),
+                _("a point other than the eye"))
     up_len = math.sqrt(sum(u * u for u in cam.up))
     if up_len == 0.0:
-        return "camera.up", cam.up, "is the zero vector", "a non-zero vector"
+        return "camera.up", cam.up, _("is the zero vector"), _("a non-zero vector")
     cross = (
         cam.up[1] * view[2] - cam.up[2] * view[1],
         cam.up[2] * view[0] - cam.up[0] * view[2],
         cam.up[0] * view[1] - cam.up[1] * view[0],
     )
     if math.sqrt(sum(c * c for c in cross)) <= 1e-6 * up_len * norm_view:
-        return ("camera.up", cam.up, "is parallel to the view direction",
-                "a vector not parallel to center - eye")
+        return ("camera.up", cam.up, _("is parallel to the view direction"),
+                _("a vector not parallel to center - eye"))
     if cam.far <= cam.near:
-        return "camera.far", cam.far, f"is not beyond near ({fmt(cam.near)})", "far > near"
+        return ("camera.far", cam.far, _("is not beyond near ({near})").format(
+            near=fmt(cam.near)), "far > near")
     if cam.far > DEPTH_RATIO_LIMIT * cam.near:
         return ("camera.far", cam.far,
-                f"is {fmt(cam.far / cam.near)} times near ({fmt(cam.near)}): the depth buffer "
-                "cannot resolve that", f"far at most {fmt(DEPTH_RATIO_LIMIT)} x near")
+                _("is {ratio} times near ({near}): the depth buffer cannot resolve that").format(
+                    ratio=fmt(cam.far / cam.near), near=fmt(cam.near)),
+                _("far at most {limit} x near").format(limit=fmt(DEPTH_RATIO_LIMIT)))
     return None
 
 
@@ -615,7 +627,7 @@ def _toml_error_line(err: Exception) -> str:
     if lineno is None and "(at line " in text:
         lineno = text.split("(at line ", 1)[1].split(",", 1)[0].split(")", 1)[0]
     msg = text.split(" (at line ")[0]
-    return f"line {lineno}: {msg}" if lineno is not None else msg
+    return _("line {n}: {message}").format(n=lineno, message=msg) if lineno is not None else msg
 
 
 _LONG_DIGITS = re.compile(rf"[0-9_]{{{SCENE_DIGITS_LIMIT + 1},}}")
@@ -636,23 +648,25 @@ def loads_scene(text: str, name: str = "<scene>", base_dir: str | Path | None = 
         SceneError: with a one-line message naming the key, value and what is allowed.
     """
     if len(text) > SCENE_FILE_LIMIT:
-        raise SceneError(f"{name}: {len(text)} characters; a scene is at most "
-                         f"{size_text(SCENE_FILE_LIMIT)}")
+        raise SceneError(_("{name}: {n} characters; a scene is at most {limit}").format(
+            name=name, n=len(text), limit=size_text(SCENE_FILE_LIMIT)))
     digits = _LONG_DIGITS.search(text)
     if digits is not None:
         line = text.count("\n", 0, digits.start()) + 1
-        raise SceneError(f"{name}: line {line}: a number of more than {SCENE_DIGITS_LIMIT} "
-                         "digits (no scene value needs more than 17)")
+        raise SceneError(_("{name}: line {line}: a number of more than {n} digits (no scene "
+                           "value needs more than 17)").format(name=name, line=line,
+                                                                n=SCENE_DIGITS_LIMIT))
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
-        raise SceneError(f"{name}: TOML syntax error at "
-                         f"{printable(_toml_error_line(e), 200)}") from None
+        raise SceneError(_("{name}: TOML syntax error at {where}").format(
+            name=name, where=printable(_toml_error_line(e), 200))) from None
     except RecursionError:
-        raise SceneError(f"{name}: arrays or tables nested too deeply for the TOML reader "
-                         "(a scene nests at most 2 deep)") from None
+        raise SceneError(_("{name}: arrays or tables nested too deeply for the TOML reader (a "
+                           "scene nests at most 2 deep)").format(name=name)) from None
     except (ValueError, MemoryError) as e:  # tomllib passes on int() / float() errors
-        raise SceneError(f"{name}: cannot read the TOML: {printable(str(e))}") from None
+        raise SceneError(_("{name}: cannot read the TOML: {reason}").format(
+            name=name, reason=printable(str(e)))) from None
     return _Reader(name, Path(base_dir) if base_dir is not None else None).scene(doc)
 
 
@@ -670,14 +684,15 @@ def load_scene(path: str | Path) -> Scene:
     """
     try:
         path = user_path(path)
-        raw = read_user_file(path, "scene file", SCENE_FILE_LIMIT)
+        raw = read_user_file(path, N_("scene file"), SCENE_FILE_LIMIT)
     except UserFileError as e:
         raise SceneError(str(e)) from None
     name = display_path(path)
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as e:
-        raise SceneError(f"{name}: not UTF-8 text (byte {e.start})") from None
+        raise SceneError(_("{name}: not UTF-8 text (byte {n})").format(name=name, n=e.start)) \
+            from None
     return loads_scene(text, name, path.parent.resolve())
 
 
@@ -798,17 +813,19 @@ def save_scene(scene: Scene, path: str | Path, overwrite: bool = False) -> Path:
     except UserFileError as e:
         raise SceneError(str(e)) from None
     except (OSError, RuntimeError) as e:
-        raise SceneError(f"{display_path(path)}: cannot write: {e}") from None
+        raise SceneError(_("{name}: cannot write: {reason}").format(name=display_path(path),
+                                                                     reason=e)) from None
     name = display_path(path)
     text = dumps_scene(scene, folder)
     try:
         data = text.encode("utf-8")
     except UnicodeEncodeError as e:  # a file name that was not UTF-8 (surrogate escapes)
-        raise SceneError(f"{name}: not saved: {printable(text[max(0, e.start - 40):e.end])} "
-                         "is not UTF-8 text, which TOML needs") from None
-    loads_scene(text, f"{name} (not saved)", folder)
+        raise SceneError(_("{name}: not saved: {text} is not UTF-8 text, which TOML needs")
+                         .format(name=name, text=printable(text[max(0, e.start - 40):e.end]))) \
+            from None
+    loads_scene(text, _("{name} (not saved)").format(name=name), folder)
     try:
-        return write_user_file(path, data, "scene file", overwrite=overwrite)
+        return write_user_file(path, data, N_("scene file"), overwrite=overwrite)
     except UserFileError as e:
         raise SceneError(str(e)) from None
 

@@ -30,6 +30,7 @@ import stat
 import tempfile
 from pathlib import Path
 
+from pv112demo.i18n import N_, _
 from pv112demo.kinds import printable
 
 #: How long a file name may be shown in a message (the middle of a longer one is elided).
@@ -52,7 +53,7 @@ def size_text(n: int) -> str:
     for unit, scale in (("GiB", 1 << 30), ("MiB", 1 << 20), ("KiB", 1 << 10)):
         if n >= scale:
             return f"{n / scale:.3g} {unit}"
-    return f"{n} bytes"
+    return _("{n} bytes").format(n=n)
 
 
 def user_path(path: str | os.PathLike[str]) -> Path:
@@ -65,46 +66,73 @@ def user_path(path: str | os.PathLike[str]) -> Path:
     if isinstance(text, bytes):
         text = os.fsdecode(text)
     if "\0" in text:
-        raise UserFileError(f"{display_path(text)}: the file name holds a NUL byte")
+        raise UserFileError(_("{name}: the file name holds a NUL byte").format(
+            name=display_path(text)))
     expanded = os.path.expanduser(text)
     if expanded.startswith("~"):
         user = expanded[1:].split(os.sep, 1)[0]
-        what = f"no user '{printable(user, 40)}'" if user else "no home folder ($HOME unset)"
-        raise UserFileError(f"{display_path(text)}: {what} on this machine for '~'")
+        what = _("no user '{user}'").format(user=printable(user, 40)) if user else \
+            _("no home folder ($HOME unset)")
+        raise UserFileError(_("{name}: {what} on this machine for '~'").format(
+            name=display_path(text), what=what))
     return Path(expanded)
 
 
 _NOT_REGULAR = (
-    (stat.S_ISDIR, "a directory"),
-    (stat.S_ISFIFO, "a FIFO (named pipe)"),
-    (stat.S_ISCHR, "a character device"),
-    (stat.S_ISBLK, "a block device"),
-    (stat.S_ISSOCK, "a socket"),
+    (stat.S_ISDIR, N_("a directory")),
+    (stat.S_ISFIFO, N_("a FIFO (named pipe)")),
+    (stat.S_ISCHR, N_("a character device")),
+    (stat.S_ISBLK, N_("a block device")),
+    (stat.S_ISSOCK, N_("a socket")),
 )
 
 
 def _file_type(mode: int) -> str:
     for test, name in _NOT_REGULAR:
         if test(mode):
-            return name
-    return "not a regular file"
+            return _(name)
+    return _("not a regular file")
 
 
 def os_problem(e: OSError) -> str:
     """What an OSError means for a user's file, in words (no errno numbers, one line)."""
     known = {
-        errno.ENOENT: "no such file",
-        errno.ELOOP: "a loop of symbolic links",
-        errno.ENAMETOOLONG: "the name is too long for the file system",
-        errno.ENOTDIR: "a part of the path is not a folder",
-        errno.EACCES: "permission denied",
-        errno.EPERM: "operation not permitted",
-        errno.ENOSPC: "no space left on the device",
-        errno.EDQUOT: "disk quota exceeded",
-        errno.EROFS: "read-only file system",
-        errno.EISDIR: "is a directory",
+        errno.ENOENT: N_("no such file"),
+        errno.ELOOP: N_("a loop of symbolic links"),
+        errno.ENAMETOOLONG: N_("the name is too long for the file system"),
+        errno.ENOTDIR: N_("a part of the path is not a folder"),
+        errno.EACCES: N_("permission denied"),
+        errno.EPERM: N_("operation not permitted"),
+        errno.ENOSPC: N_("no space left on the device"),
+        errno.EDQUOT: N_("disk quota exceeded"),
+        errno.EROFS: N_("read-only file system"),
+        errno.EISDIR: N_("is a directory"),
     }
-    return known.get(e.errno, printable(e.strerror or type(e).__name__, NAME_LIMIT))
+    if e.errno in known:
+        return _(known[e.errno])
+    return printable(e.strerror or type(e).__name__, NAME_LIMIT)
+
+
+def _no_such(name: str, what: str) -> str:
+    return _("{name}: no such {what}").format(name=name, what=_(what))
+
+
+def _cannot(template: str, name: str, e: OSError) -> str:
+    return _(template).format(name=name, why=os_problem(e))
+
+
+def _unusable(name: str, e: Exception) -> str:
+    return _("{name}: not a usable file name ({reason})").format(name=name, reason=e)
+
+
+def _not_a(name: str, mode: int, what: str) -> str:
+    return _("{name}: is {type}, not a {what}").format(name=name, type=_file_type(mode),
+                                                        what=_(what))
+
+
+#: The templates _cannot fills (listed here for the catalogue).
+_CANNOT = (N_("{name}: cannot open: {why}"), N_("{name}: cannot read: {why}"),
+           N_("{name}: cannot write: {why}"))
 
 
 def read_user_file(path: str | os.PathLike[str], what: str, limit: int) -> bytes:
@@ -125,17 +153,17 @@ def read_user_file(path: str | os.PathLike[str], what: str, limit: int) -> bytes
     try:
         fd = os.open(p, flags)
     except FileNotFoundError:
-        raise UserFileError(f"{name}: no such {what}") from None
+        raise UserFileError(_no_such(name, what)) from None
     except OSError as e:
-        raise UserFileError(f"{name}: cannot open: {os_problem(e)}") from None
+        raise UserFileError(_cannot("{name}: cannot open: {why}", name, e)) from None
     except ValueError as e:  # what the OS cannot take as a name at all
-        raise UserFileError(f"{name}: not a usable file name ({e})") from None
+        raise UserFileError(_unusable(name, e)) from None
     try:
         st = os.fstat(fd)
         if not stat.S_ISREG(st.st_mode):
-            raise UserFileError(f"{name}: is {_file_type(st.st_mode)}, not a {what}")
-        too_big = f"{name}: is {size_text(st.st_size)}; a {what} may be at most " \
-                  f"{size_text(limit)}"
+            raise UserFileError(_not_a(name, st.st_mode, what))
+        too_big = _("{name}: is {size}; a {what} may be at most {limit}").format(
+            name=name, size=size_text(st.st_size), what=_(what), limit=size_text(limit))
         if st.st_size > limit:
             raise UserFileError(too_big)
         chunks, total = [], 0
@@ -149,7 +177,7 @@ def read_user_file(path: str | os.PathLike[str], what: str, limit: int) -> bytes
             raise UserFileError(too_big)
         return b"".join(chunks)
     except OSError as e:
-        raise UserFileError(f"{name}: cannot read: {os_problem(e)}") from None
+        raise UserFileError(_cannot("{name}: cannot read: {why}", name, e)) from None
     finally:
         os.close(fd)
 
@@ -166,13 +194,13 @@ def stat_user_file(path: str | os.PathLike[str], what: str) -> tuple[Path, os.st
         st = os.stat(p)
         resolved = p.resolve()
     except FileNotFoundError:
-        raise UserFileError(f"{name}: no such {what}") from None
+        raise UserFileError(_no_such(name, what)) from None
     except OSError as e:
-        raise UserFileError(f"{name}: cannot open: {os_problem(e)}") from None
+        raise UserFileError(_cannot("{name}: cannot open: {why}", name, e)) from None
     except (ValueError, RuntimeError) as e:  # RuntimeError: resolve() of a link loop
-        raise UserFileError(f"{name}: not a usable file name ({e})") from None
+        raise UserFileError(_unusable(name, e)) from None
     if not stat.S_ISREG(st.st_mode):
-        raise UserFileError(f"{name}: is {_file_type(st.st_mode)}, not a {what}")
+        raise UserFileError(_not_a(name, st.st_mode, what))
     return resolved, st
 
 
@@ -261,26 +289,28 @@ def write_user_file(path: str | os.PathLike[str], data: bytes, what: str,
         st = os.stat(p)
     except FileNotFoundError:
         if p.is_symlink():
-            raise UserFileError(f"{name}: a symbolic link to a missing file; not followed, "
-                                "not replaced") from None
+            raise UserFileError(_("{name}: a symbolic link to a missing file; not followed, "
+                                  "not replaced").format(name=name)) from None
         st = None
     except OSError as e:
-        raise UserFileError(f"{name}: cannot write: {os_problem(e)}") from None
+        raise UserFileError(_cannot("{name}: cannot write: {why}", name, e)) from None
     except ValueError as e:
-        raise UserFileError(f"{name}: not a usable file name ({e})") from None
+        raise UserFileError(_unusable(name, e)) from None
     if st is not None:
         if not stat.S_ISREG(st.st_mode):
-            raise UserFileError(f"{name}: is {_file_type(st.st_mode)}; not replaced by a {what}")
+            raise UserFileError(_("{name}: is {type}; not replaced by a {what}").format(
+                name=name, type=_file_type(st.st_mode), what=_(what)))
         if not overwrite:
-            raise UserFileError(f"{name}: exists; not overwritten (choose another name or "
-                                "allow overwriting)")
+            raise UserFileError(_("{name}: exists; not overwritten (choose another name or "
+                                  "allow overwriting)").format(name=name))
     folder = p.parent
     try:
         folder_ok = stat.S_ISDIR(os.stat(folder).st_mode)
     except OSError:
         folder_ok = False
     if not folder_ok:
-        raise UserFileError(f"{name}: no such folder {display_path(folder)}")
+        raise UserFileError(_("{name}: no such folder {folder}").format(
+            name=name, folder=display_path(folder)))
     tmp = None
     try:
         fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{p.name[:64]}.", suffix=".tmp")
@@ -301,10 +331,11 @@ def write_user_file(path: str | os.PathLike[str], data: bytes, what: str,
             _move_noreplace(tmp, p)
         tmp = None
     except FileExistsError:
-        raise UserFileError(f"{name}: appeared while saving; kept it, not overwritten "
-                            "(choose another name or allow overwriting)") from None
+        raise UserFileError(_("{name}: appeared while saving; kept it, not overwritten "
+                              "(choose another name or allow overwriting)").format(
+            name=name)) from None
     except OSError as e:
-        raise UserFileError(f"{name}: cannot write: {os_problem(e)}") from None
+        raise UserFileError(_cannot("{name}: cannot write: {why}", name, e)) from None
     finally:
         if tmp is not None:
             with contextlib.suppress(OSError):

@@ -25,7 +25,8 @@ def test_each_variant_changes_only_its_field():
     scene = load_scene(ROOT / "assets/scenes/light_material.toml")
     c = parse_compare("material.shininess=8,64,128")
     variants = c.variants(scene)
-    assert [v.label for v in variants] == ["shininess = 8", "shininess = 64", "shininess = 128"]
+    assert [v.label for v in variants] == ["material.shininess = 8", "material.shininess = 64",
+                                          "material.shininess = 128"]
     for value, v in zip((8.0, 64.0, 128.0), variants):
         expected = scene.copy()
         expected.material.shininess = value
