@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from pv112demo.gpu.gizmos import (
-    DIRECTIONAL_DISTANCE,
     build_gizmos,
+    directional_distance,
     eye_frame,
     frustum_corners,
     light_anchor,
@@ -23,7 +23,7 @@ CAMERA = Camera(eye=(1.0, 0.5, 2.0), center=(0.2, 0.0, 0.0), up=(0.0, 1.0, 0.0),
 
 
 def gizmos_for(scene: Scene):
-    return build_gizmos(scene, 1.0, np.array([1.0, 0, 0]), np.array([0, 1.0, 0]))
+    return build_gizmos(scene, 1.0)
 
 
 def test_world_space_point_light_is_at_xyz_over_w():
@@ -43,14 +43,16 @@ def test_eye_space_light_is_drawn_where_the_lighting_puts_it():
     assert gizmos_for(head).markers[0] == pytest.approx(CAMERA.eye)
 
 
-def test_directional_light_comes_from_far_away_along_its_direction():
+def test_directional_light_comes_from_beyond_the_scene_along_its_direction():
     scene = Scene(camera=CAMERA, lights=[Light(position=(3.0, 0.0, 4.0, 0.0))])
-    assert gizmos_for(scene).markers[0] == pytest.approx(
-        np.array([0.6, 0.0, 0.8]) * DIRECTIONAL_DISTANCE)
+    reach = directional_distance(scene)
+    # beyond the eye and the model, near enough that the world view shows it (and its label)
+    assert np.linalg.norm(CAMERA.eye) < reach < 4.0
+    assert gizmos_for(scene).markers[0] == pytest.approx(np.array([0.6, 0.0, 0.8]) * reach)
     eye = Scene(camera=CAMERA, lights=[Light(position=(0.0, 0.0, 1.0, 0.0), space="eye")])
     # eye-space +z is the direction back towards the eye
     _, _, _, f = eye_frame(CAMERA)
-    assert gizmos_for(eye).markers[0] == pytest.approx(-f * DIRECTIONAL_DISTANCE)
+    assert gizmos_for(eye).markers[0] == pytest.approx(-f * reach)
 
 
 def test_tiny_w_is_drawn_far_away_on_its_ray_not_at_infinity():

@@ -1,20 +1,27 @@
-"""World-view gizmos as plain geometry: the eye, its frustum, the lights, and labels.
+"""World-view gizmos as plain geometry: the eye, its frustum, the lights, and their labels.
 
 Everything is computed in world space from the scene (so it is tested without a GL context);
 :class:`pv112demo.gpu.views.WorldViewRenderer` draws it. What the tutors draw, with their
-defect fixed: a light given in eye space is drawn where it really is (mapped through the
-inverse view matrix, as the lighting does), not where its numbers would be in world space.
+defects fixed: a light given in eye space is drawn where it really is (mapped through the
+inverse view matrix, as the lighting does), not where its numbers would be in world space; the
+far plane is translucent (it hid half the view); a directional light is drawn near the scene
+(the tutors' 10x its direction left it, and its label, outside the view); labels are text in a
+real font placed in the view's pixels (:func:`place_labels`), kept inside the view, and a light
+outside it is labelled at the view's edge with an arrow towards it.
 
-* the eye: red axes (its x, y, z) with yellow labels, a blue arrow to the center with an "e";
-* the frustum: translucent blue-grey near plane, solid grey far plane, four green edges;
+* the eye: red axes (its x, y, z) labelled in yellow, "eye" beside it; a blue arrow to the
+  center, "center" at its tip (the tutors' "e" there read as the eye);
+* the frustum: translucent near and far planes and four edges in a colour no light has;
 * each enabled light in its diffuse colour: a point light as a marker and a line from the
-  origin; a directional light as a long arrow coming from far away; a spot light as its cone
-  at the cutoff angle, with the short axis line from ``pos + spot_direction`` to ``pos``.
+  origin; a directional light as an arrow coming towards the origin along its direction; a
+  spot light as its cone at the cutoff angle, with the short axis line from
+  ``pos + spot_direction`` to ``pos``. Its label: "L0", "L1", ...
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -27,30 +34,38 @@ GREEN = (0.0, 1.0, 0.0, 1.0)
 BLUE = (0.0, 0.0, 1.0, 1.0)
 YELLOW = (1.0, 1.0, 0.0, 1.0)
 NEAR_PLANE = (0.35, 0.4, 0.6, 0.5)
-FAR_PLANE = (0.3, 0.3, 0.3, 1.0)
+FAR_PLANE = (0.3, 0.3, 0.3, 0.35)
+#: The frustum's edges take the one of these farthest from every light's colour (the tutors'
+#: green was a green light's colour too).
+FRUSTUM_COLORS = ((0.55, 0.62, 0.9, 1.0), (0.0, 0.85, 0.35, 1.0), (0.85, 0.45, 0.85, 1.0),
+                  (0.9, 0.6, 0.2, 1.0))
 
-#: Directional lights are drawn from this far away (the tutors: 10x the position).
-DIRECTIONAL_DISTANCE = 10.0
+#: A directional light is drawn this many times the scene's extent from the origin.
+DIRECTIONAL_REACH = 1.25
+#: ... and at least this far.
+DIRECTIONAL_MIN = 2.0
 #: Positional lights farther than this (w tiny) are drawn at this distance, on their ray.
 MAX_DRAW_DISTANCE = 50.0
+#: Length of the eye's axes, world units.
+EYE_AXIS = 0.3
 
-# A tiny stroke font: each glyph is a list of polylines in a unit box (x right, y up).
-_GLYPHS: dict[str, list[list[tuple[float, float]]]] = {
-    "x": [[(0, 0), (1, 1)], [(0, 1), (1, 0)]],
-    "y": [[(0, 1), (0.5, 0.5)], [(1, 1), (0.5, 0.5), (0.5, 0)]],
-    "z": [[(0, 1), (1, 1), (0, 0), (1, 0)]],
-    "e": [[(0, 0.5), (1, 0.5), (1, 0.8), (0.75, 1), (0.25, 1), (0, 0.75), (0, 0.25),
-           (0.25, 0), (1, 0)]],
-    "L": [[(0, 1), (0, 0), (0.8, 0)]],
-    "0": [[(0, 0), (1, 0), (1, 1), (0, 1), (0, 0)]],
-    "1": [[(0.5, 0), (0.5, 1), (0.25, 0.8)]],
-    "2": [[(0, 1), (1, 1), (1, 0.5), (0, 0.5), (0, 0), (1, 0)]],
-    "3": [[(0, 1), (1, 1), (1, 0), (0, 0)], [(0.2, 0.5), (1, 0.5)]],
-    "4": [[(0, 1), (0, 0.5), (1, 0.5)], [(0.75, 1), (0.75, 0)]],
-    "5": [[(1, 1), (0, 1), (0, 0.5), (1, 0.5), (1, 0), (0, 0)]],
-    "6": [[(1, 1), (0, 1), (0, 0), (1, 0), (1, 0.5), (0, 0.5)]],
-    "7": [[(0, 1), (1, 1), (0.4, 0)]],
-}
+
+@dataclass(frozen=True)
+class Label:
+    """A text drawn at a world point (to its right), in the view's pixels.
+
+    Attributes:
+        text: What it says ("L0", "x", "eye").
+        anchor: The world point it labels.
+        color: RGBA.
+        keep: Whether it stays in the view when its point is outside it (lights: at the edge,
+            with an arrow); otherwise it is not drawn then.
+    """
+
+    text: str
+    anchor: np.ndarray
+    color: tuple[float, float, float, float]
+    keep: bool = False
 
 
 @dataclass
@@ -62,12 +77,14 @@ class Gizmos:
         triangles: Opaque triangles.
         translucent: Alpha-blended triangles, drawn last without depth writes.
         markers: World-space anchor of each light (index -> position), for tests and labels.
+        labels: The texts to draw (see :func:`place_labels`).
     """
 
     lines: list[tuple[float, ...]] = field(default_factory=list)
     triangles: list[tuple[float, ...]] = field(default_factory=list)
     translucent: list[tuple[float, ...]] = field(default_factory=list)
     markers: dict[int, np.ndarray] = field(default_factory=dict)
+    labels: list[Label] = field(default_factory=list)
 
     def line(self, a, b, color) -> None:
         """One segment from a to b."""
@@ -114,16 +131,6 @@ def frustum_corners(camera: Camera, aspect: float) -> tuple[np.ndarray, np.ndarr
     return out[0], out[1]
 
 
-def text(g: Gizmos, label: str, anchor: np.ndarray, right: np.ndarray, up: np.ndarray,
-         size: float, color) -> None:
-    """A label of stroke glyphs facing the viewer (right/up: the viewer's axes)."""
-    for k, ch in enumerate(label):
-        origin = anchor + right * (k * 1.3 * size)
-        for stroke in _GLYPHS.get(ch, []):
-            pts = [origin + right * (x * size) + up * (y * size) for x, y in stroke]
-            g.polyline(pts, color)
-
-
 def _light_color(diffuse) -> tuple[float, float, float, float]:
     rgb = tuple(float(c) for c in diffuse[:3])
     # A black light would be invisible on the black background: draw it grey.
@@ -160,60 +167,81 @@ def _spot_cone(g: Gizmos, apex: np.ndarray, axis: np.ndarray, cutoff: float, len
         g.line(apex, p, color)
 
 
-def light_anchor(light_position: np.ndarray) -> tuple[np.ndarray, bool]:
+def directional_distance(scene: Scene) -> float:
+    """How far from the origin a directional light is drawn: just beyond the scene's extent.
+
+    The extent is what the world view must show anyway: the model (the cube [-1, 1]^3
+    through its translation and scale), the eye and the center.
+    """
+    model = scene.model
+    radius = math.sqrt(3.0) * max(abs(c) for c in model.scale) + float(
+        np.linalg.norm(model.translation))
+    reach = max(radius, float(np.linalg.norm(scene.camera.eye)),
+                float(np.linalg.norm(scene.camera.center)))
+    return max(DIRECTIONAL_MIN, DIRECTIONAL_REACH * reach)
+
+
+def light_anchor(light_position: np.ndarray,
+                 directional: float = DIRECTIONAL_MIN) -> tuple[np.ndarray, bool]:
     """Where a world-space homogeneous light position is drawn, and whether it is positional.
 
     Positional lights at their point (pulled in to MAX_DRAW_DISTANCE on their ray when w is
-    tiny); directional lights DIRECTIONAL_DISTANCE along their direction.
+    tiny); directional lights ``directional`` along their direction (see
+    :func:`directional_distance`).
     """
     p = np.asarray(light_position, dtype=np.float64)
     xyz, w = p[:3], p[3]
     length = float(np.linalg.norm(xyz))
     if w == 0.0:
-        return (xyz / length * DIRECTIONAL_DISTANCE if length > 0 else np.zeros(3)), False
+        return (xyz / length * directional if length > 0 else np.zeros(3)), False
     if length > MAX_DRAW_DISTANCE * w:
         return xyz / length * MAX_DRAW_DISTANCE, True
     return xyz / w, True
 
 
-def build_gizmos(scene: Scene, screen_aspect: float, viewer_right: np.ndarray,
-                 viewer_up: np.ndarray, label_size: float = 0.12) -> Gizmos:
+def frustum_color(scene: Scene) -> tuple[float, float, float, float]:
+    """The frustum edges' colour: of FRUSTUM_COLORS, the one least like any light's."""
+    lights = [np.asarray(_light_color(light.diffuse)[:3]) for _, light in scene.enabled_lights()]
+    if not lights:
+        return FRUSTUM_COLORS[0]
+    return max(FRUSTUM_COLORS, key=lambda c: min(float(np.linalg.norm(np.asarray(c[:3]) - rgb))
+                                                 for rgb in lights))
+
+
+def build_gizmos(scene: Scene, screen_aspect: float) -> Gizmos:
     """All the world-view gizmos of a scene.
 
     Args:
         scene: The scene.
         screen_aspect: Width / height of the screen view (the frustum's shape).
-        viewer_right: The world-view camera's right axis (labels face it).
-        viewer_up: The world-view camera's up axis.
-        label_size: Height of a label glyph, in world units.
     """
     g = Gizmos()
     cam = scene.camera
     eye, s, u, f = eye_frame(cam)
     center = np.asarray(cam.center, dtype=np.float64)
     # The eye: its own axes (x = right, y = up, z = backwards, as eye space) and labels.
-    axis = 0.3
     for vec, name in ((s, "x"), (u, "y"), (-f, "z")):
-        g.line(eye, eye + axis * vec, RED)
-        text(g, name, eye + (axis + 0.04) * vec, viewer_right, viewer_up, label_size * 0.6,
-             YELLOW)
-    # The view direction: a blue arrow as long as eye-to-center, an "e" at its tip.
+        g.line(eye, eye + EYE_AXIS * vec, RED)
+        g.labels.append(Label(name, eye + (EYE_AXIS + 0.02) * vec, YELLOW))
+    g.labels.append(Label("eye", eye - 0.4 * EYE_AXIS * u - 0.25 * EYE_AXIS * s, YELLOW))
+    # The view direction: a blue arrow as long as eye-to-center, "center" at its tip.
     g.line(eye, center, BLUE)
     _arrowhead(g, center, center - eye, 0.1, BLUE)
-    text(g, "e", center + 0.05 * viewer_right, viewer_right, viewer_up, label_size * 0.6,
-         YELLOW)
-    # The frustum.
+    g.labels.append(Label("center", center, YELLOW))
+    # The frustum: both planes translucent (the far one hid the view behind it).
     near, far = frustum_corners(cam, screen_aspect)
+    edge = frustum_color(scene)
     for a, b in zip(near, far):
-        g.line(a, b, GREEN)
-    g.quad(far, FAR_PLANE)
+        g.line(a, b, edge)
+    g.quad(far, FAR_PLANE, translucent=True)
     g.quad(near, NEAR_PLANE, translucent=True)
     # The lights, where the lighting puts them (eye-space lights mapped to the world).
     origin = np.zeros(3)
+    directional = directional_distance(scene)
     for i, light in scene.enabled_lights():
         lw = light_in_world(light, scene)
         color = _light_color(light.diffuse)
-        anchor, positional = light_anchor(lw.position)
+        anchor, positional = light_anchor(lw.position, directional)
         g.markers[i] = anchor
         if positional:
             g.line(origin, anchor, color)
@@ -226,10 +254,89 @@ def build_gizmos(scene: Scene, screen_aspect: float, viewer_right: np.ndarray,
                            min(max(dist, 0.5), 5.0), color)
                 g.line(anchor + lw.spot_direction, anchor, color)
         else:
+            # a direction, not a place: an arrow towards the origin, from near the scene
             g.line(anchor, origin, color)
             if np.any(anchor):
                 _arrowhead(g, anchor * 0.15, -anchor, 0.15, color)
-        label = f"L{i}"
-        text(g, label, anchor + 0.08 * viewer_right, viewer_right, viewer_up,
-             label_size * 0.6, color)
+        g.labels.append(Label(f"L{i}", anchor, color, keep=True))
     return g
+
+
+@dataclass(frozen=True)
+class PlacedLabel:
+    """A label's place in a view: its text's top-left pixel and whether its point is outside.
+
+    Attributes:
+        text: What it says.
+        x: The text's left edge, pixels from the view's left.
+        y: The text's top edge, pixels from the view's top.
+        w: The text's width in pixels.
+        h: The text's height in pixels.
+        color: RGBA.
+        outside: The labelled point is outside the view (or behind its camera): the label sits
+            at the edge, and ``toward`` is the unit direction (x right, y down) to the point.
+        toward: See ``outside``.
+    """
+
+    text: str
+    x: float
+    y: float
+    w: float
+    h: float
+    color: tuple[float, float, float, float]
+    outside: bool = False
+    toward: tuple[float, float] = (0.0, 0.0)
+
+
+def place_labels(labels: list[Label], view_projection: np.ndarray, size: tuple[int, int],
+                 measure: Callable[[str], tuple[float, float]],
+                 margin: float = 3.0) -> list[PlacedLabel]:
+    """Where each label goes in a view of ``size`` pixels: beside its point, inside the view.
+
+    A label is put just right of its point and moved in so that all of it is inside the view
+    (none is cut at an edge). A label whose point is outside the view (or behind the camera)
+    is drawn at the edge towards it if it is ``keep`` (a light: never lost), else not at all.
+
+    Args:
+        labels: The labels (world points).
+        view_projection: The view's projection @ view matrix.
+        size: The view's width and height in pixels.
+        measure: A text's width and height in pixels.
+        margin: Pixels kept free at the view's edges.
+    """
+    w, h = size
+    out = []
+    for label in labels:
+        clip = view_projection @ np.append(np.asarray(label.anchor, float), 1.0)
+        in_front = clip[3] > 1e-9
+        if in_front:
+            px = (clip[0] / clip[3] + 1.0) / 2.0 * w
+            py = (1.0 - clip[1] / clip[3]) / 2.0 * h
+            inside = 0.0 <= px <= w and 0.0 <= py <= h
+        else:  # behind the camera: the direction of the point on screen is mirrored
+            px, py, inside = -clip[0] * 1e6, clip[1] * 1e6, False
+        if not inside and not label.keep:
+            continue
+        text, toward = label.text, (0.0, 0.0)
+        if not inside:
+            d = np.array([px - w / 2.0, py - h / 2.0])
+            n = float(np.linalg.norm(d))
+            toward = (float(d[0] / n), float(d[1] / n)) if n > 0 else (1.0, 0.0)
+            text = f"{text} {arrow(toward)}"
+        tw, th = measure(text)
+        gap = max(2.0, th * 0.25)
+        x = min(max(px + gap, margin), w - tw - margin)
+        y = min(max(py - th / 2.0, margin), h - th - margin)
+        out.append(PlacedLabel(text, float(x), float(y), float(tw), float(th), label.color,
+                               not inside, toward))
+    return out
+
+
+#: Arrows for the eight directions, counter-clockwise from the right (y points down).
+ARROWS = "→↗↑↖←↙↓↘"
+
+
+def arrow(toward: tuple[float, float]) -> str:
+    """The arrow character nearest to a direction (x right, y down)."""
+    angle = math.atan2(-toward[1], toward[0])
+    return ARROWS[round(angle / (math.pi / 4)) % 8]

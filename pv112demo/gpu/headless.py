@@ -15,6 +15,7 @@ from pv112demo.explain import Explanation
 from pv112demo.gpu.probe import Prober, explain_pixels
 from pv112demo.gpu.renderer import Renderer
 from pv112demo.gpu.views import RenderTarget, WorldViewRenderer, render_screen_view
+from pv112demo.i18n import N_, _
 from pv112demo.scene import Scene
 from pv112demo.userfiles import write_user_file
 
@@ -101,7 +102,7 @@ class HeadlessRenderer:
         Returns:
             (H + label, W * len(variants), 4) uint8, top row first.
         """
-        images = [label_image(self.render(v.scene, view, size), v.label) for v in variants]
+        images = [label_image(self.render(v.scene, view, size), _(v.label)) for v in variants]
         return np.concatenate(images, axis=1)
 
 
@@ -139,4 +140,4 @@ def save_png(image: np.ndarray, path: str | Path, overwrite: bool = False) -> Pa
     Raises:
         UserFileError: the file exists (and ``overwrite`` is false), or cannot be written.
     """
-    return write_user_file(path, png_bytes(image), "screenshot", overwrite=overwrite)
+    return write_user_file(path, png_bytes(image), N_("screenshot"), overwrite=overwrite)

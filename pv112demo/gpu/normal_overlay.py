@@ -24,6 +24,7 @@ import moderngl
 import numpy as np
 
 from pv112demo.gpu.programs import load_source
+from pv112demo.i18n import N_
 from pv112demo.meshes import Mesh, mesh_for_model, welded_vertex_normals
 from pv112demo.normals import face_normals, model_normal_matrix, normal_matrix
 from pv112demo.scene import VERTEX_WEIGHTS, Model, Scene
@@ -36,7 +37,7 @@ VERTEX_COLOR = (0.25, 0.85, 1.0, 1.0)
 #: The picked vertex's three normals (the panel says which is which in the same colours).
 WEIGHTING_COLORS = {"average": (1.0, 0.3, 0.3, 1.0), "area": (0.3, 1.0, 0.3, 1.0),
                     "angle": (0.7, 0.45, 1.0, 1.0)}
-WEIGHTING_COLOR_NAMES = {"average": "red", "area": "green", "angle": "violet"}
+WEIGHTING_COLOR_NAMES = {"average": N_("red"), "area": N_("green"), "angle": N_("violet")}
 #: The right normals drawn beside the wrong ones: white, faint.
 RIGHT_FAINT = (1.0, 1.0, 1.0, 0.45)
 #: The picked vertex's normals are this many times normal_length, and this wide (pixels).
@@ -184,7 +185,7 @@ class NormalOverlay:
         inst = self._sets.get(key)
         if inst is None:
             if isinstance(key, tuple):
-                _, vertex, weighting = key
+                _kind, vertex, weighting = key
                 origins = mesh.vertices[vertex][None]
                 normals = weighting_normals(mesh, vertex)[weighting][None]
             else:

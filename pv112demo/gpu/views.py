@@ -4,7 +4,9 @@
   scene's camera, the scene's background);
 * :class:`WorldViewRenderer`: the scene from outside (the world view's orbit camera, black
   background): the model lit exactly as the eye sees it, plus the gizmos of
-  :mod:`pv112demo.gpu.gizmos`.
+  :mod:`pv112demo.gpu.gizmos` and their labels (:mod:`pv112demo.gpu.labels`);
+  :func:`frame_distance` is how far out that camera must be to show the eye, the model and
+  every light.
 
 Both draw the normals the scene asks to see (:mod:`pv112demo.gpu.normal_overlay`) over the
 model.
@@ -15,17 +17,33 @@ shows with ``imgui.image`` and that screenshots read back.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import moderngl
 import numpy as np
 
-from pv112demo.gpu.gizmos import build_gizmos, light_anchor
+from pv112demo.gpu.gizmos import (
+    EYE_AXIS,
+    build_gizmos,
+    directional_distance,
+    eye_frame,
+    frustum_corners,
+    light_anchor,
+    place_labels,
+)
+from pv112demo.gpu.labels import LabelPainter, label_pixels, measure
 from pv112demo.gpu.programs import UNLIT_MODES, load_source
 from pv112demo.gpu.renderer import Renderer
 from pv112demo.scene import Scene
 from pv112demo.shading import light_in_world
-from pv112demo.transforms import gl_bytes, perspective, view_matrix, world_view_matrix
+from pv112demo.transforms import (
+    gl_bytes,
+    model_matrix,
+    perspective,
+    view_matrix,
+    world_view_matrix,
+)
 
 WORLD_BACKGROUND = (0.0, 0.0, 0.0)
 #: The world view's near plane, unless its far plane must be so far that depth precision
@@ -130,7 +148,9 @@ def world_clip(scene: Scene) -> tuple[float, float]:
     cam = scene.camera
     reach = [MODEL_RADIUS, float(np.linalg.norm(cam.center)),
              float(np.linalg.norm(cam.eye)) + cam.far]
-    reach += [float(np.linalg.norm(light_anchor(light_in_world(light, scene).position)[0]))
+    directional = directional_distance(scene)
+    reach += [float(np.linalg.norm(light_anchor(light_in_world(light, scene).position,
+                                                directional)[0]))
               for _, light in scene.enabled_lights()]
     must = 1.01 * (d + MODEL_RADIUS)
     far = min(1.01 * (d + max(reach)), WORLD_NEAR * WORLD_DEPTH_RATIO)
@@ -142,6 +162,53 @@ def world_camera(scene: Scene, aspect: float) -> tuple[np.ndarray, np.ndarray]:
     """(view, projection) of the outside camera (clip planes: :func:`world_clip`)."""
     wv = scene.world_view
     return world_view_matrix(wv), perspective(wv.fovy, aspect, *world_clip(scene))
+
+
+#: Share of the view's half-width and half-height that framing fills (room for the labels).
+FRAME_FILL = 0.82
+
+
+def framed_points(scene: Scene, screen_aspect: float, mesh_bounds: np.ndarray) -> np.ndarray:
+    """What the world view must show: the eye, the model, every light (and a little more).
+
+    The eye and its axes, the near plane, the center, the model (its bounding box through the
+    model matrix) and every enabled light as drawn.
+
+    Args:
+        scene: The scene.
+        screen_aspect: The screen view's width / height (the near plane's shape).
+        mesh_bounds: (2, 3) the mesh's lowest and highest corner in object space.
+    """
+    eye, s, u, f = eye_frame(scene.camera)
+    near, _far = frustum_corners(scene.camera, screen_aspect)
+    lo, hi = np.asarray(mesh_bounds, float)
+    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
+                        for z in (lo[2], hi[2])])
+    m = model_matrix(scene.model)
+    model = corners @ m[:3, :3].T + m[:3, 3]
+    directional = directional_distance(scene)
+    lights = [light_anchor(light_in_world(light, scene).position, directional)[0]
+              for _, light in scene.enabled_lights()]
+    axes = [eye + EYE_AXIS * v for v in (s, u, -f)]
+    return np.vstack([eye, *axes, near, np.asarray(scene.camera.center, float), model,
+                      *lights])
+
+
+def frame_distance(scene: Scene, world_aspect: float, screen_aspect: float,
+                   mesh_bounds: np.ndarray) -> float:
+    """The world view's distance at which all of :func:`framed_points` is in the view.
+
+    The orbit camera keeps its yaw and pitch and looks at the origin; a point at camera-frame
+    (x, y, z) is inside when |x| <= (d - z) tan(fovx / 2) and |y| <= (d - z) tan(fovy / 2),
+    both times FRAME_FILL, so d is the largest of z + |x| / tx and z + |y| / ty.
+    """
+    wv = scene.world_view
+    rotation = world_view_matrix(dataclasses.replace(wv, distance=0.0))[:3, :3]
+    p = framed_points(scene, screen_aspect, mesh_bounds) @ rotation.T
+    ty = math.tan(math.radians(wv.fovy) / 2.0) * FRAME_FILL
+    tx = ty * world_aspect
+    d = np.maximum(p[:, 2] + np.abs(p[:, 0]) / tx, p[:, 2] + np.abs(p[:, 1]) / ty)
+    return float(np.max(d))
 
 
 def _begin(target: RenderTarget, background: tuple[float, ...], alpha: float = 1.0,
@@ -183,6 +250,7 @@ class WorldViewRenderer:
 
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
+        self.labels = LabelPainter(ctx)
         self.program = ctx.program(vertex_shader=load_source("gizmo.vert"),
                                    fragment_shader=load_source("gizmo.frag"))
         self.vbo = ctx.buffer(reserve=4096)
@@ -208,25 +276,37 @@ class WorldViewRenderer:
         if scene.world_view.show_model:
             renderer.draw_model(scene, view, proj)
             renderer.draw_normals(scene, view, proj)
-        inv = np.linalg.inv(view)
-        right, up = inv[:3, 0], inv[:3, 1]
-        # Labels keep a constant size on screen: scale with the distance to the origin.
-        size = 0.02 * scene.world_view.distance * math.tan(math.radians(scene.world_view.fovy)
-                                                            / 2.0) / math.tan(math.radians(30))
-        g = build_gizmos(scene, screen_aspect, right, up, label_size=size * 2.5)
+        g = build_gizmos(scene, screen_aspect)
         self.program["view_projection"].write(gl_bytes(proj @ view))
         ctx = self.ctx
         self._draw(g.array("triangles"), moderngl.TRIANGLES)
         self._draw(g.array("lines"), moderngl.LINES)
         ctx.enable(moderngl.BLEND)
-        ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
+        # The colour blends; the target's alpha stays 1 (ImGui shows the texture with alpha).
+        ctx.blend_func = (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA, moderngl.ZERO,
+                          moderngl.ONE)
         target.fbo.depth_mask = False
-        self._draw(g.array("translucent"), moderngl.TRIANGLES)
+        self._draw(_far_to_near(g.array("translucent"), view), moderngl.TRIANGLES)
         target.fbo.depth_mask = True
         ctx.disable(moderngl.BLEND)
+        ctx.blend_func = moderngl.DEFAULT_BLENDING
+        pixels = label_pixels(h)
+        placed = place_labels(g.labels, proj @ view, (w, h), lambda t: measure(t, pixels))
+        self.labels.draw(placed, (w, h), pixels)
 
     def release(self) -> None:
         """Free the GL objects."""
+        self.labels.release()
         self.vao.release()
         self.vbo.release()
         self.program.release()
+
+
+def _far_to_near(rows: np.ndarray, view: np.ndarray) -> np.ndarray:
+    """Translucent quads (6 rows each), farthest first: each blends over those behind it."""
+    if not len(rows):
+        return rows
+    quads = rows.reshape(-1, 6, 7)
+    centers = quads[:, :, :3].astype(np.float64).mean(axis=1)
+    depth = (np.c_[centers, np.ones(len(centers))] @ view.T)[:, 2]  # eye z: more negative
+    return quads[np.argsort(depth)].reshape(-1, 7)
