@@ -2,6 +2,11 @@
 
 Every mistake on the command line or in a file ends in one line on stderr naming what is
 wrong, exit status 2, and no traceback.
+
+Language: ``--lang cs|en`` (by default the system's, :func:`pv112demo.i18n.system_language`)
+is the window's, and that of the messages about a scene, a mesh or a file, which the window
+and the command line share. The flags themselves, ``--help`` and the messages about a flag
+stay English: they are argparse's and this module's, for whoever writes the command line.
 """
 
 from __future__ import annotations
@@ -14,7 +19,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from pv112demo import fields
+from pv112demo import fields, i18n
 from pv112demo.compare import COMPONENTS, Compare, parse_compare
 from pv112demo.kinds import KindError, printable
 from pv112demo.meshes import MeshError, check_picked_vertex, mesh_for_model
@@ -118,7 +123,12 @@ def build_parser() -> argparse.ArgumentParser:
     low, high = UI_SCALE_RANGE
     parser.add_argument("--ui-scale", type=float, default=None, metavar="F",
                         help=f"scale the interface ({low:g}..{high:g}, e.g. 1.5 on a projector)")
-    parser.add_argument("--fullscreen", action="store_true", help="open the window fullscreen")
+    parser.add_argument("--fullscreen", action="store_true",
+                        help="open the window fullscreen (F11 switches)")
+    parser.add_argument("--lang", choices=i18n.LANGUAGES, default=None,
+                        help="the language of the window and of the messages about scenes, "
+                        "meshes and files (default: the system's, "
+                        f"{i18n.system_language()} here)")
     parser.add_argument("--window", choices=WINDOWS, default="glfw",
                         help="glfw (a real window, default) or headless (offscreen, only with "
                         "--screenshot --view window)")
@@ -147,7 +157,7 @@ def check_mesh(scene: Scene, args: argparse.Namespace) -> None:
 def state_from_args(args: argparse.Namespace, scene: Scene) -> AppState:
     """The window's state for the flags and their (already loaded) scene."""
     state = AppState.create(scene, args.demo, scene_path=args.scene,
-                            ui_scale=args.ui_scale or 1.0)
+                            ui_scale=args.ui_scale or 1.0, lang=args.lang or i18n.language())
     if args.view == "components" and args.compare is None:
         state.set_compare(COMPONENTS)
     if args.compare is not None:
@@ -246,6 +256,7 @@ def parse(argv: Sequence[str]) -> argparse.Namespace:
         UsageError: a bad flag, in one line.
     """
     args = build_parser().parse_args(list(argv))
+    i18n.use(args.lang or i18n.system_language())
     low, high = UI_SCALE_RANGE
     if args.ui_scale is not None and not low <= args.ui_scale <= high:
         raise UsageError(f"{PROG}: --ui-scale {args.ui_scale:g}: allowed {low:g}..{high:g}")

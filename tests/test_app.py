@@ -100,7 +100,11 @@ def test_drag_a_material_slider(app_factory):
     assert st.scene.material.shininess == pytest.approx(0.0)
     assert np.abs(screen_pixels(app) - before).max() > 20  # the highlight spread
     press(app, app.keys.R)
-    assert st.scene == load_scene(ROOT / "assets/scenes/light_material.toml")
+    start = load_scene(ROOT / "assets/scenes/light_material.toml")
+    # the start-up scene, its world view moved out to show the eye (framed at start-up)
+    assert st.scene.world_view.distance > start.world_view.distance
+    start.world_view = st.scene.world_view
+    assert st.scene == start
     assert np.abs(screen_pixels(app) - before).max() <= 1
 
 
@@ -206,7 +210,7 @@ def test_ui_scale_for_a_projector(app_factory):
     small = app_factory("--demo", "material")
     big = app_factory("--demo", "material", "--ui-scale", "1.5")
     # the panel's text and widgets grow (the command window's font fits its width instead)
-    assert big.state.rects["tab.Light"].h > 1.3 * small.state.rects["tab.Light"].h
+    assert big.state.rects["tab.light"].h > 1.3 * small.state.rects["tab.light"].h
     big.state.ui_scale = 2.0  # the panel's slider
     big.render_frame()
     assert imgui_font_scale() == pytest.approx(2.0)
@@ -314,7 +318,7 @@ def test_normals_keys_and_a_one_click_compare(app_factory):
     press(app, app.keys.W)
     assert st.scene.model.normals == "average"
     # the Normals tab, and its preset: right against wrong, side by side, live
-    x, y = center(st.rects["tab.Normals"])
+    x, y = center(st.rects["tab.model"])
     click(app, x, y)
     text = "model.normal_matrix=inverse_transpose,model"
     x, y = center(st.rects[f"compare.{text}"])

@@ -1,4 +1,4 @@
-"""The command window's text: the tutors' lines, always equal to the state."""
+"""The command window's text: the tutors' lines, one aligned number format, the state's."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import pytest
 
 from pv112demo.scene import Light, Material, load_scene
 from pv112demo.transforms import axis_angle_quaternion
-from pv112demo.ui.commands import cells, command_text, format_value
+from pv112demo.ui.commands import cells, command_text, exact_value, format_value
 
 MATERIAL_TOP = """\
 GLfloat light_pos[] = { -2.00 ,  2.00 ,  2.00 ,  1.00 };
@@ -22,9 +22,9 @@ glLightfv(GL_LIGHT0, GL_SPECULAR, light_Ks);
 """ + "MODEL\n"
 
 MODEL = """\
-glTranslatef( 0.00 , 0.00 , 0.00 );
+glTranslatef(  0.00 ,  0.00 ,  0.00 );
 glRotatef( 0.00 , 0.00 , 0.00 , 1.00 );
-glScalef( 1.00 , 1.00 , 1.00 );"""
+glScalef(  1.00 ,  1.00 ,  1.00 );"""
 MATERIAL_TOP = MATERIAL_TOP.replace("MODEL", MODEL)
 
 MATERIAL_PAGE = """\
@@ -32,7 +32,7 @@ GLfloat material_Ka[] = {  0.11 ,  0.06 ,  0.11 ,  1.00 };
 GLfloat material_Kd[] = {  0.43 ,  0.47 ,  0.54 ,  1.00 };
 GLfloat material_Ks[] = {  0.33 ,  0.33 ,  0.52 ,  1.00 };
 GLfloat material_Ke[] = {  0.00 ,  0.00 ,  0.00 ,  0.00 };
-GLfloat material_Se = 10 ;
+GLfloat material_Se = 10.00 ;
 glMaterialfv(GL_FRONT, GL_AMBIENT, material_Ka);
 glMaterialfv(GL_FRONT, GL_DIFFUSE, material_Kd);
 glMaterialfv(GL_FRONT, GL_SPECULAR, material_Ks);
@@ -45,7 +45,7 @@ GLint spot_exponent = 30 ,    spot_cutoff = 180 ;
 glLightfv(GL_LIGHT0, GL_SPOT_DIRECTION, spot_direction);
 glLighti(GL_LIGHT0, GL_SPOT_EXPONENT, spot_exponent);
 glLighti(GL_LIGHT0, GL_SPOT_CUTOFF, spot_cutoff);
-GLfloat Kc = 1.00 , Kl = 0.00 , Kq = 0.00 ;
+GLfloat Kc =  1.00 , Kl =  0.00 , Kq =  0.00 ;
 glLightf(GL_LIGHT0, GL_CONSTANT_ATTENUATION, Kc);
 glLightf(GL_LIGHT0, GL_LINEAR_ATTENUATION, Kl);
 glLightf(GL_LIGHT0, GL_QUADRATIC_ATTENUATION, Kq);"""
@@ -53,23 +53,23 @@ glLightf(GL_LIGHT0, GL_QUADRATIC_ATTENUATION, Kq);"""
 LMODEL_PAGE = """\
 GLfloat lmodel_Ka[] = {  0.20 ,  0.20 ,  0.20 ,  1.00 };
 glLightModelfv(GL_LIGHT_MODEL_AMBIENT, lmodel_Ka);
-glLightModelf(GL_LIGHT_MODEL_LOCAL_VIEWER, 0.0 );
-glLightModelf(GL_LIGHT_MODEL_TWO_SIDE, 0.0 );"""
+glLightModelf(GL_LIGHT_MODEL_LOCAL_VIEWER, 0.00 );
+glLightModelf(GL_LIGHT_MODEL_TWO_SIDE,     0.00 );"""
 
 POSITION = """\
 GLfloat pos[4] = {  1.50 ,  1.00 ,  1.00 ,  0.00 };
-        gluLookAt( 0.00 , 0.00 , 2.00 ,   <- eye
-                   0.00 , 0.00 , 0.00 ,   <- center
-                   0.00 , 1.00 , 0.00 );  <- up
+        gluLookAt(  0.00 ,  0.00 ,  2.00 ,   <- eye
+                    0.00 ,  0.00 ,  0.00 ,   <- center
+                    0.00 ,  1.00 ,  0.00 );  <- up
 glLightfv(GL_LIGHT0, GL_POSITION, pos);
 """ + MODEL
 
 POSITION_SWAPPED = """\
 GLfloat pos[4] = {  1.50 ,  1.00 ,  1.00 ,  1.00 };
 glLightfv(GL_LIGHT0, GL_POSITION, pos);
-        gluLookAt( 0.00 , 0.00 , 2.00 ,   <- eye
-                   0.00 , 0.00 , 0.00 ,   <- center
-                   0.00 , 1.00 , 0.00 );  <- up
+        gluLookAt(  0.00 ,  0.00 ,  2.00 ,   <- eye
+                    0.00 ,  0.00 ,  0.00 ,   <- center
+                    0.00 ,  1.00 ,  0.00 );  <- up
 """ + MODEL
 
 
@@ -109,25 +109,34 @@ def test_text_follows_every_change(material_scene):
     text = command_text(s, "material", "material")
     assert "GLfloat light_pos[] = {  0.50 ,  2.00 ,  2.00 ,  0.00 };" in text
     assert "GLfloat material_Kd[] = {  1.00 ,  0.00 ,  0.50 ,  1.00 };" in text
-    assert "GLfloat material_Se = 64 ;" in text
+    assert "GLfloat material_Se = 64.00 ;" in text
     spot = command_text(s, "material", "spot")
     assert "GLint spot_exponent = 30 ,    spot_cutoff = 45 ;" in spot
-    assert "GLfloat Kc = 1.00 , Kl = 0.25 , Kq = 0.00 ;" in spot
-    assert "glLightModelf(GL_LIGHT_MODEL_LOCAL_VIEWER, 1.0 );" in command_text(s, "material",
-                                                                                "lmodel")
+    assert "GLfloat Kc =  1.00 , Kl =  0.25 , Kq =  0.00 ;" in spot
+    assert "glLightModelf(GL_LIGHT_MODEL_LOCAL_VIEWER, 1.00 );" in command_text(s, "material",
+                                                                                 "lmodel")
 
 
-def test_exact_values_are_shown_exactly(material_scene):
+def test_every_number_in_one_aligned_format_and_exact_in_the_copy(material_scene):
     s = material_scene
     s.material = Material.from_preset("pewter")
     s.lights[0] = dataclasses.replace(s.lights[0], position=(-2.0, 2.0, 2.0, 0.537))
     text = command_text(s, "material", "material")
-    assert "{  0.105882 ,  0.058824 ,  0.113725 ,  1.00 }" not in text  # no fake alignment
-    assert "0.105882" in text and "0.058824" in text and "9.84615" in text
-    assert "0.537 };" in text
+    # the tutors' two decimals, aligned, whatever the value's digits (issue 12: 0.727811
+    # beside 2.00)
+    assert "GLfloat material_Ka[] = {  0.11 ,  0.06 ,  0.11 ,  1.00 };" in text
+    assert "GLfloat material_Se = 9.85 ;" in text
+    assert "GLfloat light_pos[] = { -2.00 ,  2.00 ,  2.00 ,  0.54 };" in text
+    assert "0.105882" not in text
+    # the copy (and the hover) has every digit: code that draws exactly this picture
+    exact = command_text(s, "material", "material", exact=True)
+    assert "0.105882" in exact and "0.058824" in exact and "9.84615" in exact
+    assert "0.537 };" in exact
+    assert cells(s, "material")["material.ambient[0]"].exact(s) == "0.105882"
     s.lights[0] = dataclasses.replace(s.lights[0], spot_exponent=2.5)
     spot = command_text(s, "material", "spot")
-    assert "GLfloat spot_exponent = 2.5" in spot and "glLightf(GL_LIGHT0, GL_SPOT_EXPONENT" in spot
+    assert "GLfloat spot_exponent = 2.50" in spot
+    assert "glLightf(GL_LIGHT0, GL_SPOT_EXPONENT" in spot
 
 
 def test_back_material_lines_with_two_sided_lighting(material_scene):
@@ -173,9 +182,11 @@ def test_drag_semantics():
 
 def test_format_value():
     assert format_value(-2.0) == "-2.00"
-    assert format_value(0.105882) == "0.105882"
-    assert format_value(10.0, "whole") == "10" and format_value(9.84615, "whole") == "9.84615"
-    assert format_value(1.0, "flag") == "1.0"
+    assert format_value(0.105882) == "0.11" and exact_value(0.105882) == "0.105882"
+    assert format_value(10.0, "whole") == "10.00" and format_value(9.84615, "whole") == "9.85"
+    assert format_value(1.0, "flag") == "1.00"
+    assert format_value(30.0, "int") == "30"  # a GLint
+    assert format_value(-0.001) == "0.00" and format_value(-0.0) == "0.00"  # no "-0.00"
 
 
 def test_model_transform_lines_are_cells_in_gl_order(material_scene):
@@ -183,9 +194,9 @@ def test_model_transform_lines_are_cells_in_gl_order(material_scene):
     s.model = dataclasses.replace(s.model, translation=(0.5, 0.0, -1.0), scale=(2.0, 0.5, 1.0),
                                   orientation=axis_angle_quaternion((0.0, 1.0, 0.0), 30.0))
     lines = command_text(s, "material").splitlines()
-    k = lines.index("glTranslatef( 0.50 , 0.00 , -1.00 );")
+    k = lines.index("glTranslatef(  0.50 ,  0.00 , -1.00 );")
     assert lines[k + 1] == "glRotatef( 30.00 , 0.00 , 1.00 , 0.00 );"
-    assert lines[k + 2] == "glScalef( 2.00 , 0.50 , 1.00 );"
+    assert lines[k + 2] == "glScalef(  2.00 ,  0.50 ,  1.00 );"
     assert lines[k + 3].startswith("glEnable(GL_NORMALIZE);")  # a scale: GL needs it
     assert lines[k - 1].startswith("glLightfv(GL_LIGHT0, GL_SPECULAR")  # after the lights
     c = cells(s, "material")

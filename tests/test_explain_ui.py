@@ -185,7 +185,9 @@ def test_a_click_in_probe_mode_explains_that_pixel(app_factory):  # noqa: F811
     app = app_factory("--demo", "material")
     st = app.state
     r = st.rects["view.screen"]
-    x, y = r.x + r.w * 0.265, r.y + r.h * 0.5  # near the torus' left rim: N sideways
+    # near the torus' left rim (radius 1 at distance 3, fovy 60: 0.289 of the view's height
+    # from its centre), where N points sideways
+    x, y = r.x + r.w / 2 - 0.25 * r.h, r.y + r.h * 0.5
     drag(app, x, y, x, y)  # a click outside probe mode probes nothing
     assert app.probe.explanation is None and st.probe is None
     press(app, app.keys.I)

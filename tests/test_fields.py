@@ -84,5 +84,8 @@ def test_every_cell_reaches_only_values_a_scene_file_may_hold():
 def test_every_shortcut_is_in_the_help_and_reaches_an_action():
     for demo in ("material", "position"):
         text = keys.help_text(demo)
+        rows = dict(keys.help_rows(demo))
         for s in keys.shortcuts(demo):
-            assert f"{s.label} {s.help}" in text
+            # keys that do the same share a row ("F1, ?", "Ctrl Shift Z, Ctrl Y")
+            (row,) = [k for k in rows if s.label in k.split(", ")]
+            assert rows[row] == s.help and f"{row} {s.help}" in text

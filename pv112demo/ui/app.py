@@ -6,12 +6,19 @@ changed) and is shown with ``imgui.image``; the command window and the panel edi
 ``state.scene``. Frames are drawn on demand: after input, or while a value is held; an idle
 window draws nothing (a lecturer's laptop on battery). Keys: :mod:`pv112demo.ui.keys`.
 
+Made for a projector as much as for a laptop: F11 is fullscreen, Ctrl + / Ctrl - / Ctrl 0 scale
+the whole interface, F1 or ``?`` shows every key, the views carry no tooltips (what they do is
+said in the command window's description line), a dragged number or view takes relative
+mouse motion (it does not stop at the screen's edge), Ctrl Z / Ctrl Shift Z undo and redo,
+and every word is in the language of ``AppState.lang`` (:mod:`pv112demo.i18n`).
+
 The command line (:mod:`pv112demo.cli`) parses the flags and loads the scene; it hands the
 window an :class:`~pv112demo.ui.state.AppState` through :func:`create_app`.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import os
 import time
@@ -24,10 +31,13 @@ import moderngl_window as mglw
 import numpy as np
 from imgui_bundle import imgui, implot
 
+from pv112demo import i18n
+from pv112demo.gouraud import GouraudCheck
 from pv112demo.gpu.headless import MESA_HINT, ContextError
+from pv112demo.i18n import N_, _
 from pv112demo.meshes import MeshError
 from pv112demo.scene import TERMS, Scene
-from pv112demo.ui import keys
+from pv112demo.ui import keys, tooltips
 from pv112demo.ui.command_window import command_window_menu, draw_command_window
 from pv112demo.ui.commands import PAGE_TITLES, command_text
 from pv112demo.ui.explain_panel import (
@@ -47,12 +57,16 @@ from pv112demo.ui.state import AppState
 from pv112demo.ui.view_cache import ViewCache
 
 TITLES = {"material": "Light & Material", "position": "Light Positioning"}
-LABELS = {"screen": "Screen-space view", "world": "World-space view",
-          "commands": "Command manipulation window", "panel": "Controls",
-          "explain": "Explain: the lighting equation at the probed pixel"}
-SCREEN_VIEW_TIP = ("drag: rotate the model; shift+drag: move it; ctrl+drag: scale x and y "
-                   "(ctrl+shift: z)\ndouble-click: pick a vertex (its three weighted normals); "
-                   "right-click: models, compare")
+LABELS = {"screen": N_("Screen-space view"), "world": N_("World-space view"),
+          "commands": N_("Command manipulation window"), "panel": N_("Controls"),
+          "explain": N_("Explain: the lighting equation at the probed pixel"),
+          "keys": N_("Keys")}
+SCREEN_VIEW_HINT = N_("Screen view: drag rotates the model; shift+drag moves it; ctrl+drag "
+                      "scales x and y (ctrl+shift: z); double-click picks a vertex; "
+                      "right-click: models, compare")
+WORLD_VIEW_HINT = N_("World view: drag orbits, the wheel zooms, v frames everything; "
+                     "right-click: materials, the model on or off")
+PROBE_HINT = N_("click: explain this pixel; ")
 #: Frames drawn after an event, so ImGui's hover and active states settle before idling.
 SETTLE_FRAMES = 3
 FONT_SIZE = 16.0
@@ -81,6 +95,9 @@ class TutorApp(mglw.WindowConfig):
         files: Open, save, load, screenshots.
         frames: Frames drawn so far (tests check that an idle window draws none).
         pending: Frames still to draw before the window goes idle.
+        relative_mouse: Whether the cursor is hidden with unlimited (relative) motion, for a
+            drag in progress.
+        gouraud: Whether the screen view misses a spot or highlight between vertices.
     """
 
     gl_version = (3, 3)
@@ -95,7 +112,12 @@ class TutorApp(mglw.WindowConfig):
     def __init__(self, state: AppState, **kwargs) -> None:
         super().__init__(**kwargs)
         self.state = state
+        i18n.use(state.lang)
         self.wnd.title = f"{TITLES[state.demo]} - PV112 lighting tutor"
+        # The key table decides what Esc and F11 do (moderngl-window's own would close the
+        # window on Esc even in probe mode or while typing).
+        self.wnd.exit_key = None
+        self.wnd.fullscreen_key = None
         # ImGui's CreateContext keeps another window's context current: make ours current
         # before configuring it (a test's second window would otherwise configure the first's).
         self.imgui_context = imgui.create_context()
@@ -105,12 +127,15 @@ class TutorApp(mglw.WindowConfig):
         io = imgui.get_io()
         io.set_ini_filename("")  # no imgui.ini beside the user's files; the layout is fixed
         io.config_input_text_cursor_blink = False  # a blinking cursor would need frames
+        # DroidSans and Inconsolata have every Czech letter; ImGui 1.92 rasterizes them at the
+        # size they are drawn at, so text stays crisp at every UI scale.
         font, mono = _font_path("DroidSans.ttf"), _font_path("Inconsolata-Medium.ttf")
         if font:
-            io.fonts.add_font_from_file_ttf(font, FONT_SIZE)
+            self.ui_font = io.fonts.add_font_from_file_ttf(font, FONT_SIZE)
         # The command window is code: a monospaced font keeps gluLookAt's columns aligned.
         self.code_font = io.fonts.add_font_from_file_ttf(mono, FONT_SIZE) if mono else None
         imgui.style_colors_dark()
+        tooltips.configure(imgui.get_style())
         self._applied_scale = 1.0
         self._apply_scale()
         self.gui = ImguiRenderer(self.ctx)
@@ -119,6 +144,7 @@ class TutorApp(mglw.WindowConfig):
         self.input = ImguiInput(self.wnd, keys=self.keys)
         self.views = ViewCache(self.ctx, self.gui)
         self.probe = ProbeSession(self.ctx)
+        self.gouraud = GouraudCheck()
         self.files = FileActions(state, lambda what: self.views.targets[what].read(),
                                  self.shoot_window)
         self.actions: dict[str, Callable[[], None]] = {
@@ -135,6 +161,15 @@ class TutorApp(mglw.WindowConfig):
             "quit": self.wnd.close,
             "probe": state.toggle_probe_mode,
             "escape": self.escape,
+            "undo": state.undo,
+            "redo": state.redo,
+            "zoom_in": lambda: state.zoom_ui(1),
+            "zoom_out": lambda: state.zoom_ui(-1),
+            "zoom_reset": lambda: state.set_ui_scale(1.0),
+            "fullscreen": self.toggle_fullscreen,
+            "key_help": state.toggle_key_help,
+            "frame_world": self.frame_world,
+            "per_fragment": self.per_fragment,
             **{f"term_{t}": (lambda t=t: state.toggle_term(t)) for t in TERMS},
         }
         self.frames = 0
@@ -142,6 +177,9 @@ class TutorApp(mglw.WindowConfig):
         self.window_shot: Path | None = None
         self.last_frame_ms = 0.0
         self.closed = False
+        self.relative_mouse = False
+        self.fullscreen = bool(getattr(self.wnd, "fullscreen", False))
+        self._frame_at_start()
 
     @property
     def renderer(self):
@@ -153,11 +191,53 @@ class TutorApp(mglw.WindowConfig):
         self.actions[action]()
 
     def escape(self) -> None:
-        """Esc: leave probe mode; outside it, quit."""
-        if self.state.probe_mode:
+        """Esc: close the key help; else leave probe mode; else quit."""
+        if self.state.show_key_help:
+            self.state.show_key_help = False
+        elif self.state.probe_mode:
             self.state.leave_probe_mode()
         else:
             self.wnd.close()
+
+    def toggle_fullscreen(self) -> None:
+        """F11: fullscreen on the primary monitor, or back to the window."""
+        self.fullscreen = not self.fullscreen
+        try:
+            self.wnd.fullscreen = self.fullscreen
+        except NotImplementedError:  # a backend that cannot (the headless one can: a no-op)
+            self.fullscreen = not self.fullscreen
+            self.state.message = _("this window cannot go fullscreen")
+        self.wake()
+
+    def per_fragment(self) -> None:
+        """The Gouraud hint's button: light per fragment (Phong shading), one click."""
+        self.state.scene.shading = dataclasses.replace(self.state.scene.shading, mode="phong")
+        self.state.message = _("per fragment: the spot and the highlight are computed at every "
+                               "pixel, not only at the vertices")
+        self.state.changed()
+
+    def _view_aspects(self) -> tuple[float, float]:
+        """(world view, screen view) width / height, as laid out now."""
+        st = self.state
+        rects = st.rects
+        if "view.world" in rects and "view.screen" in rects:
+            w, s = rects["view.world"], rects["view.screen"]
+        else:
+            r = layout(st.demo, *self.wnd.size, st.ui_scale, st.show_panel)
+            w, s = r["world"], r["screen"]
+        return w.w / max(w.h, 1.0), s.w / max(s.h, 1.0)
+
+    def frame_world(self) -> None:
+        """``v``: the world view shows the eye, the model and every light."""
+        self.state.frame_world(*self._view_aspects())
+        self.state.message = _("world view: the eye, the model and every light in view")
+
+    def _frame_at_start(self) -> None:
+        """Frame a start-up world view that misses a light or the eye (``r`` keeps that)."""
+        st = self.state
+        if st.frame_world(*self._view_aspects(), only_out=True):
+            st.initial.world_view = st.scene.world_view
+            st.undo_stack.clear()
 
     # -- frames ---------------------------------------------------------------------------------
 
@@ -174,7 +254,9 @@ class TutorApp(mglw.WindowConfig):
         start = time.perf_counter()
         self.frames += 1
         self.pending = max(0, self.pending - 1)
-        version = self.state.version
+        st = self.state
+        version = st.version
+        i18n.use(st.lang)  # the language in use is the state's (a lesson may set it)
         # Contexts are per window: another window (a test's second app) may have made its own
         # current.
         imgui.set_current_context(self.imgui_context)
@@ -182,8 +264,12 @@ class TutorApp(mglw.WindowConfig):
         self._apply_scale()
         self.input.new_frame(frame_time)
         imgui.new_frame()
+        io = imgui.get_io()
+        st.set_gesture(any(io.mouse_down[b] for b in range(3)))
+        st.relative_drag, st.hint = False, ""
         self.draw_ui()
         imgui.render()
+        self.set_relative_mouse(st.relative_drag)
         self.wnd.use()
         self.ctx.viewport = (0, 0, *self.wnd.buffer_size)
         self.ctx.clear(0.16, 0.16, 0.16, 1.0)
@@ -192,9 +278,21 @@ class TutorApp(mglw.WindowConfig):
             path, self.window_shot = self.window_shot, None
             self.files.save_png(self.read_window(), path)  # a failure goes to the status line
             self.wake()
-        if self.state.version != version:
+        if st.version != version:
             self.wake()  # the UI changed the scene: show the result, then settle
         self.last_frame_ms = (time.perf_counter() - start) * 1000.0
+
+    def set_relative_mouse(self, on: bool) -> None:
+        """Hide the cursor and take unlimited motion while a drag needs it.
+
+        glfw's disabled cursor: a drag goes on past the screen's edge, as in Blender; on
+        release glfw puts the cursor back where the drag began.
+        """
+        if on == self.relative_mouse:
+            return
+        self.relative_mouse = on
+        if self.wnd.name == "glfw":
+            self.wnd.mouse_exclusivity = on
 
     def render_frame(self, frame_time: float = 1 / 60) -> None:
         """Draw a frame now (tests and headless screenshots)."""
@@ -228,39 +326,78 @@ class TutorApp(mglw.WindowConfig):
         w, h = self.wnd.size
         flags = (imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize
                  | imgui.WindowFlags_.no_collapse | imgui.WindowFlags_.no_saved_settings)
-        # The image covers the window: no background to blend under it (pixels cost).
-        view_flags = (flags | imgui.WindowFlags_.no_scrollbar
+        # A view is its picture, edge to edge: no title bar (its name is drawn in its corner),
+        # no padding, no background to blend under it (pixels cost).
+        view_flags = (flags | imgui.WindowFlags_.no_scrollbar | imgui.WindowFlags_.no_title_bar
                       | imgui.WindowFlags_.no_scroll_with_mouse | imgui.WindowFlags_.no_background)
         variants = st.variants() if st.layout == "compare" else []
+        imgui.push_style_var(imgui.StyleVar_.window_padding, imgui.ImVec2(0, 0))
+        imgui.push_style_var(imgui.StyleVar_.window_border_size, 0.0)
         if variants:
             rects = compare_layout(len(variants), w, h, st.ui_scale, st.show_panel)
             for k, variant in enumerate(variants):
-                _window(rects[f"view{k}"], f"{variant.label}###view{k}", view_flags,
-                        lambda k=k, v=variant: self.draw_view(f"view{k}", v.scene, "screen"))
+                _window(rects[f"view{k}"], f"###view{k}", view_flags,
+                        lambda k=k, v=variant: self.draw_view(f"view{k}", v.scene, "screen",
+                                                              _(v.label)))
         else:
             rects = layout(st.demo, w, h, st.ui_scale, st.show_panel, explain=st.probe_mode)
             for name in ("screen", "world"):
-                _window(rects[name], LABELS[name], view_flags,
+                _window(rects[name], f"###{name}", view_flags,
                         lambda name=name: self.draw_view(name))
+        imgui.pop_style_var(2)
         # The tutor views' targets stay (coming back is instant); others go with their panels.
         self.views.forget(keep=("screen", "world", *(f"view{k}" for k in range(len(variants)))))
         if "explain" in rects:
-            _window(rects["explain"], LABELS["explain"] + "###explain", flags,
+            _window(rects["explain"], _(LABELS["explain"]) + "###explain", flags,
                     lambda: draw_explain(st, self.probe, self.run))
         else:
-            title = LABELS["commands"]
+            title = _(LABELS["commands"])
             if st.demo == "material":
                 pages = "/".join(keys.label(f"page_{p}", st.demo) for p in PAGE_TITLES)
-                title += f" - {PAGE_TITLES[st.page]} ({pages})"
+                title += f" - {_(PAGE_TITLES[st.page])} ({pages})"
             _window(rects["commands"], title + "###commands", flags, self.draw_commands)
         if "panel" in rects:
-            _window(rects["panel"], LABELS["panel"] + "###panel", flags, self.draw_panel)
+            _window(rects["panel"], _(LABELS["panel"]) + "###panel", flags, self.draw_panel)
+        if st.show_key_help:
+            self.draw_key_help(w, h)
         self.files.dialog.draw()
 
-    def draw_view(self, name: str, scene: Scene | None = None, kind: str | None = None) -> None:
+    def draw_key_help(self, width: float, height: float) -> None:
+        """F1 or ``?``: every key of the tutor (from the one key table), over the window."""
+        st = self.state
+        imgui.set_next_window_pos(imgui.ImVec2(width / 2, height / 2), imgui.Cond_.always,
+                                  imgui.ImVec2(0.5, 0.5))
+        imgui.set_next_window_size_constraints(imgui.ImVec2(0, 0),
+                                               imgui.ImVec2(width * 0.9, height * 0.9))
+        flags = (imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_collapse
+                 | imgui.WindowFlags_.always_auto_resize | imgui.WindowFlags_.no_saved_settings)
+        opened, keep = imgui.begin(_(LABELS["keys"]) + "###keys", True, flags)
+        if opened:
+            imgui.push_font(None, imgui.get_style().font_size_base * st.ui_scale * 1.15)
+            if imgui.begin_table("keys", 2, imgui.TableFlags_.row_bg
+                                 | imgui.TableFlags_.borders_inner_v):
+                for key, what in keys.help_rows(st.demo):
+                    imgui.table_next_row()
+                    imgui.table_next_column()
+                    imgui.text_colored(imgui.ImVec4(0.25, 1.0, 0.55, 1.0), key)
+                    imgui.table_next_column()
+                    imgui.text(what)
+                imgui.end_table()
+            imgui.text_disabled(_("Drag the green numbers up and down; double-click one to "
+                                  "type it. F1, ? or Esc closes this."))
+            imgui.pop_font()
+            lo, hi = imgui.get_window_pos(), imgui.get_window_size()
+            st.rects["key_help"] = Rect(lo.x, lo.y, hi.x, hi.y)
+        imgui.end()
+        if not keep:
+            st.show_key_help = False
+
+    def draw_view(self, name: str, scene: Scene | None = None, kind: str | None = None,
+                  title: str | None = None) -> None:
         """One 3D view: render it at its on-screen size if needed, show it, take the mouse.
 
-        ``scene`` and ``kind`` draw a compare panel (a variant of the scene, a screen view).
+        ``scene`` and ``kind`` draw a compare panel (a variant of the scene, a screen view)
+        called ``title``.
         """
         st = self.state
         kind = kind or name
@@ -280,6 +417,7 @@ class TutorApp(mglw.WindowConfig):
         rect = st.rects[f"view.{name}"] = Rect(pos.x, pos.y, size[0], size[1])
         if tutor_view:
             draw_vectors(self.probe.explanation, st.scene, kind, rect, pixels)
+        _view_title(rect, title or _(LABELS[name]), st.ui_scale)
         imgui.set_cursor_screen_pos(pos)
         imgui.set_next_item_allow_overlap()  # the probe button sits on top of the view
         imgui.invisible_button(f"##mouse_{name}", imgui.ImVec2(*size),
@@ -293,6 +431,7 @@ class TutorApp(mglw.WindowConfig):
                               int((io.mouse_pos.y - pos.y) * fb.y))
             self.wake()
         if imgui.is_item_active() and imgui.is_mouse_dragging(0, 0.0):
+            st.relative_drag = True  # an orbit or a rotation goes on past the screen's edge
             if kind == "screen":
                 st.drag_screen_view(io.mouse_delta.x, io.mouse_delta.y, size[1], io.key_shift,
                                     io.key_ctrl)
@@ -302,39 +441,75 @@ class TutorApp(mglw.WindowConfig):
             st.pick_at(io.mouse_pos.x - pos.x, io.mouse_pos.y - pos.y, size, scene)
         if kind == "world" and imgui.is_item_hovered() and io.mouse_wheel != 0.0:
             st.zoom(io.mouse_wheel)
-        if imgui.is_item_hovered() and not imgui.is_item_active():
-            imgui.set_tooltip(("click: explain this pixel; " if st.probe_mode else "")
-                              + (SCREEN_VIEW_TIP if kind == "screen"
-                                 else "drag: orbit, wheel: zoom; right-click: menu"))
+        if imgui.is_item_hovered():
+            # no tooltip over a view (the room looks at it): the description line says it
+            st.hint = (_(PROBE_HINT) if st.probe_mode and kind == "screen" else "") + \
+                _(SCREEN_VIEW_HINT if kind == "screen" else WORLD_VIEW_HINT)
         if imgui.begin_popup_context_item(f"menu_{name}"):
             self.view_menu(kind)
             imgui.end_popup()
         if tutor_view and kind == "screen":
-            imgui.set_cursor_screen_pos(imgui.ImVec2(pos.x + 4, pos.y + 4))
-            probe_button(st, self.run)
+            probe_button(st, self.run, rect)
+            self.gouraud_hint(rect)
+
+    def gouraud_hint(self, rect: Rect) -> None:
+        """A line over the screen view's bottom when Gouraud misses a spot or a highlight.
+
+        It says so and offers per-fragment shading with one click.
+        """
+        st = self.state
+        miss = self.gouraud.check(st.scene, st.version)
+        if miss is None:
+            return
+        text = _(miss.text)
+        button = _("per fragment")
+        style = imgui.get_style()
+        bw = imgui.calc_text_size(button).x + 2 * style.frame_padding.x
+        line_h = imgui.get_frame_height()
+        y = rect.y + rect.h - line_h - 4
+        dl = imgui.get_window_draw_list()
+        dl.add_rect_filled(imgui.ImVec2(rect.x, y - 2),
+                           imgui.ImVec2(rect.x + rect.w, y + line_h + 2),
+                           imgui.get_color_u32(imgui.ImVec4(0.0, 0.0, 0.0, 0.65)))
+        dl.push_clip_rect(imgui.ImVec2(rect.x, y - 2),
+                          imgui.ImVec2(rect.x + rect.w - bw - 8, y + line_h + 2), True)
+        dl.add_text(imgui.ImVec2(rect.x + 6, y + style.frame_padding.y),
+                    imgui.get_color_u32(imgui.ImVec4(1.0, 0.85, 0.35, 1.0)), text)
+        dl.pop_clip_rect()
+        imgui.set_cursor_screen_pos(imgui.ImVec2(rect.x + rect.w - bw - 4, y))
+        if imgui.button(f"{button}##gouraud"):
+            self.run("per_fragment")
+        lo = imgui.get_item_rect_min()
+        st.rects["button.per_fragment"] = Rect(lo.x, lo.y, bw, line_h)
+        if imgui.is_item_hovered() or Rect(rect.x, y, rect.w, line_h).contains(
+                *imgui.get_io().mouse_pos):
+            st.hint = text
 
     def view_menu(self, name: str) -> None:
         """The right-click menus of the views (the tutors': models, materials, toggle)."""
         st = self.state
         if name == "screen":
             models_menu_items(st, self.files.ask_mesh)
-            if imgui.begin_menu("Compare side by side"):
+            if imgui.begin_menu(_("Compare side by side")):
                 compare_menu_items(st)
                 imgui.end_menu()
-            if st.layout == "compare" and imgui.menu_item("back to the tutor's views", "",
+            if st.layout == "compare" and imgui.menu_item(_("back to the tutor's views"), "",
                                                           False)[0]:
                 st.set_compare(None)
             return
-        if imgui.begin_menu("Models"):
+        if imgui.begin_menu(_("Models")):
             models_menu_items(st, self.files.ask_mesh)
             imgui.end_menu()
-        if imgui.begin_menu("Materials"):
+        if imgui.begin_menu(_("Materials")):
             for preset_name, label in st.material_presets():
-                if imgui.menu_item(label, "", False)[0]:
+                if imgui.menu_item(f"{label}##{preset_name}", "", False)[0]:
                     st.set_material(preset_name)
             imgui.end_menu()
-        if imgui.menu_item("toggle model", "", st.scene.world_view.show_model)[0]:
+        if imgui.menu_item(_("toggle model"), "", st.scene.world_view.show_model)[0]:
             st.toggle_world_model()
+        if imgui.menu_item(_("frame everything"), keys.label("frame_world", st.demo),
+                           False)[0]:
+            self.run("frame_world")
 
     def draw_commands(self) -> None:
         """The command manipulation window and its menu."""
@@ -342,30 +517,34 @@ class TutorApp(mglw.WindowConfig):
         draw_command_window(st, st.rects, self.code_font)
         command_window_menu(st, self.run)
 
-    def code(self) -> str:
-        """The command window's text."""
+    def code(self, exact: bool = False) -> str:
+        """The command window's text (``exact``: every digit of every number)."""
         st = self.state
-        return command_text(st.scene, st.demo, st.page, st.light_index)
+        return command_text(st.scene, st.demo, st.page, st.light_index, exact)
 
     def copy_code(self) -> None:
-        """Put the command window's text on the clipboard (the system's, with glfw)."""
-        text = self.code()
+        """Put the command window's text on the clipboard (the system's, with glfw).
+
+        Every number with every digit: code that draws exactly this picture.
+        """
+        text = self.code(exact=True)
         imgui.set_clipboard_text(text)
         if self.wnd.name == "glfw":
             import glfw
 
             glfw.set_clipboard_string(self.wnd._window, text)  # noqa: SLF001
-        self.state.message = "the command window's text is on the clipboard"
+        self.state.message = _("the command window's text is on the clipboard")
 
     def info(self) -> str:
         """What the renderer is doing, for the shading page."""
         try:
             key = self.renderer.key_for(self.state.scene)
         except MeshError:  # the status line says why (ViewCache); the panel still draws
-            return "program: none (the model cannot be built)"
-        return (f"program: {key.describe()}\n{self.renderer.programs.compiles} programs compiled"
-                f" so far; last frame {self.last_frame_ms:.1f} ms on "
-                f"{self.ctx.info['GL_RENDERER']}")
+            return _("program: none (the model cannot be built)")
+        return _("program: {key}\n{n} programs compiled so far; last frame {ms} ms on "
+                 "{renderer}").format(key=key.describe(), n=self.renderer.programs.compiles,
+                                      ms=f"{self.last_frame_ms:.1f}",
+                                      renderer=self.ctx.info["GL_RENDERER"])
 
     def draw_panel(self) -> None:
         """The panel and the status line."""
@@ -403,17 +582,28 @@ class TutorApp(mglw.WindowConfig):
         self.wake()
 
     def on_unicode_char_entered(self, char) -> None:  # noqa: D102
-        self.input.on_unicode_char_entered(char)
+        wanted = self.input.on_unicode_char_entered(char)
         self.wake()
+        if wanted or self.files.dialog.is_open:
+            return
+        shortcut = keys.find_char(char, self.state.demo)
+        if shortcut is not None:
+            self.run(shortcut.action)
 
     def on_key_event(self, key, action, modifiers) -> None:  # noqa: D102
         wanted = self.input.on_key_event(key, action, modifiers)
         self.wake()
-        if wanted or self.files.dialog.is_open or action != self.keys.ACTION_PRESS:
+        if action != self.keys.ACTION_PRESS:
             return
-        shortcut = keys.find(key, self.keys, self.state.demo)
-        if shortcut is not None:
-            self.run(shortcut.action)
+        ctrl, shift = bool(modifiers.ctrl), bool(modifiers.shift)
+        shortcut = keys.find(key, self.keys, self.state.demo, ctrl, shift)
+        if shortcut is None:
+            return
+        # Typing in a field keeps its keys, except Ctrl ones (undo, zoom) and Esc, F1, F11.
+        if (wanted or self.files.dialog.is_open) and not (
+                ctrl or shortcut.action in ("fullscreen", "key_help")):
+            return
+        self.run(shortcut.action)
 
     def close(self) -> None:
         """Free GL objects and the ImGui context."""
@@ -425,6 +615,18 @@ class TutorApp(mglw.WindowConfig):
         self.gui.release()
         implot.destroy_context(self.implot_context)
         imgui.destroy_context(self.imgui_context)
+
+
+def _view_title(rect: Rect, title: str, scale: float) -> None:
+    """A view's name in its top-left corner, on a dark strip (the tutors' labels)."""
+    dl = imgui.get_window_draw_list()
+    pad = 4.0 * scale
+    size = imgui.calc_text_size(title)
+    dl.add_rect_filled(imgui.ImVec2(rect.x, rect.y),
+                       imgui.ImVec2(rect.x + size.x + 2 * pad, rect.y + size.y + 2 * pad),
+                       imgui.get_color_u32(imgui.ImVec4(0.0, 0.0, 0.0, 0.55)))
+    dl.add_text(imgui.ImVec2(rect.x + pad, rect.y + pad),
+                imgui.get_color_u32(imgui.ImVec4(0.9, 0.9, 0.9, 1.0)), title)
 
 
 def _window(rect: Rect, title: str, flags: int, body: Callable[[], None]) -> None:
@@ -485,7 +687,7 @@ def screenshot_window(state: AppState, size: tuple[int, int] = WINDOW_SIZE) -> n
     """The whole window rendered offscreen, (H, W, 4) uint8."""
     app = create_app(state, "headless", size)
     try:
-        for _ in range(SETTLE_FRAMES):
+        for _frame in range(SETTLE_FRAMES):
             app.render_frame()
         return app.read_window()
     finally:

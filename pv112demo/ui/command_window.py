@@ -1,16 +1,24 @@
 """Drawing the command manipulation window with ImGui (the text itself is in commands.py).
 
 Fixed text white, values green, the held value red, comments grey, the description line
-yellow at the bottom, as the tutors. The font shrinks so the longest line always fits.
+yellow at the bottom, as the tutors. The text grows with the window, as the tutor's does: the
+font is the largest at which every line fits the window's width and all of them its height,
+in one column or, when the window is wide and low, in two (the light block beside the page).
+
+A number is dragged with the mouse held on it, as in the tutors; while it is held the window
+asks for relative mouse motion (``state.relative_drag``: the cursor hidden, its motion
+unlimited, as Blender does), so a drag does not stop at the edge of the screen.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 
 from imgui_bundle import imgui
 
-from pv112demo.ui import keys
+from pv112demo.i18n import _
+from pv112demo.ui import keys, tooltips
 from pv112demo.ui.commands import PAGE_TITLES, PAGES, Cell, Line, command_lines, line_text
 from pv112demo.ui.layout import Rect
 from pv112demo.ui.state import AppState, Held
@@ -23,26 +31,104 @@ GREY = (0.6, 0.6, 0.6, 1.0)
 YELLOW = (1.0, 1.0, 0.2, 1.0)
 
 LARGE, SMALL = 20.0, 13.0
+#: A call line's font against a declaration line's (the tutors' two sizes, a little closer).
+SMALL_RATIO = SMALL / LARGE * 1.15
+#: The description line's font against a call line's.
+DESCRIPTION_RATIO = 1.3
+#: Air between two groups of lines, in declaration-line heights.
+BLOCK_GAP = 0.4
+#: Pixels between two lines.
+LINE_SPACING = 1.0
+#: The largest declaration font, in multiples of LARGE x UI scale (a huge window, few lines).
+MAX_GROWTH = 3.0
 
 
 def _u32(rgba: tuple[float, ...]) -> int:
     return imgui.color_convert_float4_to_u32(imgui.ImVec4(*rgba))
 
 
-def _font_sizes(state: AppState, lines: list[Line], width: float,
-                font: imgui.ImFont | None) -> tuple[float, float]:
-    """Font sizes that make the longest line fit the window's width."""
-    scale = state.ui_scale
-    widest = 1.0
-    for line in lines:
-        base = LARGE if line.size == "large" else SMALL
-        imgui.push_font(font, base * scale)
-        widest = max(widest, imgui.calc_text_size(line_text(line, state.scene)).x
-                     / (base * scale))
-        imgui.pop_font()
-    fit = 0.97 * width / widest  # the largest font size at which the widest line fits
-    large = min(LARGE * scale, fit)
-    return large, min(SMALL * scale, large * SMALL / LARGE * 1.15)
+@dataclass(frozen=True)
+class Fit:
+    """How the text is laid out: the two font sizes and where the second column starts.
+
+    Attributes:
+        large: The declarations' font size.
+        small: The calls' font size.
+        split: The index of the first line of the second column (len(lines): one column).
+        column_width: The width of a column.
+    """
+
+    large: float
+    small: float
+    split: int
+    column_width: float
+
+
+def _block_starts(lines: list[Line]) -> list[int]:
+    """Indices where a group of lines begins: where a column may start."""
+    return [n for n in range(1, len(lines)) if lines[n].block]
+
+
+def _air(lines: list[Line], n: int) -> bool:
+    """Whether a little air goes before line n: a new group (the tutors' look)."""
+    return n > 0 and lines[n].block
+
+
+def _height_units(lines: list[Line], spacing: float, large: float) -> float:
+    """The height of ``lines`` at a declaration font of ``large`` (ImGui's line advance)."""
+    h = 0.0
+    for n, line in enumerate(lines):
+        size = large if line.size == "large" else large * SMALL_RATIO
+        h += size + spacing
+        if _air(lines, n):
+            h += large * BLOCK_GAP + spacing
+    return h
+
+
+def _largest(lines: list[Line], widths: list[float], width: float, height: float,
+             spacing: float, cap: float) -> float:
+    """The largest declaration font at which ``lines`` fit ``width`` x ``height``."""
+    widest = max((w * (1.0 if line.size == "large" else SMALL_RATIO)
+                  for line, w in zip(lines, widths)), default=1.0)
+    by_width = 0.97 * width / max(widest, 1e-6)
+    # the height is affine in the font size, h(f) = a f + b, the description line's included
+    b = _height_units(lines, spacing, 0.0) + spacing
+    a = _height_units(lines, spacing, 1.0) + SMALL_RATIO * DESCRIPTION_RATIO + spacing - b
+    by_height = (height - b) / max(a, 1e-6)
+    return max(1.0, min(by_width, by_height, cap))
+
+
+def fit_text(lines: list[Line], widths: list[float], width: float, height: float,
+             spacing: float, scale: float) -> Fit:
+    """The largest text that fits, in one column or split into two at a block boundary.
+
+    Args:
+        lines: The lines.
+        widths: Each line's width at a font size of 1.
+        width: The room across.
+        height: The room down (for the lines and the description line below them).
+        spacing: ImGui's item spacing between lines (pixels).
+        scale: The UI scale (the cap on the size grows with it).
+    """
+    cap = LARGE * scale * MAX_GROWTH
+    best = Fit(_largest(lines, widths, width, height, spacing, cap), 0.0, len(lines), width)
+    gap = 2.0 * spacing + LARGE * scale * 0.5
+    column = (width - gap) / 2.0
+    for split in _block_starts(lines):
+        size = min(_largest(lines[:split], widths[:split], column, height, spacing, cap),
+                   _largest(lines[split:], widths[split:], column, height, spacing, cap))
+        if size > best.large * 1.05:  # two columns only where they really read larger
+            best = Fit(size, 0.0, split, column)
+    return Fit(best.large, best.large * SMALL_RATIO, best.split, best.column_width)
+
+
+def _measure(state: AppState, lines: list[Line], font: imgui.ImFont | None) -> list[float]:
+    """Each line's width at font size 1 (measured at the size it is usually drawn)."""
+    base = LARGE * state.ui_scale
+    imgui.push_font(font, base)
+    widths = [imgui.calc_text_size(line_text(line, state.scene)).x / base for line in lines]
+    imgui.pop_font()
+    return widths
 
 
 def _cell(state: AppState, cell: Cell, rects: dict[str, Rect]) -> str | None:
@@ -53,19 +139,20 @@ def _cell(state: AppState, cell: Cell, rects: dict[str, Rect]) -> str | None:
     if state.editing == cell.key:
         first = state.edit_text is None
         if first:
-            state.edit_text = text
-        imgui.set_next_item_width(imgui.calc_text_size(text).x + 40 * state.ui_scale)
+            state.edit_text = cell.exact(scene)
+        imgui.set_next_item_width(imgui.calc_text_size(state.edit_text).x
+                                  + 40 * state.ui_scale)
         if first:
             imgui.set_keyboard_focus_here()
         flags = imgui.InputTextFlags_.auto_select_all | imgui.InputTextFlags_.chars_scientific
-        _, state.edit_text = imgui.input_text(f"##edit{cell.key}", state.edit_text, flags)
+        _changed, state.edit_text = imgui.input_text(f"##edit{cell.key}", state.edit_text, flags)
         # Enter (or a click elsewhere) takes the number, Esc leaves the value as it was.
         if imgui.is_item_deactivated():
             if not imgui.is_key_pressed(imgui.Key.escape):
                 try:
                     state.apply(cell, float(state.edit_text))
                 except ValueError:
-                    state.message = f"not a number: {state.edit_text!r}"
+                    state.message = _("not a number: {text}").format(text=repr(state.edit_text))
             state.editing = None
             state.edit_text = None
         return cell.doc
@@ -78,6 +165,7 @@ def _cell(state: AppState, cell: Cell, rects: dict[str, Rect]) -> str | None:
         state.held = Held(cell.key, cell.get(scene), io.mouse_pos.y)
         held = True
     if held and imgui.is_item_active():
+        state.relative_drag = True  # the drag goes on past the screen's edge
         state.apply(cell, cell.drag_value(state.held.start_value,
                                           state.held.start_y - io.mouse_pos.y))
         text = cell.text(scene)
@@ -88,47 +176,74 @@ def _cell(state: AppState, cell: Cell, rects: dict[str, Rect]) -> str | None:
         state.editing = cell.key
     color = RED if held else (GREEN_HOVER if imgui.is_item_hovered() else GREEN)
     imgui.get_window_draw_list().add_text(pos, _u32(color), text)
-    if imgui.is_item_hovered() and not held:
-        imgui.set_tooltip(f"{cell.doc}\n(drag up/down: {cell.step:g} per pixel, "
-                          f"{cell.low:g}..{cell.high:g}; double-click to type)")
+    if not held:
+        tooltips.tip(_("{doc}\nexact value: {exact}\n(drag up/down: {step} per pixel, "
+                       "{low}..{high}; double-click to type)").format(
+            doc=cell.doc, exact=cell.exact(scene), step=f"{cell.step:g}",
+            low=f"{cell.low:g}", high=f"{cell.high:g}"))
     return cell.doc if held else None
 
 
+def _line(state: AppState, line: Line, size: float, font: imgui.ImFont | None,
+          rects: dict[str, Rect]) -> str | None:
+    """One line of text and cells; the held cell's description, if it is on this line."""
+    description = None
+    imgui.push_font(font, size)
+    for k, token in enumerate(line.tokens):
+        if k:
+            imgui.same_line(0, 0)
+        if isinstance(token, str):
+            imgui.text_colored(imgui.ImVec4(*(GREY if line.comment else WHITE)), token)
+        else:
+            description = _cell(state, token, rects) or description
+    imgui.pop_font()
+    return description
+
+
 def draw_command_window(state: AppState, rects: dict[str, Rect],
-                        font: imgui.ImFont | None = None) -> None:
+                        font: imgui.ImFont | None = None) -> Fit:
     """The window's contents: every line, then the description line at the bottom.
 
     Args:
         state: The app state (the scene the cells edit).
         rects: Filled with each cell's screen rectangle (tests click them).
         font: The (monospaced) font for the code; None for ImGui's current one.
+
+    Returns:
+        How the text was laid out (tests).
     """
     lines = command_lines(state.scene, state.demo, state.page, state.light_index)
     avail = imgui.get_content_region_avail()
-    large, small = _font_sizes(state, lines, avail.x, font)
+    # Lines close together, as text (ImGui's spacing between widgets would eat the height).
+    imgui.push_style_var(imgui.StyleVar_.item_spacing,
+                         imgui.ImVec2(imgui.get_style().item_spacing.x, LINE_SPACING))
+    spacing = LINE_SPACING
+    # ImGui's text is a little taller than its font size: keep a few pixels spare
+    fit = fit_text(lines, _measure(state, lines, font), avail.x, max(1.0, avail.y - 4.0),
+                   spacing, state.ui_scale)
+    start = imgui.get_cursor_screen_pos()
     description = None
     for n, line in enumerate(lines):
-        size = large if line.size == "large" else small
-        # A little air between a block of calls and the next declarations (the tutors' look).
-        if n and line.size == "large" and lines[n - 1].size == "small":
-            imgui.dummy(imgui.ImVec2(1, large * 0.6))
-        imgui.push_font(font, size)
-        for k, token in enumerate(line.tokens):
-            if k:
-                imgui.same_line(0, 0)
-            if isinstance(token, str):
-                imgui.text_colored(imgui.ImVec4(*(GREY if line.comment else WHITE)), token)
-            else:
-                description = _cell(state, token, rects) or description
-        imgui.pop_font()
+        if n == fit.split:  # the second column starts at the top, beside the first
+            imgui.set_cursor_screen_pos(imgui.ImVec2(start.x + avail.x - fit.column_width,
+                                                     start.y))
+        elif _air(lines, n):  # a little air between groups of lines (the tutors' look)
+            imgui.dummy(imgui.ImVec2(1, fit.large * BLOCK_GAP))
+        if n >= fit.split:
+            imgui.set_cursor_screen_pos(imgui.ImVec2(start.x + avail.x - fit.column_width,
+                                                     imgui.get_cursor_screen_pos().y))
+        size = fit.large if line.size == "large" else fit.small
+        description = _line(state, line, size, font, rects) or description
     # The description line sits at the bottom of the window.
-    imgui.push_font(None, small * 1.3)
+    imgui.push_font(None, fit.small * DESCRIPTION_RATIO)
     bottom = imgui.get_window_pos().y + imgui.get_window_size().y - \
         imgui.get_text_line_height_with_spacing() - imgui.get_style().window_padding.y
-    if imgui.get_cursor_screen_pos().y < bottom:
-        imgui.set_cursor_screen_pos(imgui.ImVec2(imgui.get_cursor_screen_pos().x, bottom))
+    imgui.set_cursor_screen_pos(imgui.ImVec2(start.x, max(bottom,
+                                                          imgui.get_cursor_screen_pos().y)))
     imgui.text_colored(imgui.ImVec4(*YELLOW), state.describe(description))
     imgui.pop_font()
+    imgui.pop_style_var()
+    return fit
 
 
 def command_window_menu(state: AppState, run: Callable[[str], None]) -> None:
@@ -138,13 +253,14 @@ def command_window_menu(state: AppState, run: Callable[[str], None]) -> None:
     if state.demo == "material":
         for page in PAGES:
             action = f"page_{page}"
-            if imgui.menu_item(PAGE_TITLES[page], keys.label(action, state.demo),
+            if imgui.menu_item(_(PAGE_TITLES[page]), keys.label(action, state.demo),
                                state.page == page)[0]:
                 run(action)
-    elif imgui.menu_item("swap gluLookAt / glLightfv", keys.label("swap", state.demo),
+    elif imgui.menu_item(_("swap gluLookAt / glLightfv"), keys.label("swap", state.demo),
                          False)[0]:
         run("swap")
-    for action, title in (("copy_code", "copy the code"), ("reset", "reset"), ("quit", "quit")):
+    for action, title in (("copy_code", _("copy the code")), ("reset", _("reset")),
+                          ("quit", _("quit"))):
         if imgui.menu_item(title, keys.label(action, state.demo), False)[0]:
             run(action)
     imgui.end_popup()

@@ -4,8 +4,9 @@ The lines are those of the original tutors (Nate Robins, 1997): for Light Positi
 position and ``gluLookAt``, in the order that decides the light's space; for Light & Material
 the light block and one page (material, spotlight & attenuation, light model). A cell reads
 and writes the scene directly, so the text always equals the state: it is the code that would
-draw the picture. A value is shown with the tutor's two decimals when that is exact, and with
-all its digits when it is not (a preset's 0.105882, a continuous slider's w = 0.537).
+draw the picture. Every number is shown in one format, the tutors' two decimals (GLint values
+as integers), right-aligned so that the columns line up; a value with more digits (a preset's
+0.105882) shows all of them when the mouse rests on it, and "copy the code" writes every digit.
 
 Comment lines say what plain GL code could not (more lights, per-fragment shading, Phong's
 R.Eye specular), so that the text never claims more than it is.
@@ -19,13 +20,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from pv112demo import fields
+from pv112demo.i18n import N_, _
 from pv112demo.scene import Scene
 from pv112demo.transforms import rotation_angle_axis
 
 PAGES = ("material", "spot", "lmodel")
-PAGE_TITLES = {"material": "Material", "spot": "Spotlight & attenuation",
-               "lmodel": "Light model"}
-DEFAULT_DESCRIPTION = "Click on the arguments and move the mouse to modify values."
+PAGE_TITLES = {"material": N_("Material"), "spot": N_("Spotlight & attenuation"),
+               "lmodel": N_("Light model")}
+DEFAULT_DESCRIPTION = N_("Click on the arguments and move the mouse to modify values.")
+#: The width every number is padded to (right-aligned): "-2.00", " 0.51", "10.00".
+NUMBER_WIDTH = 5
 #: Light Positioning's numbers move ten times faster per pixel than Light & Material's (the
 #: tutors' feel: a light or the eye crosses the scene in a short drag).
 POSITION_DEMO_COARSE = 10.0
@@ -41,10 +45,10 @@ class Cell:
         low: Smallest value a drag reaches.
         high: Largest value a drag reaches.
         step: Change per pixel of vertical drag.
-        doc: What the value means (the description line while it is held).
+        doc: What the value means (the description line while it is held), translated.
         special: Extra value beyond ``high`` a drag snaps to (spot cutoff 180), or None.
-        kind: "float", "int" (GLint), "whole" (a float shown without decimals when it is a
-            whole number, as the tutor's shininess) or "flag" (0.0 / 1.0).
+        kind: "float", "int" (GLint: shown as an integer), "whole" (a float that a drag moves
+            in whole steps, as the tutor's shininess) or "flag" (0.0 / 1.0).
     """
 
     key: str
@@ -84,6 +88,10 @@ class Cell:
         """The value as the text shows it."""
         return format_value(self.get(scene), self.kind)
 
+    def exact(self, scene: Scene) -> str:
+        """The value with every digit it has (hover, copy)."""
+        return exact_value(self.get(scene), self.kind)
+
 
 def cell(path: str, label: str = "", kind: str = "float", coarse: float = 1.0,
          doc: str | None = None) -> Cell:
@@ -98,23 +106,28 @@ def cell(path: str, label: str = "", kind: str = "float", coarse: float = 1.0,
     """
     fi = fields.info(path)
     s = fi.slider
-    text = doc if doc is not None else fi.doc
+    text = doc if doc is not None else _(fi.doc)
     return Cell(path, s.low, s.high, s.step * coarse, f"{label}: {text}" if label else text,
                 fi.special, kind)
 
 
 def format_value(value: float, kind: str = "float") -> str:
-    """Two decimals when exact (the tutors' look), otherwise every significant digit.
+    """A number as the command window shows it: two decimals (the tutors' look).
 
-    Whole numbers of an integer-stepped value (shininess, exponent, cutoff) show as integers.
+    A GLint value (kind "int") shows as an integer. Negative zero shows as "0.00", and a value
+    that rounds to zero keeps no minus sign, so columns never jump by a character.
     """
-    if kind == "flag":
-        return f"{value:.1f}"
-    if kind in ("int", "whole") and value == int(value):
+    if kind == "int" and value == int(value):
         return str(int(value))
-    if round(value, 2) == value:
-        return f"{value:.2f}"
-    return f"{value:.6g}"
+    text = f"{value:.2f}"
+    return "0.00" if text == "-0.00" else text
+
+
+def exact_value(value: float, kind: str = "float") -> str:
+    """A number with every digit it has: the shortest text that reads back to the same float."""
+    if kind == "int" and value == int(value):
+        return str(int(value))
+    return repr(float(value))
 
 
 # --- lines ----------------------------------------------------------------------------------
@@ -131,15 +144,37 @@ class Line:
     tokens: list[Token]
     size: str = "large"  # "large" (declarations) or "small" (the calls), as the tutors
     comment: bool = False
+    block: bool = False  # the first line of a group (the window may start a column there)
+
+
+def _blocks(*groups: list[Line]) -> list[Line]:
+    """Groups of lines one after the other, each group's first line marked as a block."""
+    out: list[Line] = []
+    for group in groups:
+        if group:
+            group[0].block = bool(out)
+            out += group
+    return out
+
+
+def _pad(cell: Cell, scene: Scene) -> list[Token]:
+    """A number right-aligned in NUMBER_WIDTH characters ("-2.00" and " 0.00" line up)."""
+    return [" " * max(0, NUMBER_WIDTH - len(cell.text(scene))), cell]
+
+
+def _numbers(scene: Scene, *parts: str | Cell) -> list[Token]:
+    """Text and cells, each cell right-aligned (see :func:`_pad`)."""
+    out: list[Token] = []
+    for part in parts:
+        out += _pad(part, scene) if isinstance(part, Cell) else [part]
+    return out
 
 
 def _vector(prefix: str, cells: list[Cell], scene: Scene) -> list[Token]:
-    tokens: list[Token] = [prefix + " {"]
+    tokens: list[Token] = [prefix + " { "]
     for k, cell in enumerate(cells):
-        # Right-align two-decimal numbers ("-2.00" and " 0.00") so columns line up.
-        tokens.append(" " * (1 + max(0, 5 - len(cell.text(scene)))))
-        tokens.append(cell)
-        tokens.append(" ," if k < len(cells) - 1 else " };")
+        tokens += _pad(cell, scene)
+        tokens.append(" , " if k < len(cells) - 1 else " };")
     return tokens
 
 
@@ -152,8 +187,9 @@ def _cells(path: str, label: str, count: int, coarse: float = 1.0) -> list[Cell]
 def _position_cells(i: int, label: str, coarse: float = 1.0) -> list[Cell]:
     """x, y, z and w of GL_LIGHTi's position; a dragged w flips between 0 and 1."""
     out = _cells(f"lights[{i}].position", label, 3, coarse)
-    out.append(cell(f"lights[{i}].position[3]", doc="w: 0 = directional (a direction, at "
-                    "infinity), 1 = positional (a point); the panel has a continuous slider"))
+    out.append(cell(f"lights[{i}].position[3]", doc=_(
+        "w: 0 = directional (a direction, at infinity), 1 = positional (a point); the panel "
+        "has a continuous slider")))
     return out
 
 
@@ -183,15 +219,15 @@ def model_lines(scene: Scene) -> list[Line]:
     t = [cell(f"model.translation[{k}]", f"glTranslatef {XYZW[k]}") for k in range(3)]
     s = [cell(f"model.scale[{k}]", f"glScalef {XYZW[k]}") for k in range(3)]
     angle, axis = rotation_angle_axis(scene.model.orientation)
-    rotate = " , ".join(format_value(round(x, 2)) for x in (angle, *axis))
+    rotate = " , ".join(format_value(x) for x in (angle, *axis))
     lines = [
-        Line(["glTranslatef( ", t[0], " , ", t[1], " , ", t[2], " );"]),
+        Line(_numbers(scene, "glTranslatef( ", t[0], " , ", t[1], " , ", t[2], " );")),
         Line([f"glRotatef( {rotate} );"]),  # not cells: the screen view's drag rotates
-        Line(["glScalef( ", s[0], " , ", s[1], " , ", s[2], " );"]),
+        Line(_numbers(scene, "glScalef( ", s[0], " , ", s[1], " , ", s[2], " );")),
     ]
     if scene.model.scale != (1.0, 1.0, 1.0):
-        lines.append(Line(["glEnable(GL_NORMALIZE);  /* a scale changes the normals' length */"],
-                          "small"))
+        lines.append(Line(["glEnable(GL_NORMALIZE);  /* " + _("a scale changes the normals' "
+                                                              "length") + " */"], "small"))
     return lines
 
 
@@ -226,21 +262,19 @@ def spot_page(scene: Scene, i: int) -> list[Line]:
     kind, gl_type, call = ("int", "GLint", "glLighti") if integral else \
         ("float", "GLfloat", "glLightf")
     exponent = cell(f"lights[{i}].spot_exponent", "spot_exponent", kind=kind)
-    cutoff = cell(f"lights[{i}].spot_cutoff", kind=kind,
-                  doc="spot_cutoff: half-angle of the cone in degrees, 0..90; drag past 90 for "
-                  "180 = not a spot")
-    k_cells = [cell(f"lights[{i}].attenuation[{k}]", kind="float",
-                    doc=f"{label}: attenuation = 1 / (Kc + Kl d + Kq d^2), d the distance "
-                    "to the light (positional lights only)")
-               for k, label in enumerate(("Kc", "Kl", "Kq"))]
+    cutoff = cell(f"lights[{i}].spot_cutoff", kind=kind, doc="spot_cutoff: " + _(
+        "half-angle of the cone in degrees, 0..90; drag past 90 for 180 = not a spot"))
+    k_cells = [cell(f"lights[{i}].attenuation[{k}]", kind="float", doc=f"{label}: " + _(
+        "attenuation = 1 / (Kc + Kl d + Kq d^2), d the distance to the light (positional "
+        "lights only)")) for k, label in enumerate(("Kc", "Kl", "Kq"))]
     return [
         Line(_vector("GLfloat spot_direction[] =", direction, scene)),
         Line([f"{gl_type} spot_exponent = ", exponent, " ,    spot_cutoff = ", cutoff, " ;"]),
         Line([f"glLightfv({lights}, GL_SPOT_DIRECTION, spot_direction);"], "small"),
         Line([f"{call}({lights}, GL_SPOT_EXPONENT, spot_exponent);"], "small"),
         Line([f"{call}({lights}, GL_SPOT_CUTOFF, spot_cutoff);"], "small"),
-        Line(["GLfloat Kc = ", k_cells[0], " , Kl = ", k_cells[1], " , Kq = ", k_cells[2],
-              " ;"]),
+        Line(_numbers(scene, "GLfloat Kc = ", k_cells[0], " , Kl = ", k_cells[1], " , Kq = ",
+                      k_cells[2], " ;")),
         Line([f"glLightf({lights}, GL_CONSTANT_ATTENUATION, Kc);"], "small"),
         Line([f"glLightf({lights}, GL_LINEAR_ATTENUATION, Kl);"], "small"),
         Line([f"glLightf({lights}, GL_QUADRATIC_ATTENUATION, Kq);"], "small"),
@@ -256,7 +290,7 @@ def lmodel_page(scene: Scene) -> list[Line]:
         Line(_vector("GLfloat lmodel_Ka[] =", ka, scene)),
         Line(["glLightModelfv(GL_LIGHT_MODEL_AMBIENT, lmodel_Ka);"], "small"),
         Line(["glLightModelf(GL_LIGHT_MODEL_LOCAL_VIEWER, ", local, " );"]),
-        Line(["glLightModelf(GL_LIGHT_MODEL_TWO_SIDE, ", two, " );"]),
+        Line(["glLightModelf(GL_LIGHT_MODEL_TWO_SIDE,     ", two, " );"]),
     ]
 
 
@@ -268,15 +302,29 @@ def position_lines(scene: Scene, i: int) -> list[Line]:
                        for name in ("eye", "center", "up"))
     declare = Line(_vector("GLfloat pos[4] =", pos, scene))
     look = [
-        Line(["        gluLookAt( ", eye[0], " , ", eye[1], " , ", eye[2], " ,   <- eye"]),
-        Line(["                   ", center[0], " , ", center[1], " , ", center[2],
-              " ,   <- center"]),
-        Line(["                   ", up[0], " , ", up[1], " , ", up[2], " );  <- up"]),
+        Line(_numbers(scene, "        gluLookAt( ", eye[0], " , ", eye[1], " , ", eye[2],
+                      " ,   <- eye")),
+        Line(_numbers(scene, "                   ", center[0], " , ", center[1], " , ",
+                      center[2], " ,   <- center")),
+        Line(_numbers(scene, "                   ", up[0], " , ", up[1], " , ", up[2],
+                      " );  <- up")),
     ]
     light = Line([f"glLightfv(GL_LIGHT{i}, GL_POSITION, pos);"])
-    if scene.lights[i].space == "eye":
-        return [declare, light, *look, *model_lines(scene)]  # before gluLookAt: eye space
-    return [declare, *look, light, *model_lines(scene)]
+    if scene.lights[i].space == "eye":  # before gluLookAt: eye space
+        return _blocks([declare, light, *look], model_lines(scene))
+    return _blocks([declare, *look, light], model_lines(scene))
+
+
+#: How each mode other than Gouraud lights the model, for the comment that says so.
+MODE_COMMENTS = {"phong": N_("lit per fragment (Phong shading): shaders/lighting.glsl, not "
+                             "fixed-function GL"),
+                 "flat": N_("lit per fragment with face normals: shaders/lighting.glsl, not "
+                            "fixed-function GL"),
+                 "toon": N_("lit as toon bands of n.L: shaders/lighting.glsl, not "
+                            "fixed-function GL")}
+NORMAL_MATRIX_COMMENTS = {
+    "model": N_("normals by M's own 3x3, not (M^-1)^T: wrong for a non-uniform scale (not GL)"),
+    "none": N_("normals not transformed at all: left in model space (not GL)")}
 
 
 def comments(scene: Scene, i: int) -> list[Line]:
@@ -284,52 +332,55 @@ def comments(scene: Scene, i: int) -> list[Line]:
     out = []
     light = scene.lights[i]
     if not light.enabled:
-        out.append(f"/* GL_LIGHT{i} is disabled (glDisable) */")
-    others = [f"GL_LIGHT{j}" for j, _ in scene.enabled_lights() if j != i]
+        out.append(_("GL_LIGHT{i} is disabled (glDisable)").format(i=i))
+    others = [f"GL_LIGHT{j}" for j, _light in scene.enabled_lights() if j != i]
     if others:
-        out.append(f"/* also enabled: {', '.join(others)} (set in the panel) */")
+        out.append(_("also enabled: {lights} (set in the panel)").format(
+            lights=", ".join(others)))
     mode = scene.shading.mode
-    if mode != "gouraud":
-        what = {"phong": "per fragment (Phong shading)", "flat": "per fragment with face normals",
-                "toon": "as toon bands of n.L"}[mode]
-        out.append(f"/* lit {what}: shaders/lighting.glsl, not fixed-function GL */")
+    if mode in MODE_COMMENTS:
+        out.append(_(MODE_COMMENTS[mode]))
     if scene.shading.specular == "phong":
-        out.append("/* specular (R.Eye)^Se as the lecture's slide, not GL's (N.H)^Se */")
-    wrong = {"model": "normals by M's own 3x3, not (M^-1)^T: wrong for a non-uniform scale",
-             "none": "normals not transformed at all: left in model space"}
-    if scene.model.normal_matrix in wrong:
-        out.append(f"/* {wrong[scene.model.normal_matrix]} (not GL) */")
-    return [Line([c], "small", comment=True) for c in out]
+        out.append(_("specular (R.Eye)^Se as the lecture's slide, not GL's (N.H)^Se"))
+    if scene.model.normal_matrix in NORMAL_MATRIX_COMMENTS:
+        out.append(_(NORMAL_MATRIX_COMMENTS[scene.model.normal_matrix]))
+    alpha = [a for a in (scene.material.diffuse[3], scene.back_material.diffuse[3]) if a < 1.0]
+    if alpha:
+        out.append(_("alpha {alpha} has no effect: GL_BLEND is not enabled").format(
+            alpha=format_value(alpha[0])))
+    return [Line([f"/* {c} */"], "small", comment=True) for c in out]
 
 
 def command_lines(scene: Scene, demo: str, page: str = "material",
                   light_index: int = 0) -> list[Line]:
     """Every line of the command window for a demo ("material" or "position") and page."""
     if not scene.lights:
-        return [Line(["/* no lights: add one in the panel */"], "small", comment=True)]
+        return [Line(["/* " + _("no lights: add one in the panel") + " */"], "small",
+                     comment=True)]
     i = min(max(light_index, 0), len(scene.lights) - 1)
     if demo == "position":
-        return position_lines(scene, i) + comments(scene, i)
-    lines = light_block(scene, i) + model_lines(scene)
+        return _blocks(position_lines(scene, i), comments(scene, i))
     if page == "material":
-        lines += material_page(scene)
+        lines = material_page(scene)
     elif page == "spot":
-        lines += spot_page(scene, i)
+        lines = spot_page(scene, i)
     elif page == "lmodel":
-        lines += lmodel_page(scene)
+        lines = lmodel_page(scene)
     else:
         raise ValueError(f"page must be one of {PAGES}, not {page!r}")
-    return lines + comments(scene, i)
+    return _blocks(light_block(scene, i), model_lines(scene), lines, comments(scene, i))
 
 
-def line_text(line: Line, scene: Scene) -> str:
-    """A line as plain text."""
-    return "".join(t if isinstance(t, str) else t.text(scene) for t in line.tokens)
+def line_text(line: Line, scene: Scene, exact: bool = False) -> str:
+    """A line as plain text (``exact``: every number with all its digits)."""
+    return "".join(t if isinstance(t, str) else (t.exact(scene) if exact else t.text(scene))
+                   for t in line.tokens)
 
 
-def command_text(scene: Scene, demo: str, page: str = "material", light_index: int = 0) -> str:
-    """The whole command window as text (what "Copy" puts on the clipboard)."""
-    return "\n".join(line_text(line, scene)
+def command_text(scene: Scene, demo: str, page: str = "material", light_index: int = 0,
+                 exact: bool = False) -> str:
+    """The whole command window as text (``exact``: what "Copy" puts on the clipboard)."""
+    return "\n".join(line_text(line, scene, exact)
                      for line in command_lines(scene, demo, page, light_index))
 
 

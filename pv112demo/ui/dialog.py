@@ -12,6 +12,8 @@ from pathlib import Path
 
 from imgui_bundle import imgui
 
+from pv112demo.i18n import _
+
 
 @dataclass
 class _Request:
@@ -60,20 +62,22 @@ class FileDialog:
         if r is None:
             return
         if not r.opened:
-            imgui.open_popup(r.title)
+            imgui.open_popup("###dialog")
             r.opened = True
-        imgui.set_next_window_size(imgui.ImVec2(560, 0), imgui.Cond_.appearing)
-        visible, _ = imgui.begin_popup_modal(r.title, None,
-                                             imgui.WindowFlags_.always_auto_resize)
+        scale = imgui.get_style().font_scale_main
+        imgui.set_next_window_size(imgui.ImVec2(560 * scale, 0), imgui.Cond_.appearing)
+        visible, _open = imgui.begin_popup_modal(f"{r.title}###dialog", None,
+                                                 imgui.WindowFlags_.always_auto_resize)
         if not visible:
             return
-        imgui.set_next_item_width(520)
+        imgui.set_next_item_width(520 * scale)
         changed, r.path = imgui.input_text("##path", r.path)
         if changed:
             r.confirm = False
             r.error = ""
-        imgui.text_disabled("files here (" + " ".join(r.suffixes) + "):")
-        if imgui.begin_child("files", imgui.ImVec2(520, 160), imgui.ChildFlags_.borders):
+        imgui.text_disabled(_("files here ({suffixes}):").format(suffixes=" ".join(r.suffixes)))
+        if imgui.begin_child("files", imgui.ImVec2(520 * scale, 160 * scale),
+                             imgui.ChildFlags_.borders):
             for f in self.candidates(r.path, r.suffixes):
                 if imgui.selectable(f.name, str(f) == r.path)[0]:
                     r.path = str(f)
@@ -84,9 +88,9 @@ class FileDialog:
         target = Path(r.path).expanduser()
         if r.confirm:
             imgui.text_colored(imgui.ImVec4(1, 0.8, 0.3, 1),
-                               f"{target.name} exists. Replace it?")
-        label = "Replace" if r.confirm else "OK"
-        if imgui.button(label, imgui.ImVec2(120, 0)):
+                               _("{name} exists. Replace it?").format(name=target.name))
+        label = _("Replace") if r.confirm else _("OK")
+        if imgui.button(label, imgui.ImVec2(120 * scale, 0)):
             if r.saving and _exists(target) and not r.confirm:
                 r.confirm = True
             else:
@@ -98,7 +102,8 @@ class FileDialog:
                     self.request = None
                     imgui.close_current_popup()
         imgui.same_line()
-        if imgui.button("Cancel", imgui.ImVec2(120, 0)) or imgui.is_key_pressed(imgui.Key.escape):
+        if imgui.button(_("Cancel"), imgui.ImVec2(120 * scale, 0)) \
+                or imgui.is_key_pressed(imgui.Key.escape):
             self.request = None
             imgui.close_current_popup()
         imgui.end_popup()

@@ -17,17 +17,19 @@ import moderngl
 import numpy as np
 from imgui_bundle import imgui
 
-from pv112demo.explain import TERM_LABELS, Explanation, rows
+from pv112demo.explain import TERM_LABELS, Explanation, row_label, rows
 from pv112demo.gpu import overlays
 from pv112demo.gpu.probe import Prober, explain_pixels, follow
 from pv112demo.gpu.renderer import Renderer
 from pv112demo.gpu.views import RenderTarget, screen_camera, world_camera
+from pv112demo.i18n import _
 from pv112demo.meshes import MeshError
 from pv112demo.scene import TERMS, Scene
 from pv112demo.ui import keys
 from pv112demo.ui.layout import Rect
 from pv112demo.ui.plots import draw_curves
 from pv112demo.ui.state import AppState
+from pv112demo.ui.tooltips import tip
 
 #: A press and release closer than this (pixels) is a click (a probe), not a drag.
 CLICK_SLOP = 3.0
@@ -70,12 +72,14 @@ class ProbeSession:
                 (self.explanation,) = explain_pixels(renderer, self.prober, state.scene, lit,
                                                      [pixel])
                 state.probe = self.explanation.anchor if self.explanation.hit else None
-                state.message = "" if self.explanation.hit else "the background: no surface there"
+                state.message = "" if self.explanation.hit else \
+                    _("the background: no surface there")
             elif key != self._key and state.probe is not None:
                 self.explanation = follow(renderer, self.prober, state.scene, lit, state.probe)
                 if self.explanation is None:
                     state.probe = None
-                    state.message = "the probed point is not on this model any more: click again"
+                    state.message = _("the probed point is not on this model any more: click "
+                                      "again")
                 else:
                     state.probe = self.explanation.anchor
             else:
@@ -149,19 +153,23 @@ def draw_vectors(explanation: Explanation | None, scene: Scene, kind: str, rect:
     return overlay
 
 
-def probe_button(state: AppState, run: Callable[[str], None]) -> None:
-    """The screen view's toolbar: the probe mode's button, over the view's top-left corner."""
+def probe_button(state: AppState, run: Callable[[str], None], view: Rect) -> None:
+    """The screen view's toolbar: the probe mode's button, over the view's top-right corner."""
     on = state.probe_mode
+    label = _("probe ({key})").format(key=keys.label("probe", state.demo))
+    width = imgui.calc_text_size(label).x + 2 * imgui.get_style().frame_padding.x
+    imgui.set_cursor_screen_pos(imgui.ImVec2(view.x + view.w - width - 4, view.y + 4))
     if on:
         imgui.push_style_color(imgui.Col_.button, imgui.ImVec4(0.75, 0.3, 0.2, 1.0))
-    if imgui.small_button(f"probe ({keys.label('probe', state.demo)})"):
+    if imgui.small_button(label):
         run("probe")
     if on:
         imgui.pop_style_color()
     lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
     state.rects["button.probe"] = Rect(lo.x, lo.y, hi.x - lo.x, hi.y - lo.y)
-    imgui.set_item_tooltip("Probe mode: click a point of the screen view to see its lighting "
-                           "equation, term by term (drag still rotates)")
+    if imgui.is_item_hovered():  # over a 3D view: said in the description line, no tooltip
+        state.hint = _("Probe mode: click a point of the screen view to see its lighting "
+                       "equation, term by term (drag still rotates)")
 
 
 # --- the Explain window -----------------------------------------------------------------------
@@ -173,15 +181,15 @@ def term_switches(state: AppState, run: Callable[[str], None]) -> None:
     right = imgui.get_cursor_screen_pos().x + imgui.get_content_region_avail().x
     for k, term in enumerate(TERMS):
         key = keys.label(f"term_{term}", state.demo)
-        label = f"{key} {TERM_LABELS[term]}"
+        label = f"{key} {_(TERM_LABELS[term])}"
         width = imgui.calc_text_size(label).x + imgui.get_frame_height() * 1.5
         if k:
             imgui.same_line()
             if imgui.get_cursor_screen_pos().x + width > right:
                 imgui.new_line()  # wrap rather than run out of the window
-        changed, _ = imgui.checkbox(f"{label}##term_{term}", term in on)
-        imgui.set_item_tooltip(f"Draw the {TERM_LABELS[term]} term or leave it out (key {key}; "
-                               "[shading] terms in a scene file)")
+        changed, _on = imgui.checkbox(f"{label}##term_{term}", term in on)
+        tip(_("Draw the {term} term or leave it out (key {key}; [shading] terms in a scene "
+              "file)").format(term=_(TERM_LABELS[term]), key=key))
         if changed:
             run(f"term_{term}")
 
@@ -210,7 +218,7 @@ def draw_rows(explanation: Explanation, state: AppState) -> int:
         grey = not row.on
         if grey:
             imgui.push_style_color(imgui.Col_.text, GREY)
-        label = ("  " * row.level) + row.label
+        label = ("  " * row.level) + row_label(row)
         if row.label.startswith("GL_LIGHT") or row.label in ("equation", "Gouraud", "toon"):
             imgui.text_colored(GREY if grey else HEADING, label)
         else:
@@ -225,7 +233,8 @@ def draw_rows(explanation: Explanation, state: AppState) -> int:
             if row.label not in ("clamped", "drawn"):  # they say their value themselves
                 text = f"{_rgb_text(row.value)}   {text}"
         if grey:
-            text += f"   [off: key {keys.label('term_' + row.term, state.demo)}]"
+            text += "   " + _("[off: key {key}]").format(
+                key=keys.label("term_" + row.term, state.demo))
         imgui.text_wrapped(text)
         if grey:
             imgui.pop_style_color()
@@ -247,10 +256,11 @@ def draw_explain(state: AppState, session: ProbeSession, run: Callable[[str], No
     ex = session.explanation
     if imgui.begin_child("explain_text", text_size):
         if ex is None:
-            imgui.text_wrapped("Click a point of the screen view: its colour is explained here, "
-                               "term by term, with the numbers of the scene as it is now; "
-                               "the vectors N, L, E, H (or R) are drawn at the point. The point "
-                               "stays on the model while you drag sliders. i or Esc leaves.")
+            imgui.text_wrapped(_("Click a point of the screen view: its colour is explained "
+                                 "here, term by term, with the numbers of the scene as it is "
+                                 "now; the vectors N, L, E, H (or R) are drawn at the point. "
+                                 "The point stays on the model while you drag sliders. i or "
+                                 "Esc leaves."))
         else:
             state.rects["explain.rows"] = Rect(*imgui.get_cursor_screen_pos(), text_size.x,
                                                text_size.y)

@@ -13,6 +13,7 @@ import numpy as np
 from imgui_bundle import imgui
 
 from pv112demo.gpu.headless import save_png
+from pv112demo.i18n import N_, _
 from pv112demo.meshes import SUPPORTED_SUFFIXES, MeshError, check_picked_vertex, mesh_for_model
 from pv112demo.resources import MODELS_DIR
 from pv112demo.scene import Model, SceneError, load_scene, save_scene
@@ -20,7 +21,12 @@ from pv112demo.ui.dialog import FileDialog
 from pv112demo.ui.state import AppState
 from pv112demo.userfiles import UserFileError, display_path, stat_user_file
 
-SCREENSHOTS = (("screen view", "screen"), ("world view", "world"), ("whole window", "window"))
+SCREENSHOTS = ((N_("screen view"), "screen"), (N_("world view"), "world"),
+               (N_("whole window"), "window"))
+#: The dialogs' titles for a screenshot of each.
+SCREENSHOT_TITLES = {"screen": N_("Save a screenshot of the screen view"),
+                     "world": N_("Save a screenshot of the world view"),
+                     "window": N_("Save a screenshot of the whole window")}
 
 
 def next_free(folder: Path, stem: str, suffix: str) -> Path:
@@ -50,50 +56,50 @@ class FileActions:
 
     def ask_mesh(self) -> None:
         """The "open file..." dialog for a mesh."""
-        self.dialog.ask("Open a mesh file", MODELS_DIR if MODELS_DIR.is_dir() else Path.cwd(),
+        self.dialog.ask(_("Open a mesh file"), MODELS_DIR if MODELS_DIR.is_dir() else Path.cwd(),
                         SUPPORTED_SUFFIXES, self.open_mesh)
 
     def open_mesh(self, path: Path) -> str | None:
         """Use a mesh file as the model; returns an error message or None."""
         try:
-            resolved, _ = stat_user_file(path, "mesh file")
+            resolved, _size = stat_user_file(path, N_("mesh file"))
             model = Model(path=str(resolved), normals="auto")
             mesh_for_model(model)
         except (MeshError, UserFileError) as e:
             return str(e)
         self.state.scene.model = model
         self.state.changed()
-        self.state.message = f"model: {display_path(path)}"
+        self.state.message = _("model: {path}").format(path=display_path(path))
         return None
 
     def ask_save(self) -> None:
         """The "Save scene..." dialog."""
         st = self.state
         default = st.scene_path or next_free(Path.cwd(), "scene", ".toml")
-        self.dialog.ask("Save the scene", default, (".toml",), self.save, saving=True)
+        self.dialog.ask(_("Save the scene"), default, (".toml",), self.save, saving=True)
 
     def ask_load(self) -> None:
         """The "Load scene..." dialog."""
         st = self.state
         folder = st.scene_path.parent if st.scene_path else Path.cwd()
-        self.dialog.ask("Load a scene", folder, (".toml",), self.load)
+        self.dialog.ask(_("Load a scene"), folder, (".toml",), self.load)
 
-    def ask_screenshot(self, label: str, what: str) -> None:
+    def ask_screenshot(self, what: str) -> None:
         """The dialog for a screenshot of a view or of the whole window."""
-        self.dialog.ask(f"Save a screenshot of the {label}",
+        self.dialog.ask(_(SCREENSHOT_TITLES[what]),
                         next_free(Path.cwd(), f"pv112demo-{what}", ".png"), (".png",),
                         lambda p: self.screenshot(what, p), saving=True)
 
     def save(self, path: Path) -> str | None:
         """Save the scene (the dialog has already asked before replacing a file)."""
         if path.suffix.lower() != ".toml":
-            return "the file name must end in .toml"
+            return _("the file name must end in .toml")
         try:
             save_scene(self.state.scene, path, overwrite=True)
         except SceneError as e:
             return str(e)
         self.state.scene_path = path
-        self.state.message = f"saved {display_path(path)}"
+        self.state.message = _("saved {path}").format(path=display_path(path))
         return None
 
     def load(self, path: Path) -> str | None:
@@ -107,16 +113,16 @@ class FileActions:
         st = self.state
         st.scene, st.initial, st.scene_path = scene.copy(), scene.copy(), path
         st.light_index = 0
-        st.message = f"loaded {display_path(path)}"
+        st.message = _("loaded {path}").format(path=display_path(path))
         st.changed()
         return None
 
     def screenshot(self, what: str, path: Path) -> str | None:
         """Save a view (as rendered) or the whole window (after the next frame) as PNG."""
         if path.suffix.lower() != ".png":
-            return "the file name must end in .png"
+            return _("the file name must end in .png")
         if not path.parent.is_dir():
-            return f"no such folder: {display_path(path.parent)}"
+            return _("no such folder: {path}").format(path=display_path(path.parent))
         if what == "window":
             self.shoot_window(path)
             return None
@@ -129,19 +135,24 @@ class FileActions:
         except UserFileError as e:
             self.state.message = str(e)
             return str(e)
-        self.state.message = f"saved {display_path(written)}"
+        self.state.message = _("saved {path}").format(path=display_path(written))
         return None
 
     def buttons(self) -> None:
         """The File tab's buttons: save / load a scene, screenshots."""
-        if imgui.button("Save scene..."):
+        if imgui.button(_("Save scene...")):
             self.ask_save()
         imgui.same_line()
-        if imgui.button("Load scene..."):
+        if imgui.button(_("Load scene...")):
             self.ask_load()
-        imgui.separator_text("screenshot (PNG)")
-        for label, what in SCREENSHOTS:
-            if imgui.button(label):
-                self.ask_screenshot(label, what)
-            imgui.same_line()
-        imgui.new_line()
+        imgui.separator_text(_("screenshot (PNG)"))
+        right = imgui.get_cursor_screen_pos().x + imgui.get_content_region_avail().x
+        for n, (label, what) in enumerate(SCREENSHOTS):
+            text = _(label)
+            if n:
+                imgui.same_line()
+                if imgui.get_cursor_screen_pos().x + imgui.calc_text_size(text).x \
+                        + 2 * imgui.get_style().frame_padding.x > right:
+                    imgui.new_line()
+            if imgui.button(text):
+                self.ask_screenshot(what)

@@ -1,8 +1,10 @@
-"""The window's keyboard shortcuts: one table that dispatch, menus and the help text read.
+"""The window's keyboard shortcuts: one table that dispatch, menus and the key help read.
 
-A shortcut names a key (moderngl-window's ``Keys`` attribute) and an action (a method name
-that :class:`pv112demo.ui.app.TutorApp` provides in its action table); ``demo`` limits it to
-one tutor, where the tutors give the same key different meanings (``s``).
+A shortcut names a key (moderngl-window's ``Keys`` attribute), the modifiers held with it and an
+action (a name that :class:`pv112demo.ui.app.TutorApp` provides in its action table); ``demo``
+limits it to one tutor, where the tutors give the same key different meanings (``s``). A few
+actions answer a typed character instead of a key (``?``: its key differs between keyboard
+layouts, the character does not).
 """
 
 from __future__ import annotations
@@ -10,17 +12,23 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from pv112demo.i18n import N_, _
+
 
 @dataclass(frozen=True)
 class Shortcut:
     """One key and what it does.
 
     Attributes:
-        key: The ``Keys`` attribute name ("R", "ESCAPE", "F1").
-        label: How menus and the help print the key ("r", "Esc").
+        key: The ``Keys`` attribute name ("R", "ESCAPE", "F1"), or "" for a character.
+        label: How menus and the help print the key ("r", "Esc", "Ctrl Z").
         action: The action's name in the app's action table.
-        help: What it does, for the help text.
+        help: What it does, for the key help (English; translated where shown).
         demo: "material" or "position" when only that tutor has it, else None.
+        ctrl: Whether Ctrl is held with it (a key without Ctrl does not fire with Ctrl held).
+        shift: With ``ctrl``: whether Shift is held too (Ctrl Z undoes, Ctrl Shift Z redoes);
+            keys without Ctrl ignore Shift.
+        char: The typed character that runs it ("?"), for a shortcut with no key.
     """
 
     key: str
@@ -28,25 +36,50 @@ class Shortcut:
     action: str
     help: str
     demo: str | None = None
+    ctrl: bool = False
+    shift: bool = False
+    char: str = ""
 
 
 SHORTCUTS: tuple[Shortcut, ...] = (
-    Shortcut("R", "r", "reset", "reset to the start-up values"),
-    Shortcut("S", "s", "swap", "swap gluLookAt and glLightfv (the light's space)", "position"),
-    Shortcut("S", "s", "page_spot", "spotlight & attenuation page", "material"),
-    Shortcut("M", "m", "page_material", "material page", "material"),
-    Shortcut("L", "l", "page_lmodel", "light model page", "material"),
-    Shortcut("P", "p", "toggle_panel", "hide or show the panel"),
-    Shortcut("F", "f", "flat_smooth", "flat (face normals) or smooth (vertex normals)"),
-    Shortcut("N", "n", "cycle_normals", "draw no / face / vertex / both normals"),
-    Shortcut("W", "w", "cycle_weighting", "vertex normals: average, area or angle weighted"),
-    Shortcut("I", "i", "probe", "probe mode: click the screen view to explain a pixel"),
-    Shortcut("NUMBER_1", "1", "term_emission", "emission on/off"),
-    Shortcut("NUMBER_2", "2", "term_global_ambient", "global ambient on/off"),
-    Shortcut("NUMBER_3", "3", "term_ambient", "lights' ambient on/off"),
-    Shortcut("NUMBER_4", "4", "term_diffuse", "diffuse on/off"),
-    Shortcut("NUMBER_5", "5", "term_specular", "specular on/off"),
-    Shortcut("ESCAPE", "Esc", "escape", "leave probe mode, else quit"),
+    Shortcut("R", "r", "reset", N_("reset to the start-up values")),
+    Shortcut("S", "s", "swap", N_("swap gluLookAt and glLightfv (the light's space)"),
+             "position"),
+    Shortcut("S", "s", "page_spot", N_("spotlight & attenuation page"), "material"),
+    Shortcut("M", "m", "page_material", N_("material page"), "material"),
+    Shortcut("L", "l", "page_lmodel", N_("light model page"), "material"),
+    Shortcut("P", "p", "toggle_panel", N_("hide or show the panel")),
+    Shortcut("F", "f", "flat_smooth", N_("flat (face normals) or smooth (vertex normals)")),
+    Shortcut("N", "n", "cycle_normals", N_("draw no / face / vertex / both normals")),
+    Shortcut("W", "w", "cycle_weighting",
+             N_("vertex normals: average, area or angle weighted")),
+    Shortcut("I", "i", "probe", N_("probe mode: click the screen view to explain a pixel")),
+    Shortcut("V", "v", "frame_world", N_("frame the world view: the eye, the model, every "
+                                         "light")),
+    Shortcut("NUMBER_1", "1", "term_emission", N_("emission on/off")),
+    Shortcut("NUMBER_2", "2", "term_global_ambient", N_("global ambient on/off")),
+    Shortcut("NUMBER_3", "3", "term_ambient", N_("lights' ambient on/off")),
+    Shortcut("NUMBER_4", "4", "term_diffuse", N_("diffuse on/off")),
+    Shortcut("NUMBER_5", "5", "term_specular", N_("specular on/off")),
+    Shortcut("Z", "Ctrl Z", "undo", N_("undo the last change of the scene"), ctrl=True),
+    Shortcut("Z", "Ctrl Shift Z", "redo", N_("redo what was undone"), ctrl=True, shift=True),
+    Shortcut("Y", "Ctrl Y", "redo", N_("redo what was undone"), ctrl=True),
+    Shortcut("EQUAL", "Ctrl +", "zoom_in", N_("larger interface"), ctrl=True),
+    Shortcut("EQUAL", "Ctrl +", "zoom_in", N_("larger interface"), ctrl=True, shift=True),
+    # A Czech keyboard has "+" on the key of US "1" and "-" on that of US "/" (glfw names
+    # keys by their US places): Ctrl and either key zooms as a Czech user expects.
+    Shortcut("NUMBER_1", "Ctrl +", "zoom_in", N_("larger interface"), ctrl=True),
+    Shortcut("MINUS", "Ctrl -", "zoom_out", N_("smaller interface"), ctrl=True),
+    Shortcut("SLASH", "Ctrl -", "zoom_out", N_("smaller interface"), ctrl=True),
+    Shortcut("NUMBER_0", "Ctrl 0", "zoom_reset", N_("interface at its normal size"),
+             ctrl=True),
+    Shortcut("NUMPAD_0", "Ctrl 0", "zoom_reset", N_("interface at its normal size"),
+             ctrl=True),
+    Shortcut("F11", "F11", "fullscreen", N_("fullscreen on/off")),
+    Shortcut("F1", "F1", "key_help", N_("show or hide this key help")),
+    Shortcut("", "?", "key_help", N_("show or hide this key help"), char="?"),
+    Shortcut("ESCAPE", "Esc", "escape",
+             N_("close the key help, leave probe mode, else quit")),
 )
 
 
@@ -55,12 +88,29 @@ def shortcuts(demo: str) -> list[Shortcut]:
     return [s for s in SHORTCUTS if s.demo in (None, demo)]
 
 
-def find(key: Any, keys: Any, demo: str) -> Shortcut | None:
-    """The shortcut for a pressed key code (``keys`` is the window's ``Keys`` class)."""
+def find(key: Any, keys: Any, demo: str, ctrl: bool = False,
+         shift: bool = False) -> Shortcut | None:
+    """The shortcut for a pressed key code (``keys`` is the window's ``Keys`` class).
+
+    Args:
+        key: The key code pressed.
+        keys: The window's ``Keys`` namespace.
+        demo: The tutor shown.
+        ctrl: Whether Ctrl is held.
+        shift: Whether Shift is held.
+    """
     for s in shortcuts(demo):
-        if getattr(keys, s.key, None) == key:
-            return s
+        if not s.key or getattr(keys, s.key, None) != key or s.ctrl != ctrl:
+            continue
+        if s.ctrl and s.shift != shift:
+            continue
+        return s
     return None
+
+
+def find_char(char: str, demo: str) -> Shortcut | None:
+    """The shortcut for a typed character ("?"), if any."""
+    return next((s for s in shortcuts(demo) if s.char and s.char == char), None)
 
 
 def label(action: str, demo: str) -> str:
@@ -68,6 +118,19 @@ def label(action: str, demo: str) -> str:
     return next((s.label for s in shortcuts(demo) if s.action == action), "")
 
 
+def help_rows(demo: str) -> list[tuple[str, str]]:
+    """(keys, what they do) of every action of the tutor, translated, one row per action.
+
+    Keys that do the same (F1 and ?, Ctrl Shift Z and Ctrl Y) share a row.
+    """
+    rows: dict[str, tuple[list[str], str]] = {}
+    for s in shortcuts(demo):
+        labels, what = rows.setdefault(s.action, ([], _(s.help)))
+        if s.label not in labels:
+            labels.append(s.label)
+    return [(", ".join(labels), what) for labels, what in rows.values()]
+
+
 def help_text(demo: str) -> str:
     """Every key of the tutor, one clause each: "r reset to the start-up values, ..."."""
-    return "Keys: " + ", ".join(f"{s.label} {s.help}" for s in shortcuts(demo)) + "."
+    return _("Keys:") + " " + ", ".join(f"{k} {what}" for k, what in help_rows(demo)) + "."

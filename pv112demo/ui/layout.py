@@ -1,10 +1,19 @@
-"""Where each part of the window goes, as the tutors arrange them, following the window size.
+"""Where each part of the window goes: the views take the space, whatever the window's size.
 
-Light & Material: screen view top-left, world view bottom-left, command window to their right.
-Light Positioning: world view top-left, screen view top-right, command window below. The
-panel of sliders takes a column on the right (hidden with ``p``). The compare layout puts
-``count`` screen views ("view0", "view1", ...) in a row, the command window below them. In probe
-mode the Explain window ("explain") takes the command window's place.
+Both tutors put their two views side by side at the top (Light Positioning: world view left,
+screen view right, as the tutor; Light & Material: screen view left, world view right) and the
+command window below them, across; the panel of sliders takes a column on the right (hidden
+with ``p``). The views get at least :data:`VIEW_SHARE` of the window's area at every size and UI
+scale, so on a projector the pictures are what the room sees; the command window's text is
+sized to fill what is left (:mod:`pv112demo.ui.command_window`). The panel grows with the UI
+scale up to :data:`PANEL_SHARE` of the width and scrolls beyond that.
+
+In probe mode the Explain window ("explain") takes the column of the view beside the screen
+view, down to the bottom, and that view moves below the screen view: the screen view, where
+one clicks, stays where it was. The compare layout puts ``count`` screen views ("view0",
+"view1", ...) in a row, the command window below them.
+
+``bottom`` keeps a strip of that height free at the bottom of the window (a caption bar).
 """
 
 from __future__ import annotations
@@ -12,7 +21,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 GAP = 6.0
-PANEL_WIDTH = 360.0
+PANEL_WIDTH = 340.0
+#: The panel's largest share of the window's width (at a large UI scale).
+PANEL_SHARE = 0.3
+#: The views' smallest share of the window's area.
+VIEW_SHARE = 0.505
+#: Square views, unless that takes more than this share of the height (the command window
+#: keeps the rest) or VIEW_SHARE needs them taller.
+VIEW_HEIGHT_SHARE = 0.66
 
 
 @dataclass(frozen=True)
@@ -28,46 +44,74 @@ class Rect:
         """Whether the point is inside."""
         return self.x <= px < self.x + self.w and self.y <= py < self.y + self.h
 
+    def inside(self, other: Rect, slack: float = 0.5) -> bool:
+        """Whether this rectangle lies within ``other`` (``slack`` pixels of rounding)."""
+        return (self.x >= other.x - slack and self.y >= other.y - slack
+                and self.x + self.w <= other.x + other.w + slack
+                and self.y + self.h <= other.y + other.h + slack)
+
+    @property
+    def area(self) -> float:
+        """Width times height."""
+        return self.w * self.h
+
+
+def panel_width(width: float, scale: float = 1.0) -> float:
+    """The panel's width for a window ``width`` wide at a UI scale."""
+    return min(PANEL_WIDTH * scale, PANEL_SHARE * width)
+
+
+def _frame(width: float, height: float, scale: float, panel: bool,
+           bottom: float) -> tuple[dict[str, Rect], float, float, float]:
+    """The panel's rectangle (if shown), the gap, the width and height left for the rest."""
+    g = GAP * min(scale, 2.0)
+    pw = panel_width(width, scale) if panel else 0.0
+    rects: dict[str, Rect] = {}
+    usable_h = max(1.0, height - bottom)
+    if panel:
+        rects["panel"] = Rect(width - pw, 0.0, pw, usable_h)
+    left_w = max(1.0, width - pw - (g if panel else 0.0))
+    return rects, g, left_w, usable_h
+
+
+def _views_height(count: int, view_w: float, width: float, height: float, usable_h: float,
+                  g: float, square: float) -> float:
+    """Views ``view_w`` wide: ``square`` times as tall, or taller to reach VIEW_SHARE."""
+    needed = VIEW_SHARE * width * height / max(count * view_w, 1.0)
+    top = max(1.0, usable_h - 3 * g - 1.0)
+    ideal = min(view_w * square, usable_h * VIEW_HEIGHT_SHARE)
+    return max(1.0, min(max(ideal, needed), top))
+
 
 def layout(demo: str, width: float, height: float, scale: float = 1.0,
-           panel: bool = True, explain: bool = False) -> dict[str, Rect]:
+           panel: bool = True, explain: bool = False, bottom: float = 0.0) -> dict[str, Rect]:
     """The rectangles of "screen", "world", "commands" (or "explain") and (if shown) "panel"."""
-    g = GAP * scale
-    pw = min(PANEL_WIDTH * scale, width * 0.45) if panel else 0.0
-    left_w = max(1.0, width - pw - (g if panel else 0.0))
-    rects: dict[str, Rect] = {}
-    if panel:
-        rects["panel"] = Rect(width - pw, 0.0, pw, height)
-    if demo == "position":
-        view_w = (left_w - 3 * g) / 2
-        view_h = min(view_w, (height - 3 * g) * 0.55)
-        rects["world"] = Rect(g, g, view_w, view_h)
-        rects["screen"] = Rect(2 * g + view_w, g, view_w, view_h)
-        rects["commands"] = Rect(g, 2 * g + view_h, left_w - 2 * g, height - view_h - 3 * g)
-    else:
-        view_h = (height - 3 * g) / 2
-        view_w = min(view_h * 1.05, (left_w - 3 * g) * 0.45)
-        rects["screen"] = Rect(g, g, view_w, view_h)
-        rects["world"] = Rect(g, 2 * g + view_h, view_w, view_h)
-        rects["commands"] = Rect(2 * g + view_w, g, left_w - view_w - 3 * g, height - 2 * g)
+    rects, g, left_w, usable_h = _frame(width, height, scale, panel, bottom)
+    view_w = max(1.0, (left_w - 3 * g) / 2)
+    view_h = _views_height(2, view_w, width, height, usable_h, g, 1.0)
+    first, second = ("world", "screen") if demo == "position" else ("screen", "world")
+    rects[first] = Rect(g, g, view_w, view_h)
+    rects[second] = Rect(2 * g + view_w, g, view_w, view_h)
+    below = max(1.0, usable_h - view_h - 3 * g)
+    rects["commands"] = Rect(g, 2 * g + view_h, left_w - 2 * g, below)
     if explain:
-        rects["explain"] = rects.pop("commands")
+        # The screen view stays put (one clicks in it); the other view goes below it and the
+        # Explain window takes that view's column, down to the bottom.
+        screen, world = rects["screen"], rects["world"]
+        del rects["commands"]
+        rects["explain"] = Rect(world.x, g, world.w, usable_h - 2 * g)
+        rects["world"] = Rect(screen.x, screen.y + screen.h + g, screen.w, below)
     return rects
 
 
 def compare_layout(count: int, width: float, height: float, scale: float = 1.0,
-                   panel: bool = True) -> dict[str, Rect]:
+                   panel: bool = True, bottom: float = 0.0) -> dict[str, Rect]:
     """The rectangles of "view0".."view{count-1}", "commands" and (if shown) "panel"."""
-    g = GAP * scale
-    pw = min(PANEL_WIDTH * scale, width * 0.45) if panel else 0.0
-    left_w = max(1.0, width - pw - (g if panel else 0.0))
-    rects: dict[str, Rect] = {}
-    if panel:
-        rects["panel"] = Rect(width - pw, 0.0, pw, height)
+    rects, g, left_w, usable_h = _frame(width, height, scale, panel, bottom)
     view_w = max(1.0, (left_w - (count + 1) * g) / count)
-    # Square-ish panels, but the command window keeps at least a quarter of the height.
-    view_h = max(1.0, min(view_w * 1.1, (height - 3 * g) * 0.75))
+    view_h = _views_height(count, view_w, width, height, usable_h, g, 1.1)
     for k in range(count):
         rects[f"view{k}"] = Rect(g + k * (view_w + g), g, view_w, view_h)
-    rects["commands"] = Rect(g, 2 * g + view_h, left_w - 2 * g, max(1.0, height - view_h - 3 * g))
+    rects["commands"] = Rect(g, 2 * g + view_h, left_w - 2 * g,
+                             max(1.0, usable_h - view_h - 3 * g))
     return rects

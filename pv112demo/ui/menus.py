@@ -8,9 +8,21 @@ from collections.abc import Callable
 from imgui_bundle import imgui
 
 from pv112demo.compare import PRESETS, parse_compare
+from pv112demo.i18n import N_, _
 from pv112demo.meshes import WEIGHTING_VERTEX
 from pv112demo.scene import SHAPES, Model
 from pv112demo.ui.state import AppState
+
+#: The built-in shapes as the menus call them (the files' words are the keys).
+SHAPE_LABELS = {"torus": N_("torus"), "sphere": N_("sphere"), "icosphere": N_("icosphere"),
+                "cube": N_("cube"), "plane": N_("plane"), "cylinder": N_("cylinder"),
+                "cone": N_("cone"), "teapot": N_("teapot"), "soccer": N_("soccer ball"),
+                "prism": N_("prism")}
+
+
+def shape_label(shape: str) -> str:
+    """A built-in shape's name, translated."""
+    return _(SHAPE_LABELS.get(shape, shape))
 
 
 def _menu_item(label: str, selected: bool) -> bool:
@@ -30,10 +42,10 @@ def models_menu_items(state: AppState, open_mesh: Callable[[], None],
     item = _selectable if widget is imgui.selectable else _menu_item
     model = state.scene.model
     for shape in SHAPES:
-        if item(shape, model.path is None and model.shape == shape):
+        if item(f"{shape_label(shape)}##{shape}", model.path is None and model.shape == shape):
             state.scene.model = shape_model(model, shape)
             state.changed()
-    if item("open file...", False):
+    if item(_("open file..."), False):
         open_mesh()
 
 
@@ -54,7 +66,7 @@ def compare_menu_items(state: AppState) -> None:
     """The lecture's comparisons (compare.PRESETS), and stopping the one shown."""
     for label, text in PRESETS.items():
         current = state.compare is not None and state.compare == parse_compare(text)
-        if imgui.menu_item(label, "", current)[0]:
+        if imgui.menu_item(_(label), "", current)[0]:
             state.start_compare(text)
-    if state.compare is not None and imgui.menu_item("stop comparing", "", False)[0]:
+    if state.compare is not None and imgui.menu_item(_("stop comparing"), "", False)[0]:
         state.set_compare(None)

@@ -1,10 +1,13 @@
-"""The panel of sliders and colour editors, grouped as the tutor's pages, plus what we add.
+"""The panel of sliders and colour editors, in pages: the tutor's (light, spot, material), ours.
 
 Plain functions that take the state. Each widget names its value by field path
 (:mod:`pv112demo.fields`): its range, step and tooltip come from the scene field, and a change
 is written back by path (the imgui_bundle idiom ``changed, v = imgui.slider_float(...)``). A
 change that would make the scene invalid (say, the eye moved onto the center) is refused and
 said in the status line; nothing else here checks ranges, the widgets' ranges do.
+
+The pages are chosen with a row of buttons that wraps onto as many lines as it needs, so every
+page's full name shows at every UI scale and window size (ImGui's tab bar shortens them).
 """
 
 from __future__ import annotations
@@ -16,9 +19,10 @@ from typing import Any
 
 from imgui_bundle import imgui
 
-from pv112demo import fields
+from pv112demo import fields, i18n
 from pv112demo.compare import COMPONENTS, PRESETS, parse_compare
 from pv112demo.gpu.normal_overlay import FACE_COLOR, RIGHT_FAINT, VERTEX_COLOR, WEIGHTING_COLORS
+from pv112demo.i18n import N_, _
 from pv112demo.materials import presets
 from pv112demo.meshes import MeshError, mesh_for_model
 from pv112demo.scene import (
@@ -35,29 +39,44 @@ from pv112demo.scene import (
     validate_scene,
 )
 from pv112demo.ui import keys
-from pv112demo.ui.commands import PAGE_TITLES
+from pv112demo.ui.commands import exact_value
 from pv112demo.ui.explain_panel import term_switches
 from pv112demo.ui.files import FileActions
 from pv112demo.ui.layout import Rect
-from pv112demo.ui.menus import models_menu_items, shape_model
-from pv112demo.ui.state import UI_SCALE_RANGE, AppState
+from pv112demo.ui.menus import models_menu_items, shape_label, shape_model
+from pv112demo.ui.state import UI_SCALE_RANGE, WEIGHTING_NAMES, AppState
+from pv112demo.ui.tooltips import tip
+
+#: What the combos show for each scene value (the files keep the values themselves).
+OPTION_LABELS: dict[str, dict[str, str]] = {
+    "shading.mode": {"gouraud": N_("Gouraud: per vertex (as fixed-function GL)"),
+                     "phong": N_("Phong: per fragment"), "flat": N_("flat: face normals"),
+                     "toon": N_("toon: four bands")},
+    "shading.specular": {"blinn": N_("Blinn-Phong: (N.H)^Se, as GL"),
+                         "phong": N_("Phong: (R.Eye)^Se, as the slide")},
+    "model.normals": {"auto": N_("automatic"), "analytic": N_("analytic (exact)"),
+                      "average": N_("average (the lecture)"), "area": N_("area-weighted"),
+                      "angle": N_("angle-weighted"), "file": N_("the file's own")},
+    "model.normal_matrix": {"inverse_transpose": N_("(M^-1)^T: right"),
+                            "model": N_("M itself: wrong"), "none": N_("none: model space")},
+    "model.show_normals": {"none": N_("none"), "face": N_("face normals"),
+                           "vertex": N_("vertex normals"), "both": N_("both")},
+}
 
 
-def tip(text: str) -> None:
-    """A tooltip for the last item."""
-    imgui.set_item_tooltip(text)
-
-
-def remember(state: AppState, key: str, frame_only: bool = False) -> None:
+def remember(state: AppState, key: str, label: str | None = None) -> None:
     """Note where the last item was drawn (``state.rects``).
 
     Args:
         state: The state to write to.
         key: The name the rectangle is kept under.
-        frame_only: The widget's frame without its label (a slider's track).
+        label: The item's label, if only its frame (a slider's track) is wanted.
     """
     lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
-    width = imgui.calc_item_width() if frame_only else hi.x - lo.x
+    width = hi.x - lo.x
+    shown = (label or "").split("##")[0]
+    if shown:
+        width -= imgui.calc_text_size(shown).x + imgui.get_style().item_inner_spacing.x
     state.rects[key] = Rect(lo.x, lo.y, width, hi.y - lo.y)
 
 
@@ -70,14 +89,49 @@ def _floats(value: Sequence[Any]) -> list[float]:
     return [float(x) for x in value]
 
 
+def _exact(values: Sequence[float]) -> str:
+    return "(" + ", ".join(exact_value(float(v)) for v in values) + ")"
+
+
+#: A widget takes this share of the panel's width; its label the rest.
+WIDGET_SHARE = 0.6
+
+
+def fit(label: str) -> str:
+    """Size the next widget so that its label shows in full (returns the label to use).
+
+    A label too long for the line goes above the widget instead.
+    """
+    shown = label.split("##")[0]
+    avail = imgui.get_content_region_avail().x
+    if not shown:
+        imgui.set_next_item_width(avail)
+        return label
+    room = avail - imgui.calc_text_size(shown).x - imgui.get_style().item_inner_spacing.x
+    if room >= WIDGET_SHARE * avail:
+        imgui.set_next_item_width(WIDGET_SHARE * avail)
+        return label
+    if room >= 0.45 * avail:
+        imgui.set_next_item_width(room)
+        return label
+    imgui.text(shown)
+    imgui.set_next_item_width(avail)
+    return f"##{label}"
+
+
+def doc(path: str) -> str:
+    """A field's description, translated (the tooltips)."""
+    return _(fields.info(path).doc)
+
+
 def slider(state: AppState, path: str, label: str, note: str = "",
-           value: float | None = None) -> bool:
+           value: float | None = None, format: str | None = None) -> bool:
     """A slider over the field's slider range; ``value`` shown instead of the field's own."""
     fi = fields.info(path)
     s = fi.slider
     shown = float(fields.get(state.scene, path)) if value is None else value
-    changed, v = imgui.slider_float(label, shown, s.low, s.high, s.format)
-    tip(fi.doc + note)
+    changed, v = imgui.slider_float(fit(label), shown, s.low, s.high, format or _(s.format))
+    tip(_(fi.doc) + note + "\n" + _("exact value: {exact}").format(exact=exact_value(shown)))
     if changed:
         fields.assign(state.scene, path, float(v))
     return changed
@@ -88,19 +142,48 @@ def drag3(state: AppState, path: str, label: str, note: str = "") -> bool:
     fi = fields.info(f"{path}[0]")
     s = fi.slider
     value = fields.get(state.scene, path)
-    changed, v = imgui.drag_float3(label, _floats(value[:3]), s.step, s.low, s.high, s.format)
-    tip(fi.doc + note)
+    changed, v = imgui.drag_float3(fit(label), _floats(value[:3]), s.step, s.low, s.high,
+                                   s.format)
+    relative(state)
+    tip(_(fi.doc) + note + "\n" + _("exact values: {exact}").format(exact=_exact(value[:3])))
     if changed:
         fields.assign(state.scene, path, (*_floats(v), *value[3:]))
     return changed
 
 
+def relative(state: AppState) -> None:
+    """The last item is a drag: while it is held, mouse motion is relative (no screen edge)."""
+    if imgui.is_item_active():
+        state.relative_drag = True
+
+
+#: The colour editors count 0..1 as every other number does, and open a picker that does too
+#: (ImGui's own counts 0..255 in its tooltip and its hex field).
+COLOR_FLAGS = (imgui.ColorEditFlags_.float | imgui.ColorEditFlags_.display_rgb
+               | imgui.ColorEditFlags_.input_rgb | imgui.ColorEditFlags_.no_options)
+
+
 def color(state: AppState, path: str, label: str) -> bool:
-    """An RGB or RGBA editor."""
-    value = fields.get(state.scene, path)
+    """An RGB or RGBA editor in 0..1: a swatch that opens a picker, and the numbers."""
+    value = _floats(fields.get(state.scene, path))
+    rgba = imgui.ImVec4(*value[:3], value[3] if len(value) == 4 else 1.0)
+    picker = f"picker##{path}"
+    if imgui.color_button(f"##swatch{path}", rgba, COLOR_FLAGS | imgui.ColorEditFlags_.no_tooltip):
+        imgui.open_popup(picker)
+    tip(_("click: a colour picker (0..1)"))
+    imgui.same_line(0, imgui.get_style().item_inner_spacing.x)
     edit = imgui.color_edit4 if len(value) == 4 else imgui.color_edit3
-    changed, v = edit(label, _floats(value), imgui.ColorEditFlags_.float)
-    tip(fields.info(path).doc)
+    changed, v = edit(fit(label), value, COLOR_FLAGS | imgui.ColorEditFlags_.no_small_preview
+                      | imgui.ColorEditFlags_.no_picker)
+    relative(state)
+    tip(doc(path) + "\n" + _("exact values: {exact}").format(exact=_exact(value)))
+    if imgui.begin_popup(picker):
+        pick = imgui.color_picker4 if len(value) == 4 else imgui.color_picker3
+        flags = COLOR_FLAGS | imgui.ColorEditFlags_.alpha_bar if len(value) == 4 else COLOR_FLAGS
+        picked, p = pick(label, value, flags)
+        if picked:
+            changed, v = True, p
+        imgui.end_popup()
     if changed:
         fields.assign(state.scene, path, tuple(_floats(v)))
     return changed
@@ -109,21 +192,38 @@ def color(state: AppState, path: str, label: str) -> bool:
 def checkbox(state: AppState, path: str, label: str) -> bool:
     """A flag."""
     changed, on = imgui.checkbox(label, bool(fields.get(state.scene, path)))
-    tip(fields.info(path).doc)
+    tip(doc(path))
     if changed:
         fields.assign(state.scene, path, on)
     return changed
 
 
 def combo(state: AppState, path: str, label: str, options: Sequence[str]) -> bool:
-    """One of a few strings."""
+    """One of a few strings, shown by their labels (OPTION_LABELS)."""
     current = fields.get(state.scene, path)
-    changed, k = imgui.combo(label, options.index(current) if current in options else 0,
-                             list(options))
-    tip(fields.info(path).doc)
+    names = OPTION_LABELS.get(path, {})
+    shown = [_(names[o]) if o in names else o for o in options]
+    changed, k = imgui.combo(fit(label), options.index(current) if current in options else 0,
+                             shown)
+    tip(doc(path))
     if changed:
         fields.assign(state.scene, path, options[k])
     return changed
+
+
+def same_line_if_fits(label: str) -> None:
+    """Put the next button on this line if its label fits there, else on the next one."""
+    imgui.same_line()
+    width = imgui.calc_text_size(label.split("##")[0]).x + 2 * imgui.get_style().frame_padding.x
+    if width > imgui.get_content_region_avail().x:
+        imgui.new_line()
+
+
+def warning(text: str) -> None:
+    """A line in the panel's warning colour."""
+    imgui.push_style_color(imgui.Col_.text, imgui.ImVec4(0.95, 0.8, 0.4, 1.0))
+    imgui.text_wrapped(text)
+    imgui.pop_style_color()
 
 
 # --- pages ----------------------------------------------------------------------------------
@@ -133,92 +233,116 @@ def light_selector(state: AppState) -> int | None:
     """Which light is edited; add and remove lights."""
     scene = state.scene
     i = state.current_light()
-    names = [f"GL_LIGHT{k}" + ("" if light.enabled else " (off)")
+    names = [f"GL_LIGHT{k}" + ("" if light.enabled else " " + _("(off)"))
              for k, light in enumerate(scene.lights)]
     if names:
-        imgui.set_next_item_width(150 * state.ui_scale)
+        imgui.set_next_item_width(imgui.calc_text_size("GL_LIGHT0 " + _("(off)")).x
+                                  + imgui.get_frame_height() * 1.5)
         changed, new = imgui.combo("##light", i, names)
-        tip("The light the panel and the command window edit")
+        tip(_("The light the panel and the command window edit"))
         if changed:
             state.light_index = new
             i = new
-        imgui.same_line()
-    if imgui.button("Add light"):
+        same_line_if_fits(_("Add light"))
+    if imgui.button(_("Add light")):
         state.add_light()
         i = state.current_light()
-    tip("Add GL_LIGHT1..7 (up to 8 lights)")
+    tip(_("Add GL_LIGHT1..7 (up to 8 lights)"))
     if names:
-        imgui.same_line()
-        if imgui.button("Remove"):
+        same_line_if_fits(_("Remove"))
+        if imgui.button(_("Remove")):
             state.remove_light(i)
             i = state.current_light()
-        tip("Remove this light (the ones after it move down)")
+        tip(_("Remove this light (the ones after it move down)"))
     return i
 
 
 def light_page(state: AppState) -> None:
-    """glLight: position and w, space, colours, on/off."""
+    """glLight: position and w, space, colours, on/off; then glLightModel."""
     i = light_selector(state)
     if i is None:
-        imgui.text_wrapped("No lights: only emission and the global ambient light the model.")
-        return
-    light = f"lights[{i}]"
-    checkbox(state, f"{light}.enabled", "enabled")
-    imgui.same_line()
-    eye = state.scene.lights[i].space == "eye"
-    changed, eye = imgui.checkbox("eye space (before gluLookAt)", eye)
-    tip(fields.info(f"{light}.space").doc)
-    if changed:
-        fields.assign(state.scene, f"{light}.space", "eye" if eye else "world")
-    drag3(state, f"{light}.position", "position xyz",
-          " (drag; ctrl+click to type). With w = 0, x y z are a direction")
-    w = state.scene.lights[i].position[3]
-    changed, positional = imgui.checkbox("positional (w = 1)", w != 0.0)
-    tip("The tutors' 0/1 toggle: w = 0 a directional light (the sun), w = 1 a point light")
-    if changed:
-        fields.assign(state.scene, f"{light}.position[3]", 1.0 if positional else 0.0)
-    imgui.same_line()
-    imgui.set_next_item_width(-1)
-    slider(state, f"{light}.position[3]", "##w",
-           "\nw as a continuous value: the light moves out along its ray as w -> 0 (P.xyz / w)."
-           "\nAt w = 0 exactly it is directional: distance attenuation stops, so with Kl or "
-           "Kq > 0\nthe picture jumps (GL's definition is discontinuous there)")
-    for name, label in (("ambient", "light Ka"), ("diffuse", "light Kd"),
-                        ("specular", "light Ks")):
-        color(state, f"{light}.{name}", label)
+        imgui.text_wrapped(_("No lights: only emission and the global ambient light the model."))
+    else:
+        light = f"lights[{i}]"
+        checkbox(state, f"{light}.enabled", _("enabled"))
+        imgui.same_line()
+        eye = state.scene.lights[i].space == "eye"
+        changed, eye = imgui.checkbox(_("eye space (before gluLookAt)"), eye)
+        tip(doc(f"{light}.space"))
+        if changed:
+            fields.assign(state.scene, f"{light}.space", "eye" if eye else "world")
+        drag3(state, f"{light}.position", _("position xyz"),
+              " " + _("(drag; ctrl+click to type). With w = 0, x y z are a direction"))
+        w = state.scene.lights[i].position[3]
+        changed, positional = imgui.checkbox(_("positional (w = 1)"), w != 0.0)
+        tip(_("The tutors' 0/1 toggle: w = 0 a directional light (the sun), w = 1 a point "
+              "light"))
+        if changed:
+            fields.assign(state.scene, f"{light}.position[3]", 1.0 if positional else 0.0)
+        imgui.same_line()
+        slider(state, f"{light}.position[3]", "##w", "\n" + _(
+            "w as a continuous value: the light moves out along its ray as w -> 0 (P.xyz / w)."
+            "\nAt w = 0 exactly it is directional: distance attenuation stops, so with Kl or "
+            "Kq > 0\nthe picture jumps (GL's definition is discontinuous there)"))
+        for name, label in (("ambient", _("light Ka")), ("diffuse", _("light Kd")),
+                            ("specular", _("light Ks"))):
+            color(state, f"{light}.{name}", label)
+    imgui.separator_text(_("light model (glLightModel)"))
+    lmodel_section(state)
+
+
+def lmodel_section(state: AppState) -> None:
+    """glLightModel: the global ambient light, local viewer, two-sided lighting."""
+    color(state, "light_model.ambient", _("global ambient"))
+    checkbox(state, "light_model.local_viewer", "GL_LIGHT_MODEL_LOCAL_VIEWER")
+    checkbox(state, "light_model.two_side", "GL_LIGHT_MODEL_TWO_SIDE")
 
 
 def material_page(state: AppState) -> None:
-    """glMaterial, front and back edited separately; the presets."""
-    imgui.text("Edit:")
+    """glMaterial, front and back edited separately; the presets with their exact values."""
+    imgui.text(_("Edit:"))
     imgui.same_line()
     side = state.material_side
-    if imgui.radio_button("front (GL_FRONT)", side == "material"):
+    if imgui.radio_button(_("front (GL_FRONT)"), side == "material"):
         side = "material"
     imgui.same_line()
-    if imgui.radio_button("back (GL_BACK)", side == "back_material"):
+    if imgui.radio_button(_("back (GL_BACK)"), side == "back_material"):
         side = "back_material"
-    tip("The back material shows only with two-sided lighting (light model page)")
+    tip(_("The back material shows only with two-sided lighting (Light page)"))
     state.material_side = side
     m: Material = getattr(state.scene, side)
     current = m.matching_preset()
-    preview = current.replace("_", " ") if current else "(custom)"
-    if imgui.begin_combo("preset", preview, imgui.ComboFlags_.height_large):
+    preview = presets()[current].label if current else _("(custom)")
+    if imgui.begin_combo(fit(_("preset")), preview, imgui.ComboFlags_.height_large):
         for name, p in presets().items():
-            selected, _ = imgui.selectable(f"{p.label}##{name}", name == current)
+            selected, _sel = imgui.selectable(f"{p.label}##{name}", name == current)
             if selected:
                 setattr(state.scene, side, Material.from_preset(name))
-            if imgui.is_item_hovered():
-                imgui.set_tooltip(f"{p.label}: Ka {p.ambient[:3]}, Kd {p.diffuse[:3]}, "
-                                  f"Ks {p.specular[:3]}, Se {p.shininess:g} ({p.source})")
+            tip(preset_text(name))
         imgui.end_combo()
-    tip("The lecture's material table: sets Ka, Kd, Ks, Se and zeroes Ke, as the tutor")
+    tip(_("The lecture's material table: sets Ka, Kd, Ks, Se and zeroes Ke, as the tutor"))
+    if current:
+        imgui.text_disabled(preset_text(current))
     for name, label in (("ambient", "Ka"), ("diffuse", "Kd"), ("specular", "Ks"),
                         ("emission", "Ke")):
         color(state, f"{side}.{name}", label)
-    slider(state, f"{side}.shininess", "Se (shininess)",
-           "; 0 gives pow(0, 0) = 1: specular everywhere lit")
-    remember(state, "panel.shininess", frame_only=True)
+    label = _("Se (shininess)")
+    slider(state, f"{side}.shininess", label,
+           "; " + _("0 gives pow(0, 0) = 1: specular everywhere lit"))
+    remember(state, "panel.shininess", label)
+    alpha = m.diffuse[3]
+    if alpha < 1.0:
+        warning(_("Kd alpha {alpha}: no visible effect. The lit colour's alpha is Kd's, but GL "
+                  "draws it without blending (glEnable(GL_BLEND) is not called), as the tutor "
+                  "does.").format(alpha=exact_value(alpha)))
+
+
+def preset_text(name: str) -> str:
+    """A preset's exact values (its tooltip, and the line under the chosen one)."""
+    p = presets()[name]
+    return _("{name}: Ka {ka}, Kd {kd}, Ks {ks}, Se {se}").format(
+        name=p.label, ka=_exact(p.ambient), kd=_exact(p.diffuse), ks=_exact(p.specular),
+        se=exact_value(p.shininess))
 
 
 def spot_page(state: AppState) -> None:
@@ -227,93 +351,98 @@ def spot_page(state: AppState) -> None:
     if i is None:
         return
     light = f"lights[{i}]"
-    drag3(state, f"{light}.spot_direction", "spot direction",
-          " (transforms with the light's space)")
-    slider(state, f"{light}.spot_exponent", "spot exponent")
+    drag3(state, f"{light}.spot_direction", _("spot direction"),
+          " " + _("(transforms with the light's space)"))
+    slider(state, f"{light}.spot_exponent", _("spot exponent"))
     is_spot = state.scene.lights[i].is_spot
-    changed, is_spot = imgui.checkbox("spot", is_spot)
-    tip("A cone (cutoff 0..90) or not a spot (cutoff 180)")
+    changed, is_spot = imgui.checkbox(_("spot"), is_spot)
+    tip(_("A cone (cutoff 0..90) or not a spot (cutoff 180)"))
     if changed:
         fields.assign(state.scene, f"{light}.spot_cutoff", 45.0 if is_spot else 180.0)
     imgui.same_line()
-    imgui.begin_disabled(not is_spot)
-    imgui.set_next_item_width(-1)
-    cutoff = fields.info(f"{light}.spot_cutoff").slider
     if is_spot:
         slider(state, f"{light}.spot_cutoff", "##cutoff")
-    else:  # 180, shown at the top of the slider, not editable
-        slider(state, f"{light}.spot_cutoff", "##cutoff", value=cutoff.high)
-    imgui.end_disabled()
-    imgui.separator_text("attenuation 1 / (Kc + Kl d + Kq d^2)")
-    for n, label in enumerate(("Kc constant", "Kl linear", "Kq quadratic")):
+    else:  # 180, as the command window says: shown, not editable (the checkbox makes a cone)
+        imgui.begin_disabled(True)
+        slider(state, f"{light}.spot_cutoff", "##cutoff", value=180.0,
+               format=_("cutoff 180: not a spot"))
+        imgui.end_disabled()
+    remember(state, "panel.cutoff")
+    imgui.separator_text(_("attenuation 1 / (Kc + Kl d + Kq d^2)"))
+    for n, label in enumerate((_("Kc constant"), _("Kl linear"), _("Kq quadratic"))):
         slider(state, f"{light}.attenuation[{n}]", label,
-               " (positional lights only; ctrl+click to type a value)")
+               " " + _("(positional lights only; ctrl+click to type a value)"))
     if state.scene.lights[i].is_directional:
-        imgui.text_colored(imgui.ImVec4(0.8, 0.8, 0.5, 1), "w = 0: attenuation does not apply")
+        warning(_("w = 0: attenuation does not apply"))
 
 
-def lmodel_page(state: AppState) -> None:
-    """The light model page: glLightModel."""
-    color(state, "light_model.ambient", "global ambient")
-    checkbox(state, "light_model.local_viewer", "GL_LIGHT_MODEL_LOCAL_VIEWER")
-    checkbox(state, "light_model.two_side", "GL_LIGHT_MODEL_TWO_SIDE")
-
-
-def shading_page(state: AppState, open_mesh: Callable[[], None], info: str,
-                 run: Callable[[str], None]) -> None:
-    """Shading and specular model, the terms drawn, the model and its normals, the world view."""
+def shading_page(state: AppState, info: str, run: Callable[[str], None]) -> None:
+    """Shading and specular model, the terms drawn, the background and toon bands."""
     scene = state.scene
-    combo(state, "shading.mode", "shading", SHADING_MODES)
-    combo(state, "shading.specular", "specular", SPECULAR_MODELS)
-    imgui.separator_text("terms of the equation (keys 1..5)")
+    combo(state, "shading.mode", _("shading"), SHADING_MODES)
+    combo(state, "shading.specular", _("specular"), SPECULAR_MODELS)
+    imgui.separator_text(_("terms of the equation (keys 1..5)"))
     term_switches(state, run)
     if state.layout == "compare" and state.compare is COMPONENTS:
-        if imgui.button("back to the tutor's views"):
+        if imgui.button(_("back to the tutor's views")):
             state.set_compare(None)
-    elif imgui.button("components: ambient, diffuse, specular, sum"):
+    elif imgui.button(_("components: ambient, diffuse, specular, sum")):
         state.set_compare(COMPONENTS)
-    tip("Slide 6: four live screen views, each term alone and their sum")
+    tip(_("Slide 6: four live screen views, each term alone and their sum"))
     imgui.separator()
-    color(state, "shading.background", "background")
+    color(state, "shading.background", _("background"))
     if scene.shading.mode == "toon":
         th = fields.info("shading.toon_thresholds")
         s = th.slider
-        changed, v = imgui.slider_float3("toon thresholds", _floats(scene.shading.toon_thresholds),
-                                         s.low, s.high, s.format)
-        tip(th.doc)
+        changed, v = imgui.slider_float3(fit(_("toon thresholds")),
+                                         _floats(scene.shading.toon_thresholds), s.low, s.high,
+                                         s.format)
+        tip(_(th.doc))
         if changed:
             fields.assign(scene, "shading.toon_thresholds",
                           tuple(sorted(_floats(v), reverse=True)))
         for n in range(4):
-            color(state, f"shading.toon_colors[{n}]", f"band {n}")
+            color(state, f"shading.toon_colors[{n}]", _("band {n}").format(n=n))
+    imgui.separator()
+    imgui.text_wrapped(info)
 
-    imgui.separator_text("model")
+
+def model_page(state: AppState, open_mesh: Callable[[], None],
+               run: Callable[[str], None]) -> None:
+    """The model: its shape or file, tessellation, normals; its transform; the normals lab."""
+    scene = state.scene
     model = scene.model
-    label = Path(model.path).name if model.path else model.shape
-    if imgui.begin_combo("model", label):
+    label = Path(model.path).name if model.path else shape_label(model.shape)
+    if imgui.begin_combo(fit(_("model")), label):
         models_menu_items(state, open_mesh, imgui.selectable)
         imgui.end_combo()
-    tip("A built-in shape, or a mesh file (OBJ, STL, PLY, OFF, GLB)")
+    tip(_("A built-in shape, or a mesh file (OBJ, STL, PLY, OFF, GLB)"))
     model = scene.model
     if model.path is None:
         info_shape = SHAPES[model.shape]
         tess = list(model.tessellation_or_default(scene.shading.mode))
         for n, name in enumerate(info_shape.params):
             hi = min(info_shape.high[n], 256)
-            changed, v = imgui.slider_int(name, tess[n], info_shape.low[n], hi)
-            tip("Tessellation: more vertices show per-vertex lighting (Gouraud) better")
+            changed, v = imgui.slider_int(fit(_(TESSELLATION_NAMES.get(name, name))), tess[n],
+                                          info_shape.low[n], hi)
+            tip(_("Tessellation: more vertices show per-vertex lighting (Gouraud) better"))
             if changed:
                 tess[n] = v
         if tuple(tess) != model.tessellation_or_default(scene.shading.mode):
             fields.assign(scene, "model.tessellation", tuple(tess))
-    combo(state, "model.normals", "normals",
+    combo(state, "model.normals", _("normals"),
           SHAPE_NORMAL_MODES if model.path is None else FILE_NORMAL_MODES)
-    checkbox(state, "model.vertex_colors", "mesh colours (GL_COLOR_MATERIAL)")
-    if imgui.button("reset rotation"):
-        fields.assign(scene, "model.orientation", (1.0, 0.0, 0.0, 0.0))
-    tip("Drag in the screen view to rotate the model; this undoes it")
-    checkbox(state, "world_view.show_model", "show the model in the world view")
-    imgui.text_wrapped(info)
+    checkbox(state, "model.vertex_colors", _("mesh colours (GL_COLOR_MATERIAL)"))
+    checkbox(state, "world_view.show_model", _("show the model in the world view"))
+    normals_section(state, run)
+
+
+#: The shapes' tessellation parameters as the sliders call them.
+TESSELLATION_NAMES = {"sides": N_("sides"), "rings": N_("rings"), "slices": N_("slices"),
+                      "stacks": N_("stacks"), "subdivisions": N_("subdivisions"),
+                      "divisions": N_("divisions"), "x_divisions": N_("x divisions"),
+                      "y_divisions": N_("y divisions"),
+                      "patch_divisions": N_("patch divisions")}
 
 
 def scale_drag(state: AppState) -> bool:
@@ -321,8 +450,10 @@ def scale_drag(state: AppState) -> bool:
     fi = fields.info("model.scale[0]")
     s, least = fi.slider, fi.real.least
     old = state.scene.model.scale
-    changed, v = imgui.drag_float3("scale", _floats(old), s.step, s.low, s.high, s.format)
-    tip(fi.doc + " (ctrl+drag in the screen view; negative: a mirror)")
+    changed, v = imgui.drag_float3(fit(_("scale")), _floats(old), s.step, s.low, s.high,
+                                   s.format)
+    relative(state)
+    tip(_(fi.doc) + " " + _("(ctrl+drag in the screen view; negative: a mirror)"))
     if changed:
         # ImGui may land on 0 or near it: keep the old sign at the smallest allowed magnitude
         fields.assign(state.scene, "model.scale", tuple(
@@ -330,49 +461,56 @@ def scale_drag(state: AppState) -> bool:
     return changed
 
 
-def normals_page(state: AppState, run: Callable[[str], None]) -> None:
+def normals_section(state: AppState, run: Callable[[str], None]) -> None:
     """The normals lab (slides 2-5), and any comparison side by side.
 
     The model transform, the normal matrix right or wrong, the normals drawn, weighting,
     flat or smooth.
     """
     scene = state.scene
-    imgui.separator_text("model transform M = T R S")
-    drag3(state, "model.translation", "translate", " (shift+drag in the screen view)")
+    imgui.separator_text(_("model transform M = T R S"))
+    drag3(state, "model.translation", _("translate"), " " + _("(shift+drag in the screen view)"))
     scale_drag(state)
-    if imgui.button("reset transform"):
+    if imgui.button(_("reset rotation")):
+        fields.assign(scene, "model.orientation", (1.0, 0.0, 0.0, 0.0))
+    tip(_("Drag in the screen view to rotate the model; this undoes it"))
+    imgui.same_line()
+    if imgui.button(_("reset transform")):
         for path, value in (("model.translation", (0.0, 0.0, 0.0)),
                             ("model.scale", (1.0, 1.0, 1.0)),
                             ("model.orientation", (1.0, 0.0, 0.0, 0.0))):
             fields.assign(scene, path, value)
-    tip("No translation, rotation or scale: M = I")
-    imgui.separator_text("normals (slides 2-5)")
-    combo(state, "model.normal_matrix", "normal matrix", NORMAL_MATRICES)
-    combo(state, "model.show_normals", f"draw ({keys.label('cycle_normals', state.demo)})",
-          SHOW_NORMALS)
-    slider(state, "model.normal_length", "length")
+    tip(_("No translation, rotation or scale: M = I"))
+    imgui.separator_text(_("normals (slides 2-5)"))
+    combo(state, "model.normal_matrix", _("normal matrix"), NORMAL_MATRICES)
+    combo(state, "model.show_normals",
+          _("draw ({key})").format(key=keys.label("cycle_normals", state.demo)), SHOW_NORMALS)
+    slider(state, "model.normal_length", _("length"))
     flat = scene.shading.mode == "flat"
-    if imgui.button(("smooth" if flat else "flat")
+    if imgui.button((_("smooth") if flat else _("flat"))
                     + f" ({keys.label('flat_smooth', state.demo)})"):
         run("flat_smooth")
-    tip("One click between face normals (flat, slide 2) and vertex normals (smooth, slide 3)")
+    tip(_("One click between face normals (flat, slide 2) and vertex normals (smooth, slide 3)"))
     imgui.same_line()
-    if imgui.button(f"weighting: {scene.model.normals} "
-                    f"({keys.label('cycle_weighting', state.demo)})"):
+    weighting = WEIGHTING_NAMES.get(scene.model.normals)
+    if imgui.button(_("weighting: {how}").format(
+            how=_(weighting) if weighting else _(OPTION_LABELS["model.normals"].get(
+                scene.model.normals, scene.model.normals)))
+            + f" ({keys.label('cycle_weighting', state.demo)})"):
         run("cycle_weighting")
-    tip("Vertex normals averaged (the lecture), area- or angle-weighted; see them differ on "
-        "the prism")
+    tip(_("Vertex normals averaged (the lecture), area- or angle-weighted; see them differ on "
+          "the prism"))
     mesh_vertices = _vertex_count(state)
-    changed, k = imgui.input_int("picked vertex", scene.model.picked_vertex)
-    tip(fields.info("model.picked_vertex").doc + "; double-click a vertex in the screen view")
+    changed, k = imgui.input_int(fit(_("picked vertex")), scene.model.picked_vertex)
+    tip(doc("model.picked_vertex") + "; " + _("double-click a vertex in the screen view"))
     if changed and mesh_vertices is not None:
         fields.assign(scene, "model.picked_vertex", min(max(k, -1), mesh_vertices - 1))
-    if imgui.button("the prism's fan corner"):
+    if imgui.button(_("the prism's fan corner")):
         scene.model = shape_model(scene.model, "prism")
-    tip("A low prism whose caps are fans from one corner: there the three weightings differ "
-        "by 17 to 37 degrees")
+    tip(_("A low prism whose caps are fans from one corner: there the three weightings differ "
+          "by 17 to 37 degrees"))
     _legend()
-    imgui.separator_text("compare side by side")
+    imgui.separator_text(_("compare side by side"))
     compare_page(state)
 
 
@@ -385,71 +523,124 @@ def _vertex_count(state: AppState) -> int | None:
 
 def _legend() -> None:
     """The drawn normals' colours (gpu/normal_overlay.py), in words and in colour."""
-    items = [("face", FACE_COLOR), ("vertex", VERTEX_COLOR), ("right (faint)", RIGHT_FAINT),
-             *((w, WEIGHTING_COLORS[w]) for w in VERTEX_WEIGHTS)]
+    items = [(_("face"), FACE_COLOR), (_("vertex"), VERTEX_COLOR),
+             (_("right (faint)"), RIGHT_FAINT),
+             *((_(WEIGHTING_NAMES[w]), WEIGHTING_COLORS[w]) for w in VERTEX_WEIGHTS)]
+    right = imgui.get_cursor_screen_pos().x + imgui.get_content_region_avail().x
     for n, (label, rgba) in enumerate(items):
         if n:
             imgui.same_line()
+            if imgui.get_cursor_screen_pos().x + imgui.calc_text_size(label).x > right:
+                imgui.new_line()
         imgui.text_colored(imgui.ImVec4(*rgba[:3], 1.0), label)
 
 
 def compare_page(state: AppState) -> None:
     """Start or stop a comparison: a preset of the lecture's, or any PATH=V1,V2 typed."""
     for label, text in PRESETS.items():
-        if imgui.selectable(label, state.compare == parse_compare(text))[0]:
+        if imgui.selectable(_(label), state.compare == parse_compare(text))[0]:
             state.start_compare(text)
         tip(text)
         remember(state, f"compare.{text}")
-    imgui.set_next_item_width(-80 * state.ui_scale)
-    _, state.compare_input = imgui.input_text_with_hint("##compare", "PATH=V1,V2,...",
-                                                        state.compare_input)
-    tip("Any scene value and its values, as in a scene file: material.shininess=8,64,128, "
-        "lights[0].position[3]=0,1, model.scale=[1,1,1],[2,0.5,1]")
+    imgui.set_next_item_width(-imgui.calc_text_size(_("compare")).x
+                              - 3 * imgui.get_style().frame_padding.x)
+    _changed, state.compare_input = imgui.input_text_with_hint("##compare", "PATH=V1,V2,...",
+                                                               state.compare_input)
+    tip(_("Any scene value and its values, as in a scene file: material.shininess=8,64,128, "
+          "lights[0].position[3]=0,1, model.scale=[1,1,1],[2,0.5,1]"))
     imgui.same_line()
-    if imgui.button("compare") and state.compare_input.strip():
+    if imgui.button(_("compare")) and state.compare_input.strip():
         state.start_compare(state.compare_input.strip())
-    if state.compare is not None and imgui.button("stop comparing"):
+    if state.compare is not None and imgui.button(_("stop comparing")):
         state.set_compare(None)
 
 
-def camera_page(state: AppState) -> None:
+def camera_page(state: AppState, run: Callable[[str], None]) -> None:
     """The camera page: gluLookAt / gluPerspective, and the world view's camera."""
-    for name in ("eye", "center", "up"):
-        drag3(state, f"camera.{name}", name)
+    for name, label in (("eye", _("eye")), ("center", _("center")), ("up", _("up"))):
+        drag3(state, f"camera.{name}", label)
     slider(state, "camera.fovy", "fovy")
     cam = state.scene.camera
     near = fields.info("camera.near").slider
-    changed, nf = imgui.drag_float2("near, far", [cam.near, cam.far], near.step, near.low,
-                                    near.high, near.format)
-    tip("gluPerspective near and far clipping planes (far > near > 0)")
+    changed, nf = imgui.drag_float2(fit(_("near, far")), [cam.near, cam.far], near.step,
+                                    near.low, near.high, near.format)
+    relative(state)
+    tip(_("gluPerspective near and far clipping planes (far > near > 0)"))
     if changed:
         fields.assign(state.scene, "camera.near", float(nf[0]))
         fields.assign(state.scene, "camera.far", float(nf[1]))
-    imgui.separator_text("world view (drag to orbit, wheel to zoom)")
-    slider(state, "world_view.distance", "distance")
-    slider(state, "world_view.yaw", "yaw")
-    slider(state, "world_view.pitch", "pitch")
+    imgui.separator_text(_("world view (drag to orbit, wheel to zoom)"))
+    slider(state, "world_view.distance", _("distance"))
+    slider(state, "world_view.yaw", _("yaw"))
+    slider(state, "world_view.pitch", _("pitch"))
+    if imgui.button(_("frame the eye, the model and every light ({key})").format(
+            key=keys.label("frame_world", state.demo))):
+        run("frame_world")
 
 
-def interface_page(state: AppState, run: Callable[[str], None]) -> None:
-    """The UI scale, copying the code, reset, and the keys."""
-    imgui.separator_text("interface")
+def interface_page(state: AppState, files: FileActions, run: Callable[[str], None]) -> None:
+    """Files, the language, the UI scale, fullscreen, copying the code, reset, the keys."""
+    files.buttons()
+    imgui.separator_text(_("interface"))
+    names = [i18n.LANGUAGE_NAMES[lang] for lang in i18n.LANGUAGES]
+    changed, k = imgui.combo(fit(_("language")), i18n.LANGUAGES.index(state.lang), names)
+    tip(_("The interface's language (--lang cs|en); the GL code stays GL"))
+    if changed:
+        state.set_lang(i18n.LANGUAGES[k])
     low, high = UI_SCALE_RANGE
-    changed, scale = imgui.slider_float("UI scale", state.ui_scale, low, high, "%.2f")
-    tip("Make everything bigger for a projector")
+    changed, scale = imgui.slider_float(fit(_("UI scale")), state.ui_scale, low, high, "%.2f")
+    tip(_("Make everything bigger for a projector (Ctrl +, Ctrl -, Ctrl 0)"))
     if changed:
         state.ui_scale = round(float(scale), 2)
-    if imgui.button("Copy the command window's code"):
-        run("copy_code")
-    if imgui.button(f"Reset ({keys.label('reset', state.demo)})"):
-        run("reset")
-    imgui.text_wrapped(keys.help_text(state.demo) + " Drag the green numbers up and down; "
-                       "double-click one to type it.")
+    for action, text in (("fullscreen", _("fullscreen")), ("key_help", _("keys")),
+                         ("copy_code", _("copy the command window's code")),
+                         ("reset", _("reset"))):
+        key = keys.label(action, state.demo)
+        if imgui.button(f"{text} ({key})" if key else text):
+            run(action)
+        tip(_("all the keys of the window") if action == "key_help" else "")
+    imgui.text_wrapped(_("Drag the green numbers up and down; double-click one to type it."))
+
+
+#: The panel's pages: key, title, what it holds (the tooltip).
+PAGES: tuple[tuple[str, str, str], ...] = (
+    ("light", N_("Light"), N_("glLight: position, w, colours; glLightModel (l)")),
+    ("spot", N_("Spot & attenuation"), N_("Spotlight & attenuation (s)")),
+    ("material", N_("Material"), N_("glMaterial: Ka, Kd, Ks, Ke, Se; presets (m)")),
+    ("shading", N_("Shading"), N_("Gouraud or per fragment, Blinn or Phong, the terms")),
+    ("model", N_("Model & normals"),
+     N_("The model, its transform, its normals; comparisons side by side")),
+    ("camera", N_("Camera"), N_("gluLookAt, gluPerspective, the world view's camera")),
+    ("interface", N_("File & interface"),
+     N_("Save and load, screenshots, language, UI scale, fullscreen")),
+)
+
+
+def page_buttons(state: AppState) -> None:
+    """The pages as buttons that wrap onto new lines: every full name shows."""
+    style = imgui.get_style()
+    right = imgui.get_cursor_screen_pos().x + imgui.get_content_region_avail().x
+    for n, (key, title, what) in enumerate(PAGES):
+        label = _(title)
+        width = imgui.calc_text_size(label).x + 2 * style.frame_padding.x
+        if n:
+            imgui.same_line(0, style.item_spacing.x * 0.5)
+            if imgui.get_cursor_screen_pos().x + width > right:
+                imgui.new_line()
+        on = state.panel_page == key
+        imgui.push_style_color(imgui.Col_.button,
+                               style.color_(imgui.Col_.tab_selected if on else imgui.Col_.tab))
+        imgui.push_style_color(imgui.Col_.button_hovered, style.color_(imgui.Col_.tab_hovered))
+        if imgui.button(f"{label}##page_{key}"):
+            state.panel_page = key
+        imgui.pop_style_color(2)
+        remember(state, f"tab.{key}")
+        tip(_(what))
 
 
 def draw_panel(state: AppState, files: FileActions, run: Callable[[str], None],
                info: str) -> None:
-    """The whole panel: tabs as the tutor's pages, then ours; refuses invalid edits.
+    """The whole panel: the page buttons, then the page (scrolling); refuses invalid edits.
 
     Args:
         state: The app state.
@@ -458,50 +649,35 @@ def draw_panel(state: AppState, files: FileActions, run: Callable[[str], None],
         info: What the renderer is doing, for the shading page.
     """
     before = state.scene.copy()
-    if imgui.begin_tab_bar("pages", imgui.TabBarFlags_.fitting_policy_shrink):
-        for title, page in (("Light", light_page), (PAGE_TITLES["material"], material_page),
-                            ("Spot", spot_page), ("Model", lmodel_page)):
-            flags = imgui.TabItemFlags_.set_selected if state.select_tab == title else 0
-            opened, _ = imgui.begin_tab_item(title, None, flags)
-            remember(state, f"tab.{title}")
-            if imgui.is_item_hovered():
-                imgui.set_tooltip({"Light": "glLight: position, w, colours",
-                                   "Material": "glMaterial: Ka, Kd, Ks, Ke, Se (m)",
-                                   "Spot": "Spotlight & attenuation (s)",
-                                   "Model": "glLightModel (l)"}[title])
-            if opened:
-                page(state)
-                if state.demo == "material" and page is not light_page:
-                    state.page = {material_page: "material", spot_page: "spot",
-                                  lmodel_page: "lmodel"}[page]
-                imgui.end_tab_item()
-        opened, _ = imgui.begin_tab_item("Shading")
-        remember(state, "tab.Shading")
-        if opened:
-            shading_page(state, files.ask_mesh, info, run)
-            imgui.end_tab_item()
-        flags = imgui.TabItemFlags_.set_selected if state.select_tab == "Normals" else 0
-        opened, _ = imgui.begin_tab_item("Normals", None, flags)
-        remember(state, "tab.Normals")
-        if opened:
-            normals_page(state, run)
-            imgui.end_tab_item()
-        opened, _ = imgui.begin_tab_item("Camera")
-        if opened:
-            camera_page(state)
-            imgui.end_tab_item()
-        opened, _ = imgui.begin_tab_item("File")
-        if opened:
-            files.buttons()
-            interface_page(state, run)
-            imgui.end_tab_item()
-        imgui.end_tab_bar()
-    state.select_tab = None
+    if state.select_tab is not None:
+        state.panel_page = state.select_tab
+        state.select_tab = None
+    page_buttons(state)
+    imgui.separator()
+    if imgui.begin_child("page", imgui.ImVec2(0, 0)):
+        page = state.panel_page
+        if page == "light":
+            light_page(state)
+        elif page == "spot":
+            spot_page(state)
+        elif page == "material":
+            material_page(state)
+        elif page == "shading":
+            shading_page(state, info, run)
+        elif page == "model":
+            model_page(state, files.ask_mesh, run)
+        elif page == "camera":
+            camera_page(state, run)
+        else:
+            interface_page(state, files, run)
+        if state.demo == "material" and page in ("material", "spot"):
+            state.page = page  # the command window shows the tutor's page of what is edited
+    imgui.end_child()
     if state.scene != before:
         try:
             validate_scene(state.scene)
         except SceneError as e:
             state.scene = before
-            state.message = str(e).replace("scene: ", "not allowed: ", 1)
+            state.message = str(e).replace("scene: ", _("not allowed: "), 1)
         else:
             state.changed()

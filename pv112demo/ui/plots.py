@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from pv112demo.explain import Explanation
+from pv112demo.i18n import _
 from pv112demo.scene import Scene
 from pv112demo.shading import attenuation_factor, specular_factor, spot_cos_cutoff, spot_factor
 
@@ -86,12 +87,12 @@ def _curves(scene: Scene, light_index: int | None, explanation: Explanation | No
     d = np.linspace(0.0, far, SAMPLES)
     if light is None or light.is_directional:
         att = np.ones(SAMPLES)
-        note = "directional light: no distance, no attenuation" if light else "no light"
+        note = _("directional light: no distance, no attenuation") if light else _("no light")
     else:
         k = light.attenuation
         att = attenuation_factor(k, d, k[1] > 0.0 or k[2] > 0.0)
         note = f"Kc {k[0]:g}, Kl {k[1]:g}, Kq {k[2]:g}"
-    c = Curve("attenuation", "attenuation", "d: 1 / (Kc + Kl d + Kq d^2)", d, att,
+    c = Curve("attenuation", _("attenuation"), "d: 1 / (Kc + Kl d + Kq d^2)", d, att,
               note=note, x_max=far)
     if probed is not None and probed.distance is not None and math.isfinite(probed.distance):
         c.mark = (probed.distance, probed.attenuation)
@@ -102,11 +103,12 @@ def _curves(scene: Scene, light_index: int | None, explanation: Explanation | No
     cos_a = np.cos(np.radians(a))
     if light is None or not light.is_spot:
         spot = np.ones(SAMPLES)
-        note = "not a spot (cutoff 180): 1 everywhere"
+        note = _("not a spot (cutoff 180): 1 everywhere")
     else:
         spot = spot_factor(cos_a, spot_cos_cutoff(light.spot_cutoff), light.spot_exponent)
-        note = f"cutoff {light.spot_cutoff:g} deg, exponent {light.spot_exponent:g}"
-    c = Curve("spot", "spot", "a off the axis: (cos a)^exp", a, spot,
+        note = _("cutoff {cutoff} deg, exponent {exponent}").format(
+            cutoff=f"{light.spot_cutoff:g}", exponent=f"{light.spot_exponent:g}")
+    c = Curve("spot", _("spot"), _("a off the axis: (cos a)^exp"), a, spot,
               note=note, x_max=180.0)
     if probed is not None:
         c.mark = (_acos_deg(probed.spot_cos), probed.spot)
@@ -119,18 +121,18 @@ def _curves(scene: Scene, light_index: int | None, explanation: Explanation | No
     se = float(scene.material.shininess if explanation is None or not explanation.hit
                else explanation.shininess)
     name = "R.E" if scene.shading.specular == "phong" else "n.H"
-    c = Curve("specular", f"specular, Se {se:g}", f"a: ({name} = cos a)^Se", a,
-              specular_factor(lit, cos_a, se),
+    c = Curve("specular", _("specular, Se {se}").format(se=f"{se:g}"), f"a: ({name} = cos a)^Se",
+              a, specular_factor(lit, cos_a, se),
               [(f"Se {s:g}", specular_factor(lit, cos_a, s)) for s in REFERENCE_SHININESS],
-              note="faint: Se 8, 64, 128 (slide 11)", x_max=90.0)
+              note=_("faint: Se 8, 64, 128 (slide 11)"), x_max=90.0)
     if probed is not None and probed.n_dot_l > 0.0:
         c.mark = (_acos_deg(probed.spec_dot), probed.spec_power)
     out.append(c)
 
     # Lambert: max(cos theta, 0), theta between N and L
     a = _angles(180.0)
-    c = Curve("lambert", "Lambert", "theta: max(cos theta, 0)", a,
-              np.maximum(np.cos(np.radians(a)), 0.0), note="diffuse: n.L = cos theta",
+    c = Curve("lambert", _("Lambert"), "theta: max(cos theta, 0)", a,
+              np.maximum(np.cos(np.radians(a)), 0.0), note=_("diffuse: n.L = cos theta"),
               x_max=180.0)
     if probed is not None:
         c.mark = (_acos_deg(probed.n_dot_l), max(probed.n_dot_l, 0.0))
@@ -160,8 +162,6 @@ def draw_curve(curve: Curve, width: float, height: float) -> None:
                 *REFERENCE_COLOR)))
         implot.plot_line(curve.key, curve.x, curve.y,
                          implot.Spec(line_color=imgui.ImVec4(*CURVE_COLOR), line_weight=2.0))
-        if curve.note and implot.is_plot_hovered():
-            imgui.set_tooltip(curve.note)
         if curve.mark is not None:
             mx, my = curve.mark
             implot.plot_scatter("probed point", np.array([mx]), np.array([my]),
@@ -170,6 +170,9 @@ def draw_curve(curve: Curve, width: float, height: float) -> None:
                                             marker_line_color=imgui.ImVec4(*MARK_COLOR)))
             implot.tag_x(mx, imgui.ImVec4(*MARK_COLOR), True)
         implot.end_plot()
+        from pv112demo.ui.tooltips import tip
+
+        tip(curve.note)  # the plot is the last item: its note once the mouse rests on it
 
 
 def draw_curves(scene: Scene, light_index: int | None, explanation: Explanation | None,

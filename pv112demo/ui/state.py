@@ -1,7 +1,8 @@
 """The app's one state object and the actions that change it.
 
 No ImGui here, so it is tested without a window. The UI edits ``state.scene``; the views
-read it.
+read it. Every change of the scene goes through :meth:`AppState.changed`, which also keeps the
+undo history (one drag, from press to release, is one step).
 """
 
 from __future__ import annotations
@@ -13,9 +14,10 @@ from pathlib import Path
 
 import numpy as np
 
-from pv112demo import fields
+from pv112demo import fields, i18n
 from pv112demo.compare import Compare, Variant, parse_compare
 from pv112demo.explain import TERM_LABELS, Anchor
+from pv112demo.i18n import N_, _
 from pv112demo.materials import presets
 from pv112demo.scene import (
     MAX_LIGHTS,
@@ -40,13 +42,21 @@ ORBIT_DEGREES_PER_PIXEL = 0.4
 ZOOM_PER_NOTCH = 0.9
 #: The smallest and largest scale of the whole interface (``--ui-scale``, the panel).
 UI_SCALE_RANGE = (0.5, 4.0)
+#: The scales Ctrl + and Ctrl - step through (a browser's zoom steps).
+UI_SCALE_STEPS = (0.5, 0.67, 0.75, 0.8, 0.9, 1.0, 1.1, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0, 4.0)
+#: How many changes of the scene can be undone.
+UNDO_LIMIT = 200
 #: A ctrl-drag in the screen view scales by e^(this per pixel): 100 pixels is a factor 2.7.
 SCALE_PER_PIXEL = 0.01
+#: The vertex weightings by name (the scene's values are the file's words).
+WEIGHTING_NAMES = {"average": N_("average"), "area": N_("area"), "angle": N_("angle")}
+#: The panel page that the Light & Material pages (m, s, l) bring to the front.
+PAGE_TABS = {"material": "material", "spot": "spot", "lmodel": "light"}
 #: What each vertex weighting means, for the status line (slide 3 is "average").
 WEIGHTING_WORDS = {
-    "average": "the lecture's plain average: every face counts once",
-    "area": "area-weighted: each face counts by its area",
-    "angle": "angle-weighted: each face counts by its angle at the vertex (trimesh's)",
+    "average": N_("the lecture's plain average: every face counts once"),
+    "area": N_("area-weighted: each face counts by its area"),
+    "angle": N_("angle-weighted: each face counts by its angle at the vertex (trimesh's)"),
 }
 
 
@@ -92,6 +102,17 @@ class AppState:
             or None.
         probe_click: A clicked screen-view pixel (column, row from the top) waiting to be
             probed on the next frame, or None.
+        lang: The language of the interface, "cs" or "en" (:mod:`pv112demo.i18n`).
+        show_key_help: Whether the key help is shown over the window (F1, ``?``).
+        panel_page: The panel's page shown (:data:`pv112demo.ui.panels.PAGES`).
+        gesture: Whether a mouse button is held (set by the window each frame): the changes
+            of one drag are one step of the undo history.
+        relative_drag: Whether a drag that needs unlimited mouse motion is going on this
+            frame (a command-window number, a panel drag, a view): the window hides the
+            cursor and reports relative motion while it is.
+        hint: What the view under the mouse does, this frame (the description line).
+        undo_stack: Scenes before each change, the latest last.
+        redo_stack: Scenes undone, the latest undone last.
     """
 
     scene: Scene
@@ -117,20 +138,106 @@ class AppState:
     probe_mode: bool = False
     probe: Anchor | None = None
     probe_click: tuple[int, int] | None = None
+    lang: str = i18n.SOURCE
+    show_key_help: bool = False
+    panel_page: str = "light"
+    gesture: bool = False
+    relative_drag: bool = False
+    hint: str = ""
+    undo_stack: list[Scene] = field(default_factory=list, repr=False)
+    redo_stack: list[Scene] = field(default_factory=list, repr=False)
+    _committed: Scene | None = field(default=None, repr=False, compare=False)
+    _gesture_recorded: bool = field(default=False, repr=False, compare=False)
     _variants: tuple[int, list[Variant]] | None = field(default=None, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        self._committed = self.scene.copy()
 
     @classmethod
     def create(cls, scene: Scene, demo: str, scene_path: Path | None = None,
-               ui_scale: float = 1.0) -> AppState:
-        """A fresh state for a scene (copied: the caller's scene is never modified)."""
+               ui_scale: float = 1.0, lang: str | None = None) -> AppState:
+        """A fresh state for a scene (copied: the caller's scene is never modified).
+
+        ``lang`` None: the language in use (:func:`pv112demo.i18n.language`).
+        """
         return cls(scene=scene.copy(), initial=scene.copy(), demo=demo, scene_path=scene_path,
-                   ui_scale=ui_scale)
+                   ui_scale=ui_scale, lang=lang or i18n.language())
 
     # -- changes ------------------------------------------------------------------------------
 
     def changed(self) -> None:
-        """Note that the scene changed (the views redraw)."""
+        """Note that the scene changed (the views redraw); a step of the undo history.
+
+        The scene as it was before is kept, once per gesture: while a mouse button is held
+        (``gesture``), every change after the first belongs to the same step.
+        """
         self.version += 1
+        if self._committed is None or self.scene == self._committed:
+            return
+        if not self._gesture_recorded:
+            self.undo_stack.append(self._committed)
+            del self.undo_stack[:-UNDO_LIMIT]
+            self.redo_stack.clear()
+            self._gesture_recorded = self.gesture
+        self._committed = self.scene.copy()
+
+    def set_gesture(self, held: bool) -> None:
+        """The window, every frame: whether a mouse button is held (one drag, one step)."""
+        self.gesture = held
+        if not held:
+            self._gesture_recorded = False
+
+    def _restore(self, scene: Scene) -> None:
+        self.scene = scene.copy()
+        self._committed = scene.copy()
+        self._variants = None
+        self.held = None
+        self.editing = None
+        self.edit_text = None
+        self.version += 1
+
+    def undo(self) -> None:
+        """Ctrl Z: the scene as it was before the last change."""
+        if not self.undo_stack:
+            self.message = _("nothing to undo")
+            return
+        self.redo_stack.append(self.scene.copy())
+        self._restore(self.undo_stack.pop())
+        self.message = _("undone ({n} more can be undone)").format(n=len(self.undo_stack))
+
+    def redo(self) -> None:
+        """Ctrl Shift Z (or Ctrl Y): the change undone last, again."""
+        if not self.redo_stack:
+            self.message = _("nothing to redo")
+            return
+        self.undo_stack.append(self.scene.copy())
+        self._restore(self.redo_stack.pop())
+        self.message = _("redone ({n} more can be redone)").format(n=len(self.redo_stack))
+
+    def set_lang(self, lang: str) -> None:
+        """The interface in another language ("cs" or "en"), from the next frame on."""
+        i18n.use(lang)
+        self.lang = lang
+
+    def set_ui_scale(self, scale: float) -> None:
+        """Scale the whole interface (clamped to UI_SCALE_RANGE)."""
+        low, high = UI_SCALE_RANGE
+        self.ui_scale = round(min(max(float(scale), low), high), 2)
+        self.message = _("interface at {percent} %").format(percent=round(self.ui_scale * 100))
+
+    def zoom_ui(self, steps: int) -> None:
+        """Ctrl + (1) / Ctrl - (-1): the next larger or smaller step of UI_SCALE_STEPS."""
+        if steps > 0:
+            scale = next((s for s in UI_SCALE_STEPS if s > self.ui_scale + 1e-6),
+                         UI_SCALE_STEPS[-1])
+        else:
+            scale = next((s for s in reversed(UI_SCALE_STEPS) if s < self.ui_scale - 1e-6),
+                         UI_SCALE_STEPS[0])
+        self.set_ui_scale(scale)
+
+    def toggle_key_help(self) -> None:
+        """F1 or ``?``: show or hide the key help."""
+        self.show_key_help = not self.show_key_help
 
     def reset(self) -> None:
         """``r``: back to the start-up scene, page and light."""
@@ -140,7 +247,7 @@ class AppState:
         self.held = None
         self.editing = None
         self.edit_text = None
-        self.message = "reset to the start-up values"
+        self.message = _("reset to the start-up values")
         self.changed()
 
     def set_page(self, page: str) -> None:
@@ -148,7 +255,7 @@ class AppState:
         if page not in PAGES:
             raise ValueError(f"page must be one of {PAGES}")
         self.page = page
-        self.select_tab = {"material": "Material", "spot": "Spot", "lmodel": "Model"}[page]
+        self.select_tab = PAGE_TABS[page]
 
     def swap(self) -> None:
         """Light Positioning's ``s``: put glLightfv before or after gluLookAt.
@@ -162,9 +269,9 @@ class AppState:
         light = self.scene.lights[i]
         space = "world" if light.space == "eye" else "eye"
         self.scene.lights[i] = dataclasses.replace(light, space=space)
-        self.message = ("glLightfv before gluLookAt: the light is in eye space (moves with the "
-                        "viewer)" if space == "eye" else
-                        "glLightfv after gluLookAt: the light is fixed in the world")
+        self.message = (_("glLightfv before gluLookAt: the light is in eye space (moves with "
+                          "the viewer)") if space == "eye" else
+                        _("glLightfv after gluLookAt: the light is fixed in the world"))
         self.changed()
 
     def current_light(self) -> int | None:
@@ -177,7 +284,8 @@ class AppState:
     def add_light(self) -> None:
         """Add a light (GL_LIGHT1..7): white, positional, from the upper right."""
         if len(self.scene.lights) >= MAX_LIGHTS:
-            self.message = f"at most {MAX_LIGHTS} lights (GL_LIGHT0..GL_LIGHT{MAX_LIGHTS - 1})"
+            self.message = _("at most {n} lights (GL_LIGHT0..GL_LIGHT{last})").format(
+                n=MAX_LIGHTS, last=MAX_LIGHTS - 1)
             return
         n = len(self.scene.lights)
         angle = math.radians(60 * n)
@@ -207,14 +315,16 @@ class AppState:
         real = fields.info(cell.key).real
         if real is not None and not real.check(value):
             # a hole in the range (a scale of 0): the drag jumps over it on the next pixel
-            self.message = f"{cell.key} = {value:g}: not allowed ({real.allowed})"
+            self.message = _("{key} = {value}: not allowed ({allowed})").format(
+                key=cell.key, value=f"{value:g}", allowed=real.allowed)
             return False
         camera = self.scene.camera
         cell.set(self.scene, value)
         problem = camera_problem(self.scene.camera)
         if problem is not None:
             self.scene.camera = camera
-            self.message = f"{problem[0]} {problem[2]}: not allowed ({problem[3]})"
+            self.message = _("{key} {problem}: not allowed ({allowed})").format(
+                key=problem[0], problem=problem[2], allowed=problem[3])
             return False
         self.changed()
         return True
@@ -239,7 +349,8 @@ class AppState:
             self.message = str(e)
             return False
         self.set_compare(compare)
-        self.message = f"comparing {text} (stop: the panel's Normals tab or the view's menu)"
+        self.message = _("comparing {what} (stop: the panel's Model & normals page or the "
+                         "view's menu)").format(what=text)
         return True
 
     def variants(self) -> list[Variant]:
@@ -271,7 +382,7 @@ class AppState:
         k = VERTEX_WEIGHTS.index(current) + 1 if current in VERTEX_WEIGHTS else 0
         weighting = VERTEX_WEIGHTS[k % len(VERTEX_WEIGHTS)]
         self._model(normals=weighting)
-        self.message = f"vertex normals: {WEIGHTING_WORDS[weighting]}"
+        self.message = _("vertex normals: {how}").format(how=_(WEIGHTING_WORDS[weighting]))
 
     def cycle_show_normals(self) -> None:
         """``n``: which normals are drawn, none -> face -> vertex -> both -> none."""
@@ -294,8 +405,9 @@ class AppState:
         if show != "both":
             show = "face" if flat else "vertex"
         self._model(show_normals=show)
-        self.message = ("flat: one normal per triangle, the cross product of two edges"
-                        if flat else "smooth: one normal per vertex, from the faces around it")
+        self.message = (_("flat: one normal per triangle, the cross product of two edges")
+                        if flat else
+                        _("smooth: one normal per vertex, from the faces around it"))
 
     def pick_vertex(self, vertex: int | None) -> None:
         """Draw the average, area and angle normals of ``vertex`` together (None: no pick)."""
@@ -303,9 +415,10 @@ class AppState:
         from pv112demo.gpu.normal_overlay import WEIGHTING_COLOR_NAMES
 
         self._model(picked_vertex=-1 if vertex is None else int(vertex))
-        legend = ", ".join(f"{w} {WEIGHTING_COLOR_NAMES[w]}" for w in VERTEX_WEIGHTS)
-        self.message = ("no vertex picked" if vertex is None else
-                        f"vertex {vertex}'s normals: {legend}")
+        legend = ", ".join(f"{_(WEIGHTING_NAMES[w])} {_(WEIGHTING_COLOR_NAMES[w])}"
+                           for w in VERTEX_WEIGHTS)
+        self.message = (_("no vertex picked") if vertex is None else
+                        _("vertex {k}'s normals: {legend}").format(k=vertex, legend=legend))
 
     def pick_at(self, x: float, y: float, size: tuple[int, int],
                 scene: Scene | None = None) -> None:
@@ -367,7 +480,7 @@ class AppState:
             self.leave_probe_mode()
         else:
             self.probe_mode = True
-            self.message = "probe mode: click a point of the screen view (i or Esc leaves)"
+            self.message = _("probe mode: click a point of the screen view (i or Esc leaves)")
 
     def leave_probe_mode(self) -> None:
         """Esc or ``i`` in probe mode: back to the tutor's views, without a probe."""
@@ -385,8 +498,10 @@ class AppState:
         """Keys 1..5: draw a term of the equation or leave it out (``[shading] terms``)."""
         terms = set(self.scene.shading.terms) ^ {term}
         fields.assign(self.scene, "shading.terms", tuple(t for t in TERMS if t in terms))
-        self.message = f"{TERM_LABELS[term]} {'on' if term in terms else 'off'}: drawing " + (
-            " + ".join(TERM_LABELS[t] for t in TERMS if t in terms) or "no term (black)")
+        drawn = " + ".join(_(TERM_LABELS[t]) for t in TERMS if t in terms)
+        self.message = (_("{term} on: drawing {terms}") if term in terms else
+                        _("{term} off: drawing {terms}")).format(
+            term=_(TERM_LABELS[term]), terms=drawn or _("no term (black)"))
         self.changed()
 
     def toggle_panel(self) -> None:
@@ -410,8 +525,8 @@ class AppState:
         self.changed()
 
     def describe(self, text: str | None) -> str:
-        """The description line: the held cell's meaning, else the tutor's hint."""
-        return text or DEFAULT_DESCRIPTION
+        """The description line: the held cell's meaning, the hovered view's, or the hint."""
+        return text or self.hint or _(DEFAULT_DESCRIPTION)
 
     # -- mouse in the views --------------------------------------------------------------------
 
@@ -461,6 +576,39 @@ class AppState:
         pitch = min(limit.high, max(limit.low, wv.pitch + dy * ORBIT_DEGREES_PER_PIXEL))
         self.scene.world_view = dataclasses.replace(wv, yaw=yaw, pitch=pitch)
         self.changed()
+
+    def frame_world(self, world_aspect: float, screen_aspect: float,
+                    only_out: bool = False) -> bool:
+        """``v``: the world view's camera shows the eye, the model and every light.
+
+        Its yaw and pitch stay; its distance changes.
+
+        Args:
+            world_aspect: The world view's width / height.
+            screen_aspect: The screen view's width / height (the near plane's shape).
+            only_out: Only move out, never in (at start-up: a file's own view that shows
+                everything already is kept).
+
+        Returns:
+            Whether the distance changed.
+        """
+        from pv112demo.gpu.views import frame_distance  # GPU modules load only when needed
+        from pv112demo.meshes import MeshError, mesh_for_model
+
+        try:
+            vertices = mesh_for_model(self.scene.model, self.scene.shading.mode).vertices
+            bounds = np.array([vertices.min(axis=0), vertices.max(axis=0)])
+        except MeshError:
+            bounds = np.array([[-1.0, -1.0, -1.0], [1.0, 1.0, 1.0]])
+        wv = self.scene.world_view
+        fi = fields.info("world_view.distance")
+        distance = frame_distance(self.scene, world_aspect, screen_aspect, bounds)
+        distance = min(fi.real.high, max(fi.slider.low, distance))
+        if only_out and distance <= wv.distance or abs(distance - wv.distance) < 1e-9:
+            return False
+        self.scene.world_view = dataclasses.replace(wv, distance=round(distance, 3))
+        self.changed()
+        return True
 
     def zoom(self, notches: float) -> None:
         """World-view wheel: move the outside camera closer (positive) or away."""

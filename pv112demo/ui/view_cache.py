@@ -11,6 +11,7 @@ import moderngl
 
 from pv112demo.gpu.renderer import Renderer
 from pv112demo.gpu.views import RenderTarget, WorldViewRenderer, render_screen_view
+from pv112demo.i18n import _
 from pv112demo.meshes import MeshError
 from pv112demo.scene import Scene
 from pv112demo.ui.imgui_renderer import ImguiRenderer
@@ -77,7 +78,8 @@ class ViewCache:
             else:
                 self.world_renderer.render(self.renderer, scene, target, screen_aspect)
         except MeshError as e:
-            state.message = f"{e} (the model is not drawn; choose another in the Model menu)"
+            state.message = _("{error} (the model is not drawn; choose another on the panel's "
+                              "Model & normals page)").format(error=e)
             background = state.scene.shading.background if name == "screen" else (0, 0, 0)
             target.fbo.clear(*background[:3], 1.0, depth=1.0)
         self.renders[name] += 1

@@ -1,0 +1,126 @@
+"""Does Gouraud shading miss something? A spot or a highlight that falls between vertices.
+
+Per-vertex (Gouraud) lighting evaluates the equation at the corners of each triangle and mixes
+the colours; a spot cone narrower than a triangle, or a highlight sharper than one, lands
+between the corners and is lost or smeared into a blob (the 28 x 28 torus of the tutor, a spot
+of 10 degrees). This module measures it: it lights every visible triangle's centre and edge
+midpoints per fragment (the core, :func:`pv112demo.shading.shade`, with the interpolated
+normal, as the Phong shader does) and compares that with Gouraud's mix of the corners there.
+Where they differ by more than :data:`THRESHOLD` the window says so in one line and offers
+per-fragment shading.
+
+Pure and headless (no GL): the window calls it once per scene version
+(:class:`GouraudCheck`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from pv112demo.i18n import N_
+from pv112demo.meshes import MeshError, mesh_for_model
+from pv112demo.normals import model_transform
+from pv112demo.scene import Scene
+from pv112demo.shading import shade
+
+#: The difference (0..1, in one colour channel) between per-fragment and Gouraud at a point
+#: that a student sees at once: a fifth of the range.
+THRESHOLD = 0.2
+#: The most triangles sampled (a large mesh is sampled evenly).
+MAX_TRIANGLES = 20000
+#: Barycentric weights of the points sampled in each triangle: its centre and edge midpoints.
+SAMPLES = np.array([[1 / 3, 1 / 3, 1 / 3], [0.5, 0.5, 0.0], [0.0, 0.5, 0.5], [0.5, 0.0, 0.5]])
+
+TEXTS = {
+    "spot": N_("Gouraud lights only the vertices: the spot falls between them and is lost "
+               "or blurred. Per-fragment shading draws it."),
+    "highlight": N_("Gouraud lights only the vertices: the highlight falls between them and "
+                    "is lost or blurred. Per-fragment shading draws it."),
+}
+
+
+@dataclass(frozen=True)
+class Miss:
+    """What Gouraud shading misses in a scene.
+
+    Attributes:
+        kind: "spot" or "highlight".
+        difference: The largest difference between per-fragment and Gouraud, 0..1.
+        point: Where (world space).
+    """
+
+    kind: str
+    difference: float
+    point: tuple[float, float, float]
+
+    @property
+    def text(self) -> str:
+        """The hint (English; translated where shown)."""
+        return TEXTS[self.kind]
+
+
+def missed(scene: Scene) -> Miss | None:
+    """What per-vertex lighting misses in ``scene`` (Gouraud mode only), or None.
+
+    A model that cannot be built misses nothing here (the window says why elsewhere).
+    """
+    if scene.shading.mode != "gouraud" or not scene.enabled_lights():
+        return None
+    try:
+        mesh = mesh_for_model(scene.model, "gouraud")
+    except MeshError:
+        return None
+    faces = mesh.faces.astype(np.int64)
+    if len(faces) > MAX_TRIANGLES:
+        faces = faces[:: len(faces) // MAX_TRIANGLES + 1]
+    m, nm = model_transform(scene.model)
+    positions = mesh.vertices @ m[:3, :3].T + m[:3, 3]
+    normals = mesh.normals @ nm.T
+    colors = mesh.colors if mesh.colors is not None and scene.model.vertex_colors else None
+    p = positions[faces]                                     # (F, 3, 3)
+    eye = np.asarray(scene.camera.eye, float)
+    facing = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    visible = np.einsum("ij,ij->i", facing, eye - p.mean(axis=1)) > 0.0
+    if not (visible.any() or scene.light_model.two_side):
+        return None
+    if not scene.light_model.two_side:
+        faces, p = faces[visible], p[visible]
+    with np.errstate(under="ignore", over="ignore", invalid="ignore"):
+        lit = shade(scene, positions, normals, None, colors)
+        vertex_color = np.clip(lit.color[:, :3], 0.0, 1.0)
+        # every sample point of every triangle: per fragment and as Gouraud mixes it
+        points = np.einsum("sk,fkc->fsc", SAMPLES, p).reshape(-1, 3)
+        sample_normals = np.einsum("sk,fkc->fsc", SAMPLES, normals[faces]).reshape(-1, 3)
+        sample_colors = None if colors is None else \
+            np.einsum("sk,fkc->fsc", SAMPLES, colors[faces]).reshape(-1, 4)
+        fragment = shade(scene, points, sample_normals, None, sample_colors)
+        gouraud = np.einsum("sk,fkc->fsc", SAMPLES, vertex_color[faces]).reshape(-1, 3)
+    difference = np.abs(np.clip(fragment.color[:, :3], 0.0, 1.0) - gouraud).max(axis=1)
+    difference = np.nan_to_num(difference, nan=0.0)
+    worst = int(np.argmax(difference))
+    if difference[worst] <= THRESHOLD:
+        return None
+    # a spot, if a spot light's factor there is what Gouraud's mix gets wrong
+    spot_error = 0.0
+    for i, light in scene.enabled_lights():
+        if light.is_spot:
+            mixed = np.einsum("sk,fk->fs", SAMPLES, lit.spot[i][faces]).reshape(-1)
+            spot_error = max(spot_error, abs(float(fragment.spot[i][worst]) - float(mixed[worst])))
+    kind = "spot" if spot_error > THRESHOLD else "highlight"
+    return Miss(kind, float(difference[worst]), tuple(float(c) for c in points[worst]))
+
+
+class GouraudCheck:
+    """:func:`missed`, computed once per scene version (the window asks every frame)."""
+
+    def __init__(self) -> None:
+        self._version: int | None = None
+        self._miss: Miss | None = None
+
+    def check(self, scene: Scene, version: int) -> Miss | None:
+        """What Gouraud misses in the scene at this version."""
+        if version != self._version:
+            self._version, self._miss = version, missed(scene)
+        return self._miss
