@@ -41,6 +41,11 @@ TEXTS = {
 }
 
 
+#: The same, short: the line over the screen view (the whole text when the mouse is on it).
+SHORT = {"spot": N_("Gouraud: the spot falls between the vertices"),
+         "highlight": N_("Gouraud: the highlight falls between the vertices")}
+
+
 @dataclass(frozen=True)
 class Miss:
     """What Gouraud shading misses in a scene.
@@ -59,6 +64,11 @@ class Miss:
     def text(self) -> str:
         """The hint (English; translated where shown)."""
         return TEXTS[self.kind]
+
+    @property
+    def short(self) -> str:
+        """The hint in a few words (English; translated where shown)."""
+        return SHORT[self.kind]
 
 
 def missed(scene: Scene) -> Miss | None:

@@ -223,7 +223,7 @@ def build_gizmos(scene: Scene, screen_aspect: float) -> Gizmos:
     for vec, name in ((s, "x"), (u, "y"), (-f, "z")):
         g.line(eye, eye + EYE_AXIS * vec, RED)
         g.labels.append(Label(name, eye + (EYE_AXIS + 0.02) * vec, YELLOW))
-    g.labels.append(Label("eye", eye - 0.4 * EYE_AXIS * u - 0.25 * EYE_AXIS * s, YELLOW))
+    g.labels.append(Label("eye", eye - 0.7 * EYE_AXIS * u, YELLOW))
     # The view direction: a blue arrow as long as eye-to-center, "center" at its tip.
     g.line(eye, center, BLUE)
     _arrowhead(g, center, center - eye, 0.1, BLUE)

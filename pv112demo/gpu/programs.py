@@ -20,7 +20,7 @@ from pathlib import Path
 import moderngl
 import numpy as np
 
-from pv112demo import resources
+from pv112demo import i18n, resources
 from pv112demo.scene import TERMS, Material, Scene
 from pv112demo.shading import light_in_world, viewer_direction
 
@@ -67,24 +67,39 @@ class FeatureKey:
     general: bool = False
 
     def describe(self) -> str:
-        """One line for the UI: what this program computes."""
+        """One line for the UI: what this program computes (in the language in use).
+
+        (``i18n._`` spelled out: this module's loops use ``_`` as a throwaway name.)
+        """
+        mode = i18n._(MODES.get(self.mode, self.mode))
         if self.general:
-            return f"{self.mode}, general (all features, decided by uniforms)"
-        parts = [self.mode, f"{len(self.lights)} light(s): " + ", ".join(
-            light.kind + ("+att" if light.attenuated else "") + ("" if light.specular else
-                                                                 " (no spec)")
-            for light in self.lights) if self.lights else "no lights"]
-        flags = [name for name, on in (("two-sided", self.two_side),
-                                       ("local viewer", self.local_viewer),
-                                       ("emission", self.emission),
-                                       ("phong specular", self.specular_phong),
-                                       ("colour material", self.color_material)) if on]
-        off = [name for name, on in (("global ambient", self.global_ambient),
-                                     ("ambient", self.ambient), ("diffuse", self.diffuse))
-               if not on]
+            return i18n._("{mode}, general (all features, decided by uniforms)").format(
+                mode=mode)
+        kinds = ", ".join(
+            i18n._(LIGHT_KINDS[light.kind])
+            + (" " + i18n._("+ attenuation") if light.attenuated else "")
+            + ("" if light.specular else " " + i18n._("(no specular)"))
+            for light in self.lights)
+        n = len(self.lights)
+        parts = [mode, i18n.n_("{n} light: {kinds}", "{n} lights: {kinds}", n).format(
+            n=n, kinds=kinds) if self.lights else i18n._("no lights")]
+        flags = [i18n._(name) for name, on in (
+            (i18n.N_("two-sided"), self.two_side), (i18n.N_("local viewer"), self.local_viewer),
+            (i18n.N_("emission"), self.emission), (i18n.N_("Phong specular"), self.specular_phong),
+            (i18n.N_("colour material"), self.color_material)) if on]
+        off = [i18n._(name) for name, on in (
+            (i18n.N_("global ambient"), self.global_ambient), (i18n.N_("ambient"), self.ambient),
+            (i18n.N_("diffuse"), self.diffuse)) if not on]
         if off:
-            flags.append("without " + ", ".join(off))
+            flags.append(i18n._("without {terms}").format(terms=", ".join(off)))
         return "; ".join(parts + flags)
+
+
+#: The shading modes and light kinds of a feature key, as the UI calls them.
+MODES = {"gouraud": i18n.N_("Gouraud"), "phong": i18n.N_("Phong"), "flat": i18n.N_("flat"),
+         "toon": i18n.N_("toon")}
+LIGHT_KINDS = {"directional": i18n.N_("directional"), "point": i18n.N_("point"),
+               "spot": i18n.N_("spot"), "directional spot": i18n.N_("directional spot")}
 
 
 def _black(rgb: tuple[float, ...]) -> bool:

@@ -178,6 +178,8 @@ class TutorApp(mglw.WindowConfig):
         self.last_frame_ms = 0.0
         self.closed = False
         self.relative_mouse = False
+        self.command_fit = None
+        self.commands_title = ""
         self.fullscreen = bool(getattr(self.wnd, "fullscreen", False))
         self._frame_at_start()
 
@@ -355,7 +357,12 @@ class TutorApp(mglw.WindowConfig):
             if st.demo == "material":
                 pages = "/".join(keys.label(f"page_{p}", st.demo) for p in PAGE_TITLES)
                 title += f" - {_(PAGE_TITLES[st.page])} ({pages})"
-            _window(rects["commands"], title + "###commands", flags, self.draw_commands)
+            self.commands_title = title
+            pad = imgui.get_style().window_padding
+            imgui.push_style_var(imgui.StyleVar_.window_padding, imgui.ImVec2(pad.x, pad.y / 2))
+            _window(rects["commands"], title + "###commands",
+                    flags | imgui.WindowFlags_.no_title_bar, self.draw_commands)
+            imgui.pop_style_var()
         if "panel" in rects:
             _window(rects["panel"], _(LABELS["panel"]) + "###panel", flags, self.draw_panel)
         if st.show_key_help:
@@ -373,7 +380,7 @@ class TutorApp(mglw.WindowConfig):
                  | imgui.WindowFlags_.always_auto_resize | imgui.WindowFlags_.no_saved_settings)
         opened, keep = imgui.begin(_(LABELS["keys"]) + "###keys", True, flags)
         if opened:
-            imgui.push_font(None, imgui.get_style().font_size_base * st.ui_scale * 1.15)
+            imgui.push_font(None, imgui.get_style().font_size_base * 1.15)  # x the UI scale
             if imgui.begin_table("keys", 2, imgui.TableFlags_.row_bg
                                  | imgui.TableFlags_.borders_inner_v):
                 for key, what in keys.help_rows(st.demo):
@@ -461,7 +468,7 @@ class TutorApp(mglw.WindowConfig):
         miss = self.gouraud.check(st.scene, st.version)
         if miss is None:
             return
-        text = _(miss.text)
+        text, short = _(miss.text), _(miss.short)
         button = _("per fragment")
         style = imgui.get_style()
         bw = imgui.calc_text_size(button).x + 2 * style.frame_padding.x
@@ -474,7 +481,7 @@ class TutorApp(mglw.WindowConfig):
         dl.push_clip_rect(imgui.ImVec2(rect.x, y - 2),
                           imgui.ImVec2(rect.x + rect.w - bw - 8, y + line_h + 2), True)
         dl.add_text(imgui.ImVec2(rect.x + 6, y + style.frame_padding.y),
-                    imgui.get_color_u32(imgui.ImVec4(1.0, 0.85, 0.35, 1.0)), text)
+                    imgui.get_color_u32(imgui.ImVec4(1.0, 0.85, 0.35, 1.0)), short)
         dl.pop_clip_rect()
         imgui.set_cursor_screen_pos(imgui.ImVec2(rect.x + rect.w - bw - 4, y))
         if imgui.button(f"{button}##gouraud"):
@@ -514,7 +521,10 @@ class TutorApp(mglw.WindowConfig):
     def draw_commands(self) -> None:
         """The command manipulation window and its menu."""
         st = self.state
-        draw_command_window(st, st.rects, self.code_font)
+        self.command_fit = draw_command_window(st, st.rects, self.code_font,
+                                               self.commands_title)
+        lo, size = imgui.get_window_pos(), imgui.get_window_size()
+        st.rects["window.commands"] = Rect(lo.x, lo.y, size.x, size.y)
         command_window_menu(st, self.run)
 
     def code(self, exact: bool = False) -> str:
@@ -542,13 +552,15 @@ class TutorApp(mglw.WindowConfig):
         except MeshError:  # the status line says why (ViewCache); the panel still draws
             return _("program: none (the model cannot be built)")
         return _("program: {key}\n{n} programs compiled so far; last frame {ms} ms on "
-                 "{renderer}").format(key=key.describe(), n=self.renderer.programs.compiles,
+                 "\"{renderer}\"").format(key=key.describe(), n=self.renderer.programs.compiles,
                                       ms=f"{self.last_frame_ms:.1f}",
                                       renderer=self.ctx.info["GL_RENDERER"])
 
     def draw_panel(self) -> None:
         """The panel and the status line."""
         st = self.state
+        lo, size = imgui.get_window_pos(), imgui.get_window_size()
+        st.rects["window.panel"] = Rect(lo.x, lo.y, size.x, size.y)
         if st.message:
             imgui.text_wrapped(st.message)
             imgui.separator()
@@ -718,6 +730,11 @@ def run_loop(app: TutorApp) -> None:
             wait(0.5)
     if log:  # for the real-window test: how many frames were drawn in all
         Path(log).write_text(f"{app.frames}\n")
+    scene_log = os.environ.get("PV112DEMO_SCENE_LOG")
+    if scene_log:  # for the real-window tests: the scene as the session left it
+        from pv112demo.scene import save_scene
+
+        save_scene(app.state.scene, scene_log, overwrite=True)
     app.close()
     wnd.destroy()
 

@@ -43,6 +43,11 @@ LINE_SPACING = 1.0
 MAX_GROWTH = 3.0
 
 
+def push_pixels(font: imgui.ImFont | None, pixels: float) -> None:
+    """Push a font at a size in pixels (ImGui scales a pushed size by the UI scale itself)."""
+    imgui.push_font(font, pixels / max(imgui.get_style().font_scale_main, 1e-6))
+
+
 def _u32(rgba: tuple[float, ...]) -> int:
     return imgui.color_convert_float4_to_u32(imgui.ImVec4(*rgba))
 
@@ -125,7 +130,7 @@ def fit_text(lines: list[Line], widths: list[float], width: float, height: float
 def _measure(state: AppState, lines: list[Line], font: imgui.ImFont | None) -> list[float]:
     """Each line's width at font size 1 (measured at the size it is usually drawn)."""
     base = LARGE * state.ui_scale
-    imgui.push_font(font, base)
+    push_pixels(font, base)
     widths = [imgui.calc_text_size(line_text(line, state.scene)).x / base for line in lines]
     imgui.pop_font()
     return widths
@@ -188,7 +193,7 @@ def _line(state: AppState, line: Line, size: float, font: imgui.ImFont | None,
           rects: dict[str, Rect]) -> str | None:
     """One line of text and cells; the held cell's description, if it is on this line."""
     description = None
-    imgui.push_font(font, size)
+    push_pixels(font, size)
     for k, token in enumerate(line.tokens):
         if k:
             imgui.same_line(0, 0)
@@ -201,13 +206,15 @@ def _line(state: AppState, line: Line, size: float, font: imgui.ImFont | None,
 
 
 def draw_command_window(state: AppState, rects: dict[str, Rect],
-                        font: imgui.ImFont | None = None) -> Fit:
+                        font: imgui.ImFont | None = None, title: str = "") -> Fit:
     """The window's contents: every line, then the description line at the bottom.
 
     Args:
         state: The app state (the scene the cells edit).
         rects: Filled with each cell's screen rectangle (tests click them).
         font: The (monospaced) font for the code; None for ImGui's current one.
+        title: The window's name, at the right end of the description line (the window has
+            no title bar: on a projector every line of its height is the text's).
 
     Returns:
         How the text was laid out (tests).
@@ -223,6 +230,7 @@ def draw_command_window(state: AppState, rects: dict[str, Rect],
                    spacing, state.ui_scale)
     start = imgui.get_cursor_screen_pos()
     description = None
+    right = start.x
     for n, line in enumerate(lines):
         if n == fit.split:  # the second column starts at the top, beside the first
             imgui.set_cursor_screen_pos(imgui.ImVec2(start.x + avail.x - fit.column_width,
@@ -234,13 +242,24 @@ def draw_command_window(state: AppState, rects: dict[str, Rect],
                                                      imgui.get_cursor_screen_pos().y))
         size = fit.large if line.size == "large" else fit.small
         description = _line(state, line, size, font, rects) or description
+        right = max(right, imgui.get_item_rect_max().x)
+    # Where the text went (tests: it fills the window, it is not a small corner of it).
+    text_bottom = max(imgui.get_cursor_screen_pos().y, start.y)
+    rects["commands.text"] = Rect(start.x, start.y, max(right - start.x, 1.0),
+                                  text_bottom - start.y)
     # The description line sits at the bottom of the window.
-    imgui.push_font(None, fit.small * DESCRIPTION_RATIO)
+    push_pixels(None, fit.small * DESCRIPTION_RATIO)
     bottom = imgui.get_window_pos().y + imgui.get_window_size().y - \
         imgui.get_text_line_height_with_spacing() - imgui.get_style().window_padding.y
     imgui.set_cursor_screen_pos(imgui.ImVec2(start.x, max(bottom,
                                                           imgui.get_cursor_screen_pos().y)))
-    imgui.text_colored(imgui.ImVec4(*YELLOW), state.describe(description))
+    text = state.describe(description)
+    imgui.text_colored(imgui.ImVec4(*YELLOW), text)
+    width = imgui.calc_text_size(title).x
+    right = start.x + avail.x
+    if title and imgui.get_item_rect_max().x + 2 * width / max(len(title), 1) + width < right:
+        imgui.same_line(right - width - start.x + imgui.get_style().window_padding.x)
+        imgui.text_colored(imgui.ImVec4(*GREY), title)
     imgui.pop_font()
     imgui.pop_style_var()
     return fit

@@ -209,7 +209,11 @@ def draw_rows(explanation: Explanation, state: AppState) -> int:
     flags = imgui.TableFlags_.row_bg | imgui.TableFlags_.borders_inner_v
     if not imgui.begin_table("explain_rows", 2, flags):
         return 0
-    imgui.table_setup_column("term", imgui.TableColumnFlags_.width_fixed, 112 * state.ui_scale)
+    names = max(imgui.calc_text_size(("  " * r.level) + row_label(r)).x for r in body) \
+        if body else 0.0
+    imgui.table_setup_column("term", imgui.TableColumnFlags_.width_fixed,
+                             min(names + imgui.get_style().cell_padding.x * 2,
+                                 imgui.get_content_region_avail().x * 0.4))
     imgui.table_setup_column("formula", imgui.TableColumnFlags_.width_stretch)
     swatch = imgui.ImVec2(13 * state.ui_scale, 13 * state.ui_scale)
     for n, row in enumerate(body):

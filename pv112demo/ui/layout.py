@@ -23,7 +23,12 @@ from dataclasses import dataclass
 GAP = 6.0
 PANEL_WIDTH = 340.0
 #: The panel's largest share of the window's width (at a large UI scale).
-PANEL_SHARE = 0.3
+PANEL_SHARE = 0.27
+#: The screen view's share of the views' row (what the room looks at; wide enough that the
+#: tutor's scenes are whole in it at every size).
+SCREEN_SHARE = 0.55
+#: ... and at least this many times as wide as it is tall (while the world view keeps 35%).
+SCREEN_MIN_ASPECT = 0.96
 #: The views' smallest share of the window's area.
 VIEW_SHARE = 0.505
 #: Square views, unless that takes more than this share of the height (the command window
@@ -87,11 +92,15 @@ def layout(demo: str, width: float, height: float, scale: float = 1.0,
            panel: bool = True, explain: bool = False, bottom: float = 0.0) -> dict[str, Rect]:
     """The rectangles of "screen", "world", "commands" (or "explain") and (if shown) "panel"."""
     rects, g, left_w, usable_h = _frame(width, height, scale, panel, bottom)
-    view_w = max(1.0, (left_w - 3 * g) / 2)
-    view_h = _views_height(2, view_w, width, height, usable_h, g, 1.0)
+    row = max(2.0, left_w - 3 * g)
+    view_h = _views_height(2, row / 2, width, height, usable_h, g, 1.0)
+    # the screen view not much narrower than it is tall: a portrait view would cut the model
+    # at its sides (gluPerspective's fovy is vertical)
+    screen_w = max(row * SCREEN_SHARE, min(SCREEN_MIN_ASPECT * view_h, row * 0.65))
+    widths = {"screen": screen_w, "world": row - screen_w}
     first, second = ("world", "screen") if demo == "position" else ("screen", "world")
-    rects[first] = Rect(g, g, view_w, view_h)
-    rects[second] = Rect(2 * g + view_w, g, view_w, view_h)
+    rects[first] = Rect(g, g, widths[first], view_h)
+    rects[second] = Rect(2 * g + widths[first], g, widths[second], view_h)
     below = max(1.0, usable_h - view_h - 3 * g)
     rects["commands"] = Rect(g, 2 * g + view_h, left_w - 2 * g, below)
     if explain:

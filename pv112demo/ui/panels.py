@@ -97,21 +97,23 @@ def _exact(values: Sequence[float]) -> str:
 WIDGET_SHARE = 0.6
 
 
-def fit(label: str) -> str:
+def fit(label: str, fields: int = 1) -> str:
     """Size the next widget so that its label shows in full (returns the label to use).
 
-    A label too long for the line goes above the widget instead.
+    A label too long for the line goes above the widget instead, and so does one that would
+    leave ``fields`` numbers too little room to be read.
     """
     shown = label.split("##")[0]
     avail = imgui.get_content_region_avail().x
     if not shown:
         imgui.set_next_item_width(avail)
         return label
+    least = fields * 3.2 * imgui.get_font_size()  # "-0.000" in each field
     room = avail - imgui.calc_text_size(shown).x - imgui.get_style().item_inner_spacing.x
-    if room >= WIDGET_SHARE * avail:
+    if room >= max(WIDGET_SHARE * avail, least):
         imgui.set_next_item_width(WIDGET_SHARE * avail)
         return label
-    if room >= 0.45 * avail:
+    if room >= max(0.45 * avail, least):
         imgui.set_next_item_width(room)
         return label
     imgui.text(shown)
@@ -142,7 +144,7 @@ def drag3(state: AppState, path: str, label: str, note: str = "") -> bool:
     fi = fields.info(f"{path}[0]")
     s = fi.slider
     value = fields.get(state.scene, path)
-    changed, v = imgui.drag_float3(fit(label), _floats(value[:3]), s.step, s.low, s.high,
+    changed, v = imgui.drag_float3(fit(label, 3), _floats(value[:3]), s.step, s.low, s.high,
                                    s.format)
     relative(state)
     tip(_(fi.doc) + note + "\n" + _("exact values: {exact}").format(exact=_exact(value[:3])))
@@ -173,7 +175,8 @@ def color(state: AppState, path: str, label: str) -> bool:
     tip(_("click: a colour picker (0..1)"))
     imgui.same_line(0, imgui.get_style().item_inner_spacing.x)
     edit = imgui.color_edit4 if len(value) == 4 else imgui.color_edit3
-    changed, v = edit(fit(label), value, COLOR_FLAGS | imgui.ColorEditFlags_.no_small_preview
+    changed, v = edit(fit(label, len(value)), value,
+                      COLOR_FLAGS | imgui.ColorEditFlags_.no_small_preview
                       | imgui.ColorEditFlags_.no_picker)
     relative(state)
     tip(doc(path) + "\n" + _("exact values: {exact}").format(exact=_exact(value)))
@@ -189,9 +192,21 @@ def color(state: AppState, path: str, label: str) -> bool:
     return changed
 
 
+def toggle(label: str, on: bool) -> tuple[bool, bool]:
+    """A checkbox whose label wraps onto more lines when the panel is narrow (a big UI scale)."""
+    style = imgui.get_style()
+    width = imgui.get_frame_height() + style.item_inner_spacing.x + imgui.calc_text_size(label).x
+    if width <= imgui.get_content_region_avail().x:
+        return imgui.checkbox(label, on)
+    changed, on = imgui.checkbox(f"##{label}", on)
+    imgui.same_line(0, style.item_inner_spacing.x)
+    imgui.text_wrapped(label)
+    return changed, on
+
+
 def checkbox(state: AppState, path: str, label: str) -> bool:
     """A flag."""
-    changed, on = imgui.checkbox(label, bool(fields.get(state.scene, path)))
+    changed, on = toggle(label, bool(fields.get(state.scene, path)))
     tip(doc(path))
     if changed:
         fields.assign(state.scene, path, on)
@@ -211,12 +226,23 @@ def combo(state: AppState, path: str, label: str, options: Sequence[str]) -> boo
     return changed
 
 
-def same_line_if_fits(label: str) -> None:
-    """Put the next button on this line if its label fits there, else on the next one."""
+def same_line_if_fits(label: str, extra: float = 0.0) -> None:
+    """Put the next button on this line if it fits, else on the next one.
+
+    ``extra``: what the item has beside its label (a checkbox's box).
+    """
     imgui.same_line()
-    width = imgui.calc_text_size(label.split("##")[0]).x + 2 * imgui.get_style().frame_padding.x
+    style = imgui.get_style()
+    width = imgui.calc_text_size(label.split("##")[0]).x + 2 * style.frame_padding.x + extra
     if width > imgui.get_content_region_avail().x:
         imgui.new_line()
+
+
+def note(text: str) -> None:
+    """A wrapped line in the disabled colour (what the panel says beside a value)."""
+    imgui.push_style_color(imgui.Col_.text, imgui.get_style().color_(imgui.Col_.text_disabled))
+    imgui.text_wrapped(text)
+    imgui.pop_style_color()
 
 
 def warning(text: str) -> None:
@@ -265,21 +291,24 @@ def light_page(state: AppState) -> None:
     else:
         light = f"lights[{i}]"
         checkbox(state, f"{light}.enabled", _("enabled"))
-        imgui.same_line()
+        label = _("eye space (before gluLookAt)")
+        same_line_if_fits(label, imgui.get_frame_height())
         eye = state.scene.lights[i].space == "eye"
-        changed, eye = imgui.checkbox(_("eye space (before gluLookAt)"), eye)
+        changed, eye = toggle(label, eye)
         tip(doc(f"{light}.space"))
         if changed:
             fields.assign(state.scene, f"{light}.space", "eye" if eye else "world")
         drag3(state, f"{light}.position", _("position xyz"),
               " " + _("(drag; ctrl+click to type). With w = 0, x y z are a direction"))
         w = state.scene.lights[i].position[3]
-        changed, positional = imgui.checkbox(_("positional (w = 1)"), w != 0.0)
+        changed, positional = toggle(_("positional (w = 1)"), w != 0.0)
         tip(_("The tutors' 0/1 toggle: w = 0 a directional light (the sun), w = 1 a point "
               "light"))
         if changed:
             fields.assign(state.scene, f"{light}.position[3]", 1.0 if positional else 0.0)
         imgui.same_line()
+        if imgui.get_content_region_avail().x < 6 * imgui.get_font_size():
+            imgui.new_line()
         slider(state, f"{light}.position[3]", "##w", "\n" + _(
             "w as a continuous value: the light moves out along its ray as w -> 0 (P.xyz / w)."
             "\nAt w = 0 exactly it is directional: distance attenuation stops, so with Kl or "
@@ -305,7 +334,7 @@ def material_page(state: AppState) -> None:
     side = state.material_side
     if imgui.radio_button(_("front (GL_FRONT)"), side == "material"):
         side = "material"
-    imgui.same_line()
+    same_line_if_fits(_("back (GL_BACK)"), imgui.get_frame_height())
     if imgui.radio_button(_("back (GL_BACK)"), side == "back_material"):
         side = "back_material"
     tip(_("The back material shows only with two-sided lighting (Light page)"))
@@ -322,7 +351,7 @@ def material_page(state: AppState) -> None:
         imgui.end_combo()
     tip(_("The lecture's material table: sets Ka, Kd, Ks, Se and zeroes Ke, as the tutor"))
     if current:
-        imgui.text_disabled(preset_text(current))
+        note(preset_text(current))
     for name, label in (("ambient", "Ka"), ("diffuse", "Kd"), ("specular", "Ks"),
                         ("emission", "Ke")):
         color(state, f"{side}.{name}", label)
@@ -355,7 +384,7 @@ def spot_page(state: AppState) -> None:
           " " + _("(transforms with the light's space)"))
     slider(state, f"{light}.spot_exponent", _("spot exponent"))
     is_spot = state.scene.lights[i].is_spot
-    changed, is_spot = imgui.checkbox(_("spot"), is_spot)
+    changed, is_spot = toggle(_("spot"), is_spot)
     tip(_("A cone (cutoff 0..90) or not a spot (cutoff 180)"))
     if changed:
         fields.assign(state.scene, f"{light}.spot_cutoff", 45.0 if is_spot else 180.0)
@@ -394,7 +423,7 @@ def shading_page(state: AppState, info: str, run: Callable[[str], None]) -> None
     if scene.shading.mode == "toon":
         th = fields.info("shading.toon_thresholds")
         s = th.slider
-        changed, v = imgui.slider_float3(fit(_("toon thresholds")),
+        changed, v = imgui.slider_float3(fit(_("toon thresholds"), 3),
                                          _floats(scene.shading.toon_thresholds), s.low, s.high,
                                          s.format)
         tip(_(th.doc))
@@ -450,7 +479,7 @@ def scale_drag(state: AppState) -> bool:
     fi = fields.info("model.scale[0]")
     s, least = fi.slider, fi.real.least
     old = state.scene.model.scale
-    changed, v = imgui.drag_float3(fit(_("scale")), _floats(old), s.step, s.low, s.high,
+    changed, v = imgui.drag_float3(fit(_("scale"), 3), _floats(old), s.step, s.low, s.high,
                                    s.format)
     relative(state)
     tip(_(fi.doc) + " " + _("(ctrl+drag in the screen view; negative: a mirror)"))
@@ -562,7 +591,7 @@ def camera_page(state: AppState, run: Callable[[str], None]) -> None:
     slider(state, "camera.fovy", "fovy")
     cam = state.scene.camera
     near = fields.info("camera.near").slider
-    changed, nf = imgui.drag_float2(fit(_("near, far")), [cam.near, cam.far], near.step,
+    changed, nf = imgui.drag_float2(fit(_("near, far"), 2), [cam.near, cam.far], near.step,
                                     near.low, near.high, near.format)
     relative(state)
     tip(_("gluPerspective near and far clipping planes (far > near > 0)"))
