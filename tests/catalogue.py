@@ -1,8 +1,9 @@
 """The strings the code marks for translation, found by reading the source (not importing it).
 
 Every ``_("...")``, ``N_("...")``, ``n_("...", "...", n)`` and ``C_("context", "...")`` with
-literal text, in every module of the package. ``python tests/catalogue.py`` prints the ones the
-Czech catalogue lacks as ``.po`` entries to translate (a helper for whoever adds a string).
+literal text (also spelled ``i18n._(...)``), in every module of the package.
+``python tests/catalogue.py`` prints the ones the Czech catalogue lacks as ``.po`` entries to
+translate (a helper for whoever adds a string).
 """
 
 from __future__ import annotations
@@ -40,16 +41,25 @@ def messages(root: Path = PACKAGE) -> list[Message]:
     for path in sorted(root.rglob("*.py")):
         tree = ast.parse(path.read_text("utf-8"), str(path))
         for node in ast.walk(tree):
-            if not (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
-                    and node.func.id in MARKERS and node.args):
+            if not isinstance(node, ast.Call) or not node.args:
+                continue
+            func = node.func
+            if isinstance(func, ast.Name):
+                name = func.id
+            elif isinstance(func, ast.Attribute) and isinstance(func.value, ast.Name) \
+                    and func.value.id == "i18n":
+                name = func.attr  # i18n._("..."), where _ is a module's throwaway name
+            else:
+                continue
+            if name not in MARKERS:
                 continue
             where = f"{path.relative_to(ROOT)}:{node.lineno}"
-            texts = [_literal(a) for a in node.args[:MARKERS[node.func.id]]]
+            texts = [_literal(a) for a in node.args[:MARKERS[name]]]
             if any(t is None for t in texts):
                 continue  # a variable: translated where shown, marked where defined
-            if node.func.id == "C_":
+            if name == "C_":
                 out.append(Message(texts[0], texts[1], None, where))
-            elif node.func.id == "n_":
+            elif name == "n_":
                 out.append(Message(None, texts[0], texts[1], where))
             else:
                 out.append(Message(None, texts[0], None, where))

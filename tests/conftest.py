@@ -15,6 +15,9 @@ import sys
 # any test module (or anything it imports) can import OpenGL; ffgl probes that it worked.
 if "OpenGL" not in sys.modules:
     os.environ["PYOPENGL_PLATFORM"] = "egl"
+# The messages the tests read are the English ones, whatever this machine's locale (the app's
+# default language is the system's); a test of the Czech ones asks for them (--lang cs).
+os.environ["LANGUAGE"] = "en"
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
@@ -36,6 +39,16 @@ def pytest_addoption(parser: pytest.Parser) -> None:
                      help="rewrite the reference screenshots instead of comparing with them")
     parser.addoption("--stress-budget", type=int, default=None,
                      help="cases per stress test (default: a small budget in the normal run)")
+
+
+@pytest.fixture(autouse=True)
+def _english():
+    """Every test starts in English; one that switches to Czech does not leak it."""
+    from pv112demo import i18n
+
+    i18n.use("en")
+    yield
+    i18n.use("en")
 
 
 @pytest.fixture(autouse=True)

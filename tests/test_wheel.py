@@ -77,6 +77,19 @@ def test_the_wheel_carries_the_resources(installed):
         assert files, source
         for f in files:
             assert f"pv112demo/{packaged}/{f.name}" in names, f
+    # the Czech catalogue: package data beside the modules (read by pv112demo.i18n)
+    assert "pv112demo/locale/cs/LC_MESSAGES/pv112demo.po" in names
+
+
+def test_the_installed_command_speaks_czech(installed, tmp_path):
+    _, bin_dir, elsewhere = installed
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME")}
+    bad = elsewhere / "bad.toml"
+    bad.write_text("[camera]\nfovy = 500\n")
+    p = subprocess.run([str(bin_dir / "pv112demo"), "--lang", "cs", "--scene", str(bad),
+                        "--print-shader"], cwd=elsewhere, env=env, capture_output=True,
+                       text=True, timeout=120)
+    assert p.returncode == 2 and "mimo rozsah (povoleno: aspoň 0.001" in p.stderr, p.stderr
 
 
 def test_the_installed_command_renders_a_screenshot(installed):

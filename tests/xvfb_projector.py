@@ -1,0 +1,82 @@
+"""Run inside ``xvfb-run``: a real window's projector keys and a number dragged past the edge.
+
+Opens Light & Material at 1280x720, presses F11 (fullscreen: the window takes the screen) and
+F11 again, then drags light_pos y downwards: to the bottom of the screen and on, by relative
+moves the X server's pointer could not follow without glfw's disabled cursor. Prints one JSON line:
+the window sizes seen, the scene the app left (PV112DEMO_SCENE_LOG), its exit code.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def xdotool(*args: str) -> str:
+    return subprocess.run(["xdotool", *args], capture_output=True, text=True,
+                          timeout=20).stdout.strip()
+
+
+def geometry(window: str) -> list[int]:
+    out = xdotool("getwindowgeometry", "--shell", window)
+    values = dict(line.split("=") for line in out.splitlines() if "=" in line)
+    return [int(values.get(k, -1)) for k in ("X", "Y", "WIDTH", "HEIGHT")]
+
+
+def main(out_dir: str, cell_x: str, cell_y: str) -> None:
+    out = Path(out_dir)
+    scene_log = out / "scene.toml"
+    env = {**os.environ, "PV112DEMO_SCENE_LOG": str(scene_log)}
+    proc = subprocess.Popen([sys.executable, str(ROOT / "app.py"), "--demo", "material",
+                             "--size", "1280x720", "--lang", "cs"], cwd=ROOT, env=env,
+                            stderr=subprocess.PIPE, text=True)
+    window = ""
+    deadline = time.time() + 60
+    while time.time() < deadline and not window and proc.poll() is None:
+        window = xdotool("search", "--name", "PV112 lighting tutor").split("\n")[0]
+        time.sleep(0.5)
+    result: dict = {"window": bool(window)}
+    if window:
+        time.sleep(3.0)
+        xdotool("windowactivate", "--sync", window)
+        result["start"] = geometry(window)
+        xdotool("key", "--window", window, "F11")
+        time.sleep(2.0)
+        result["fullscreen"] = geometry(window)
+        xdotool("key", "--window", window, "F11")
+        time.sleep(2.0)
+        result["back"] = geometry(window)
+        x0, y0 = result["back"][:2]
+        x, y = x0 + int(float(cell_x)), y0 + int(float(cell_y))
+        xdotool("mousemove", str(x), str(y))
+        time.sleep(0.5)
+        xdotool("mousedown", "1")
+        time.sleep(0.3)
+        for _k in range(40):  # 1000 pixels down: past the screen's bottom (369 below)
+            xdotool("mousemove_relative", "--", "0", "25")
+            time.sleep(0.05)
+        time.sleep(0.5)
+        xdotool("mouseup", "1")
+        time.sleep(0.5)
+        result["pointer_after"] = xdotool("getmouselocation")
+        xdotool("key", "--window", window, "Escape")
+    try:
+        _, err = proc.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        _, err = proc.communicate()
+        result["killed"] = True
+    result["returncode"] = proc.returncode
+    result["stderr"] = err[-2000:]
+    result["scene"] = str(scene_log) if scene_log.exists() else None
+    print(json.dumps(result))
+
+
+if __name__ == "__main__":
+    main(*sys.argv[1:4])
