@@ -26,8 +26,9 @@ from pv112demo.scene import Scene
 from pv112demo.shading import shade
 
 #: The difference (0..1, in one colour channel) between per-fragment and Gouraud at a point
-#: that a student sees at once: a fifth of the range.
-THRESHOLD = 0.2
+#: that a student sees at once: 38 of 255. The tutors' scenes stay below 0.06; the coarse
+#: spot-lit sphere (assets/scenes/spot_sphere.toml), which misses its cone's edge, reaches 0.18.
+THRESHOLD = 0.15
 #: The most triangles sampled (a large mesh is sampled evenly).
 MAX_TRIANGLES = 20000
 #: Barycentric weights of the points sampled in each triangle: its centre and edge midpoints.

@@ -10,17 +10,12 @@ from __future__ import annotations
 
 import json
 import os
-import subprocess
 import sys
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-
-
-def xdotool(*args: str) -> str:
-    return subprocess.run(["xdotool", *args], capture_output=True, text=True,
-                          timeout=20).stdout.strip()
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from xvfb_smoke import finish, open_window, xdotool  # noqa: E402
 
 
 def geometry(window: str) -> list[int]:
@@ -33,14 +28,8 @@ def main(out_dir: str, cell_x: str, cell_y: str) -> None:
     out = Path(out_dir)
     scene_log = out / "scene.toml"
     env = {**os.environ, "PV112DEMO_SCENE_LOG": str(scene_log)}
-    proc = subprocess.Popen([sys.executable, str(ROOT / "app.py"), "--demo", "material",
-                             "--size", "1280x720", "--lang", "cs"], cwd=ROOT, env=env,
-                            stderr=subprocess.PIPE, text=True)
-    window = ""
-    deadline = time.time() + 60
-    while time.time() < deadline and not window and proc.poll() is None:
-        window = xdotool("search", "--name", "PV112 lighting tutor").split("\n")[0]
-        time.sleep(0.5)
+    proc, window = open_window(["--demo", "material", "--size", "1280x720", "--lang", "cs"],
+                               env)
     result: dict = {"window": bool(window)}
     if window:
         time.sleep(3.0)
@@ -66,14 +55,7 @@ def main(out_dir: str, cell_x: str, cell_y: str) -> None:
         time.sleep(0.5)
         result["pointer_after"] = xdotool("getmouselocation")
         xdotool("key", "--window", window, "Escape")
-    try:
-        _, err = proc.communicate(timeout=30)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        _, err = proc.communicate()
-        result["killed"] = True
-    result["returncode"] = proc.returncode
-    result["stderr"] = err[-2000:]
+    finish(proc, result)
     result["scene"] = str(scene_log) if scene_log.exists() else None
     print(json.dumps(result))
 

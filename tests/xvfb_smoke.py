@@ -24,17 +24,35 @@ def xdotool(*args: str) -> str:
                           timeout=20).stdout.strip()
 
 
-def main(out_dir: str, demo: str) -> None:
-    out = Path(out_dir)
-    frame_log = out / f"frames-{demo}.txt"
-    env = {**os.environ, "PV112DEMO_FRAME_LOG": str(frame_log)}
-    proc = subprocess.Popen([sys.executable, str(ROOT / "app.py"), "--demo", demo, "--size",
-                             "1280x720"], cwd=ROOT, env=env, stderr=subprocess.PIPE, text=True)
+def open_window(argv: list[str], env: dict[str, str]) -> tuple[subprocess.Popen, str]:
+    """Start app.py with ``argv``; (the process, its window's id, "" if none appeared)."""
+    proc = subprocess.Popen([sys.executable, str(ROOT / "app.py"), *argv], cwd=ROOT, env=env,
+                            stderr=subprocess.PIPE, text=True)
     window = ""
     deadline = time.time() + 60
     while time.time() < deadline and not window and proc.poll() is None:
         window = xdotool("search", "--name", "PV112 lighting tutor").split("\n")[0]
         time.sleep(0.5)
+    return proc, window
+
+
+def finish(proc: subprocess.Popen, result: dict) -> None:
+    """Wait for the app to end (kill it after 30 s); its exit code and stderr go in result."""
+    try:
+        _, err = proc.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        _, err = proc.communicate()
+        result["killed"] = True
+    result["returncode"] = proc.returncode
+    result["stderr"] = err[-2000:]
+
+
+def main(out_dir: str, demo: str) -> None:
+    out = Path(out_dir)
+    frame_log = out / f"frames-{demo}.txt"
+    env = {**os.environ, "PV112DEMO_FRAME_LOG": str(frame_log)}
+    proc, window = open_window(["--demo", demo, "--size", "1280x720"], env)
     result = {"window": bool(window)}
     if window:
         time.sleep(3.0)  # let it draw, then stay idle
@@ -49,14 +67,7 @@ def main(out_dir: str, demo: str) -> None:
         xdotool("windowactivate", "--sync", window)
         xdotool("key", "--window", window, "Escape")
         result["idle_log_written_early"] = idle_start
-    try:
-        _, err = proc.communicate(timeout=30)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        _, err = proc.communicate()
-        result["killed"] = True
-    result["returncode"] = proc.returncode
-    result["stderr"] = err[-2000:]
+    finish(proc, result)
     result["frames"] = int(frame_log.read_text()) if frame_log.exists() else None
     print(json.dumps(result))
 

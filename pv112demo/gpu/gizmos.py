@@ -327,9 +327,34 @@ def place_labels(labels: list[Label], view_projection: np.ndarray, size: tuple[i
         gap = max(2.0, th * 0.25)
         x = min(max(px + gap, margin), w - tw - margin)
         y = min(max(py - th / 2.0, margin), h - th - margin)
+        y = _free_row(out, x, y, tw, th, h - th - margin)
         out.append(PlacedLabel(text, float(x), float(y), float(tw), float(th), label.color,
                                not inside, toward))
     return out
+
+
+def _free_row(placed: list[PlacedLabel], x: float, y: float, w: float, h: float,
+              lowest: float) -> float:
+    """A top edge near ``y`` where a w x h label covers none of ``placed``.
+
+    Two lights at the same edge would print over each other: this one goes below the ones in
+    the way, else above them.
+    """
+
+    def hits(top: float) -> PlacedLabel | None:
+        return next((p for p in placed if x < p.x + p.w and p.x < x + w
+                     and top < p.y + p.h and p.y < top + h), None)
+
+    for direction in (1.0, -1.0):
+        top = y
+        for _k in range(len(placed) + 1):
+            other = hits(top)
+            if other is None:
+                return top
+            top = other.y + other.h + 1.0 if direction > 0 else other.y - h - 1.0
+            if not 0.0 <= top <= lowest:
+                break
+    return y
 
 
 #: Arrows for the eight directions, counter-clockwise from the right (y points down).

@@ -198,21 +198,21 @@ class AppState:
 
     def undo(self) -> None:
         """Ctrl Z: the scene as it was before the last change."""
-        if not self.undo_stack:
-            self.message = _("nothing to undo")
-            return
-        self.redo_stack.append(self.scene.copy())
-        self._restore(self.undo_stack.pop())
-        self.message = _("undone ({n} more can be undone)").format(n=len(self.undo_stack))
+        self._step(self.undo_stack, self.redo_stack, _("nothing to undo"),
+                   _("undone ({n} more can be undone)"))
 
     def redo(self) -> None:
         """Ctrl Shift Z (or Ctrl Y): the change undone last, again."""
-        if not self.redo_stack:
-            self.message = _("nothing to redo")
+        self._step(self.redo_stack, self.undo_stack, _("nothing to redo"),
+                   _("redone ({n} more can be redone)"))
+
+    def _step(self, source: list[Scene], target: list[Scene], empty: str, done: str) -> None:
+        if not source:
+            self.message = empty
             return
-        self.undo_stack.append(self.scene.copy())
-        self._restore(self.redo_stack.pop())
-        self.message = _("redone ({n} more can be redone)").format(n=len(self.redo_stack))
+        target.append(self.scene.copy())
+        self._restore(source.pop())
+        self.message = done.format(n=len(source))
 
     def set_lang(self, lang: str) -> None:
         """The interface in another language ("cs" or "en"), from the next frame on."""
