@@ -29,8 +29,8 @@ from pv112demo.shading import shade
 #: that a student sees at once: 38 of 255. The tutors' scenes stay below 0.06; the coarse
 #: spot-lit sphere (assets/scenes/spot_sphere.toml), which misses its cone's edge, reaches 0.18.
 THRESHOLD = 0.15
-#: The most triangles sampled (a large mesh is sampled evenly).
-MAX_TRIANGLES = 20000
+#: The most triangles sampled (a large mesh is sampled evenly): a few milliseconds.
+MAX_TRIANGLES = 8000
 #: Barycentric weights of the points sampled in each triangle: its centre and edge midpoints.
 SAMPLES = np.array([[1 / 3, 1 / 3, 1 / 3], [0.5, 0.5, 0.0], [0.0, 0.5, 0.5], [0.5, 0.0, 0.5]])
 
@@ -86,10 +86,14 @@ def missed(scene: Scene) -> Miss | None:
     faces = mesh.faces.astype(np.int64)
     if len(faces) > MAX_TRIANGLES:
         faces = faces[:: len(faces) // MAX_TRIANGLES + 1]
+    # only the vertices of the triangles sampled, renumbered
+    used, faces = np.unique(faces, return_inverse=True)
+    faces = faces.reshape(-1, 3)
     m, nm = model_transform(scene.model)
-    positions = mesh.vertices @ m[:3, :3].T + m[:3, 3]
-    normals = mesh.normals @ nm.T
-    colors = mesh.colors if mesh.colors is not None and scene.model.vertex_colors else None
+    positions = mesh.vertices[used] @ m[:3, :3].T + m[:3, 3]
+    normals = mesh.normals[used] @ nm.T
+    colors = mesh.colors[used] if mesh.colors is not None and scene.model.vertex_colors \
+        else None
     p = positions[faces]                                     # (F, 3, 3)
     eye = np.asarray(scene.camera.eye, float)
     facing = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
@@ -124,14 +128,17 @@ def missed(scene: Scene) -> Miss | None:
 
 
 class GouraudCheck:
-    """:func:`missed`, computed once per scene version (the window asks every frame)."""
+    """:func:`missed`, once per scene version (the window asks every frame).
+
+    Not while a drag changes the scene every frame: the answer of before it stays till then.
+    """
 
     def __init__(self) -> None:
         self._version: int | None = None
         self._miss: Miss | None = None
 
-    def check(self, scene: Scene, version: int) -> Miss | None:
-        """What Gouraud misses in the scene at this version."""
-        if version != self._version:
+    def check(self, scene: Scene, version: int, busy: bool = False) -> Miss | None:
+        """What Gouraud misses in the scene at this version (``busy``: a drag is going on)."""
+        if version != self._version and not (busy and self._version is not None):
             self._version, self._miss = version, missed(scene)
         return self._miss

@@ -41,14 +41,18 @@ def pytest_addoption(parser: pytest.Parser) -> None:
                      help="cases per stress test (default: a small budget in the normal run)")
 
 
+def _use_english() -> None:
+    i18n = sys.modules.get("pv112demo.i18n")  # not imported yet: nothing was translated
+    if i18n is not None:
+        i18n.use("en")
+
+
 @pytest.fixture(autouse=True)
 def _english():
     """Every test starts in English; one that switches to Czech does not leak it."""
-    from pv112demo import i18n
-
-    i18n.use("en")
+    _use_english()
     yield
-    i18n.use("en")
+    _use_english()
 
 
 @pytest.fixture(autouse=True)

@@ -54,16 +54,28 @@ def key(app, name: str, ctrl: bool = False, shift: bool = False) -> None:
 def test_full_page_names_and_views_take_half_the_window(app_factory, size, scale,  # noqa: F811
                                                         demo):
     app = app_factory("--demo", demo, "--ui-scale", str(scale), "--lang", "cs", size=size)
+    image = app.read_window()
+    try:
+        check_layout(app, size)
+    except AssertionError:  # the screenshot, to look at (tests/failures is git-ignored)
+        FAILURES.mkdir(exist_ok=True)
+        w, h = size
+        Image.fromarray(image[..., :3]).save(FAILURES / f"layout_{demo}_{w}x{h}_{scale}.png")
+        raise
+
+
+def check_layout(app, size: tuple[int, int]) -> None:
+    """The views take half the window; every page button is whole, its text drawn."""
+    from imgui_bundle import imgui
+
+    from pv112demo import i18n
+
     st = app.state
     image = app.read_window()
     w, h = size
     views = st.rects["view.screen"].area + st.rects["view.world"].area
     assert views >= 0.5 * w * h, f"views take {views / (w * h):.1%} of the window"
     panel = st.rects["window.panel"]
-    from imgui_bundle import imgui
-
-    from pv112demo import i18n
-
     widths: dict[str, float] = {}
     real = app.draw_ui
 
@@ -81,9 +93,6 @@ def test_full_page_names_and_views_take_half_the_window(app_factory, size, scale
         assert r.w >= widths[page], (page, label, r.w, widths[page])
         button = image[int(r.y):int(r.y + r.h), int(r.x):int(r.x + r.w), :3].astype(int)
         assert (button.max(axis=2) > 200).sum() > 20, f"{label}: no text drawn"
-    # one screenshot per case, to look at (tests/failures is git-ignored)
-    FAILURES.mkdir(exist_ok=True)
-    Image.fromarray(image[..., :3]).save(FAILURES / f"layout_{demo}_{w}x{h}_{scale}.png")
 
 
 def test_the_layout_keeps_the_views_share_at_every_size():

@@ -465,7 +465,7 @@ class TutorApp(mglw.WindowConfig):
         It says so and offers per-fragment shading with one click.
         """
         st = self.state
-        miss = self.gouraud.check(st.scene, st.version)
+        miss = self.gouraud.check(st.scene, st.version, busy=st.gesture)
         if miss is None:
             return
         text, short = _(miss.text), _(miss.short)

@@ -145,7 +145,7 @@ class FileActions:
         imgui.same_line()
         if imgui.button(_("Load scene...")):
             self.ask_load()
-        imgui.separator_text(_("screenshot (PNG)"))
+        imgui.separator_text(_("screenshot (PNG)"))  # short in both languages
         right = imgui.get_cursor_screen_pos().x + imgui.get_content_region_avail().x
         for n, (label, what) in enumerate(SCREENSHOTS):
             text = _(label)

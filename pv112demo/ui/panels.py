@@ -97,21 +97,31 @@ def _exact(values: Sequence[float]) -> str:
 WIDGET_SHARE = 0.6
 
 
-def fit(label: str, fields: int = 1) -> str:
+def numbers(count: int) -> float:
+    """The width ``count`` number fields need to be read ("-0.000" in each)."""
+    return count * 3.2 * imgui.get_font_size()
+
+
+def choices(options: Sequence[str]) -> float:
+    """The width a combo needs to show the longest of its options whole."""
+    longest = max((imgui.calc_text_size(o).x for o in options), default=0.0)
+    return 1.1 * longest + imgui.get_frame_height() + 2 * imgui.get_style().frame_padding.x
+
+
+def fit(label: str, least: float = 0.0) -> str:
     """Size the next widget so that its label shows in full (returns the label to use).
 
     A label too long for the line goes above the widget instead, and so does one that would
-    leave ``fields`` numbers too little room to be read.
+    leave the widget less than ``least`` pixels (see :func:`numbers`, :func:`choices`).
     """
     shown = label.split("##")[0]
     avail = imgui.get_content_region_avail().x
     if not shown:
         imgui.set_next_item_width(avail)
         return label
-    least = fields * 3.2 * imgui.get_font_size()  # "-0.000" in each field
     room = avail - imgui.calc_text_size(shown).x - imgui.get_style().item_inner_spacing.x
     if room >= max(WIDGET_SHARE * avail, least):
-        imgui.set_next_item_width(WIDGET_SHARE * avail)
+        imgui.set_next_item_width(max(WIDGET_SHARE * avail, least))
         return label
     if room >= max(0.45 * avail, least):
         imgui.set_next_item_width(room)
@@ -144,8 +154,8 @@ def drag3(state: AppState, path: str, label: str, note: str = "") -> bool:
     fi = fields.info(f"{path}[0]")
     s = fi.slider
     value = fields.get(state.scene, path)
-    changed, v = imgui.drag_float3(fit(label, 3), _floats(value[:3]), s.step, s.low, s.high,
-                                   s.format)
+    changed, v = imgui.drag_float3(fit(label, numbers(3)), _floats(value[:3]), s.step, s.low,
+                                   s.high, s.format)
     relative(state)
     tip(_(fi.doc) + note + "\n" + _("exact values: {exact}").format(exact=_exact(value[:3])))
     if changed:
@@ -175,7 +185,7 @@ def color(state: AppState, path: str, label: str) -> bool:
     tip(_("click: a colour picker (0..1)"))
     imgui.same_line(0, imgui.get_style().item_inner_spacing.x)
     edit = imgui.color_edit4 if len(value) == 4 else imgui.color_edit3
-    changed, v = edit(fit(label, len(value)), value,
+    changed, v = edit(fit(label, numbers(len(value))), value,
                       COLOR_FLAGS | imgui.ColorEditFlags_.no_small_preview
                       | imgui.ColorEditFlags_.no_picker)
     relative(state)
@@ -218,8 +228,8 @@ def combo(state: AppState, path: str, label: str, options: Sequence[str]) -> boo
     current = fields.get(state.scene, path)
     names = OPTION_LABELS.get(path, {})
     shown = [_(names[o]) if o in names else o for o in options]
-    changed, k = imgui.combo(fit(label), options.index(current) if current in options else 0,
-                             shown)
+    changed, k = imgui.combo(fit(label, choices(shown)),
+                             options.index(current) if current in options else 0, shown)
     tip(doc(path))
     if changed:
         fields.assign(state.scene, path, options[k])
@@ -236,6 +246,29 @@ def same_line_if_fits(label: str, extra: float = 0.0) -> None:
     width = imgui.calc_text_size(label.split("##")[0]).x + 2 * style.frame_padding.x + extra
     if width > imgui.get_content_region_avail().x:
         imgui.new_line()
+
+
+def section(title: str) -> None:
+    """A separator with a title; a title too long for the panel is wrapped below a line."""
+    if imgui.calc_text_size(title).x + 6 * imgui.get_font_size() \
+            <= imgui.get_content_region_avail().x:
+        imgui.separator_text(title)
+    else:
+        imgui.separator()
+        imgui.text_wrapped(title)
+
+
+def wrapped(text: str, width: float) -> str:
+    """``text`` broken into lines no wider than ``width`` (for widgets that do not wrap)."""
+    lines, line = [], ""
+    for word in text.split():
+        candidate = f"{line} {word}".strip()
+        if line and imgui.calc_text_size(candidate).x > width:
+            lines.append(line)
+            line = word
+        else:
+            line = candidate
+    return "\n".join([*lines, line])
 
 
 def note(text: str) -> None:
@@ -316,7 +349,7 @@ def light_page(state: AppState) -> None:
         for name, label in (("ambient", _("light Ka")), ("diffuse", _("light Kd")),
                             ("specular", _("light Ks"))):
             color(state, f"{light}.{name}", label)
-    imgui.separator_text(_("light model (glLightModel)"))
+    section(_("light model (glLightModel)"))
     lmodel_section(state)
 
 
@@ -342,7 +375,8 @@ def material_page(state: AppState) -> None:
     m: Material = getattr(state.scene, side)
     current = m.matching_preset()
     preview = presets()[current].label if current else _("(custom)")
-    if imgui.begin_combo(fit(_("preset")), preview, imgui.ComboFlags_.height_large):
+    if imgui.begin_combo(fit(_("preset"), choices([p.label for p in presets().values()])),
+                         preview, imgui.ComboFlags_.height_large):
         for name, p in presets().items():
             selected, _sel = imgui.selectable(f"{p.label}##{name}", name == current)
             if selected:
@@ -397,7 +431,7 @@ def spot_page(state: AppState) -> None:
                format=_("cutoff 180: not a spot"))
         imgui.end_disabled()
     remember(state, "panel.cutoff")
-    imgui.separator_text(_("attenuation 1 / (Kc + Kl d + Kq d^2)"))
+    section(_("attenuation 1 / (Kc + Kl d + Kq d^2)"))
     for n, label in enumerate((_("Kc constant"), _("Kl linear"), _("Kq quadratic"))):
         slider(state, f"{light}.attenuation[{n}]", label,
                " " + _("(positional lights only; ctrl+click to type a value)"))
@@ -410,7 +444,7 @@ def shading_page(state: AppState, info: str, run: Callable[[str], None]) -> None
     scene = state.scene
     combo(state, "shading.mode", _("shading"), SHADING_MODES)
     combo(state, "shading.specular", _("specular"), SPECULAR_MODELS)
-    imgui.separator_text(_("terms of the equation (keys 1..5)"))
+    section(_("terms of the equation (keys 1..5)"))
     term_switches(state, run)
     if state.layout == "compare" and state.compare is COMPONENTS:
         if imgui.button(_("back to the tutor's views")):
@@ -423,7 +457,7 @@ def shading_page(state: AppState, info: str, run: Callable[[str], None]) -> None
     if scene.shading.mode == "toon":
         th = fields.info("shading.toon_thresholds")
         s = th.slider
-        changed, v = imgui.slider_float3(fit(_("toon thresholds"), 3),
+        changed, v = imgui.slider_float3(fit(_("toon thresholds"), numbers(3)),
                                          _floats(scene.shading.toon_thresholds), s.low, s.high,
                                          s.format)
         tip(_(th.doc))
@@ -479,7 +513,7 @@ def scale_drag(state: AppState) -> bool:
     fi = fields.info("model.scale[0]")
     s, least = fi.slider, fi.real.least
     old = state.scene.model.scale
-    changed, v = imgui.drag_float3(fit(_("scale"), 3), _floats(old), s.step, s.low, s.high,
+    changed, v = imgui.drag_float3(fit(_("scale"), numbers(3)), _floats(old), s.step, s.low, s.high,
                                    s.format)
     relative(state)
     tip(_(fi.doc) + " " + _("(ctrl+drag in the screen view; negative: a mirror)"))
@@ -497,7 +531,7 @@ def normals_section(state: AppState, run: Callable[[str], None]) -> None:
     flat or smooth.
     """
     scene = state.scene
-    imgui.separator_text(_("model transform M = T R S"))
+    section(_("model transform M = T R S"))
     drag3(state, "model.translation", _("translate"), " " + _("(shift+drag in the screen view)"))
     scale_drag(state)
     if imgui.button(_("reset rotation")):
@@ -510,7 +544,7 @@ def normals_section(state: AppState, run: Callable[[str], None]) -> None:
                             ("model.orientation", (1.0, 0.0, 0.0, 0.0))):
             fields.assign(scene, path, value)
     tip(_("No translation, rotation or scale: M = I"))
-    imgui.separator_text(_("normals (slides 2-5)"))
+    section(_("normals (slides 2-5)"))
     combo(state, "model.normal_matrix", _("normal matrix"), NORMAL_MATRICES)
     combo(state, "model.show_normals",
           _("draw ({key})").format(key=keys.label("cycle_normals", state.demo)), SHOW_NORMALS)
@@ -539,7 +573,7 @@ def normals_section(state: AppState, run: Callable[[str], None]) -> None:
     tip(_("A low prism whose caps are fans from one corner: there the three weightings differ "
           "by 17 to 37 degrees"))
     _legend()
-    imgui.separator_text(_("compare side by side"))
+    section(_("compare side by side"))
     compare_page(state)
 
 
@@ -566,8 +600,10 @@ def _legend() -> None:
 
 def compare_page(state: AppState) -> None:
     """Start or stop a comparison: a preset of the lecture's, or any PATH=V1,V2 typed."""
+    width = imgui.get_content_region_avail().x - 2 * imgui.get_style().frame_padding.x
     for label, text in PRESETS.items():
-        if imgui.selectable(_(label), state.compare == parse_compare(text))[0]:
+        shown = wrapped(_(label), width)
+        if imgui.selectable(f"{shown}##{text}", state.compare == parse_compare(text))[0]:
             state.start_compare(text)
         tip(text)
         remember(state, f"compare.{text}")
@@ -591,14 +627,14 @@ def camera_page(state: AppState, run: Callable[[str], None]) -> None:
     slider(state, "camera.fovy", "fovy")
     cam = state.scene.camera
     near = fields.info("camera.near").slider
-    changed, nf = imgui.drag_float2(fit(_("near, far"), 2), [cam.near, cam.far], near.step,
+    changed, nf = imgui.drag_float2(fit(_("near, far"), numbers(2)), [cam.near, cam.far], near.step,
                                     near.low, near.high, near.format)
     relative(state)
     tip(_("gluPerspective near and far clipping planes (far > near > 0)"))
     if changed:
         fields.assign(state.scene, "camera.near", float(nf[0]))
         fields.assign(state.scene, "camera.far", float(nf[1]))
-    imgui.separator_text(_("world view (drag to orbit, wheel to zoom)"))
+    section(_("world view (drag to orbit, wheel to zoom)"))
     slider(state, "world_view.distance", _("distance"))
     slider(state, "world_view.yaw", _("yaw"))
     slider(state, "world_view.pitch", _("pitch"))
@@ -610,9 +646,10 @@ def camera_page(state: AppState, run: Callable[[str], None]) -> None:
 def interface_page(state: AppState, files: FileActions, run: Callable[[str], None]) -> None:
     """Files, the language, the UI scale, fullscreen, copying the code, reset, the keys."""
     files.buttons()
-    imgui.separator_text(_("interface"))
+    section(_("interface"))
     names = [i18n.LANGUAGE_NAMES[lang] for lang in i18n.LANGUAGES]
-    changed, k = imgui.combo(fit(_("language")), i18n.LANGUAGES.index(state.lang), names)
+    changed, k = imgui.combo(fit(_("language"), choices(names)),
+                             i18n.LANGUAGES.index(state.lang), names)
     tip(_("The interface's language (--lang cs|en); the GL code stays GL"))
     if changed:
         state.set_lang(i18n.LANGUAGES[k])
