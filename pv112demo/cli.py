@@ -2,6 +2,11 @@
 
 Every mistake on the command line or in a file ends in one line on stderr naming what is
 wrong, exit status 2, and no traceback.
+
+Language: ``--lang cs|en`` (by default the system's, :func:`pv112demo.i18n.system_language`)
+is the window's, and that of the messages about a scene, a mesh or a file, which the window
+and the command line share. The flags themselves, ``--help`` and the messages about a flag
+stay English: they are argparse's and this module's, for whoever writes the command line.
 """
 
 from __future__ import annotations
@@ -14,7 +19,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from pv112demo import fields
+from pv112demo import fields, i18n
 from pv112demo.compare import COMPONENTS, Compare, parse_compare
 from pv112demo.kinds import KindError, printable
 from pv112demo.lessons import Lesson, LessonError, load_lesson, packaged_lessons
@@ -119,7 +124,12 @@ def build_parser() -> argparse.ArgumentParser:
     low, high = UI_SCALE_RANGE
     parser.add_argument("--ui-scale", type=float, default=None, metavar="F",
                         help=f"scale the interface ({low:g}..{high:g}, e.g. 1.5 on a projector)")
-    parser.add_argument("--fullscreen", action="store_true", help="open the window fullscreen")
+    parser.add_argument("--fullscreen", action="store_true",
+                        help="open the window fullscreen (F11 switches)")
+    parser.add_argument("--lang", choices=i18n.LANGUAGES, default=None,
+                        help="the language of the window and of the messages about scenes, "
+                        "meshes and files (default: the system's, "
+                        f"{i18n.system_language()} here)")
     parser.add_argument("--lesson", metavar="NAME|DIR",
                         help="teach a lesson: a folder of step files, or one of the app's "
                         f"({', '.join(packaged_lessons())}); Page Down / Page Up step")
@@ -180,7 +190,7 @@ def state_from_args(args: argparse.Namespace, scene: Scene,
                     lesson: Lesson | None = None) -> AppState:
     """The window's state for the flags and their (already loaded) scene or lesson."""
     state = AppState.create(scene, args.demo, scene_path=args.scene,
-                            ui_scale=args.ui_scale or 1.0)
+                            ui_scale=args.ui_scale or 1.0, lang=args.lang or i18n.language())
     if lesson is not None:  # the step says the rest (parse refuses flags that would too)
         state.lesson = lesson
         state.show_step(_step_index(args))
@@ -322,6 +332,7 @@ def parse(argv: Sequence[str]) -> argparse.Namespace:
         UsageError: a bad flag, in one line.
     """
     args = build_parser().parse_args(list(argv))
+    i18n.use(args.lang or i18n.system_language())
     low, high = UI_SCALE_RANGE
     if args.ui_scale is not None and not low <= args.ui_scale <= high:
         raise UsageError(f"{PROG}: --ui-scale {args.ui_scale:g}: allowed {low:g}..{high:g}")

@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from pv112demo.compare import COMPONENTS, Compare, parse_compare
+from pv112demo.i18n import N_, _, n_
 from pv112demo.kinds import Choice, Flag, KindError, Numbers, OptionalText, Real, Whole, show
 from pv112demo.meshes import MeshError, check_picked_vertex, mesh_for_model
 from pv112demo.resources import LESSONS_DIR
@@ -69,31 +70,34 @@ class Texts:
     def allowed(self) -> str:
         """What the kind allows, for messages."""
         langs = ", ".join(LANGUAGES)
-        what = "a list of strings" if self.lists else "a string"
-        return (f"a table with {langs}, each {what} of 1 to {self.limit} characters, e.g. "
+        what = _("a list of strings") if self.lists else _("a string")
+        return (_("a table with {langs}, each {what} of 1 to {limit} characters, e.g. ").format(
+            langs=langs, what=what, limit=self.limit)
                 + ('{ cs = ["ano", "ne"], en = ["yes", "no"] }' if self.lists
                    else '{ cs = "Útlum", en = "Attenuation" }'))
 
     def parse(self, value: Any) -> dict[str, Any]:
         """The value, checked; raises KindError."""
         if not isinstance(value, dict):
-            raise KindError("not a table", self.allowed)
+            raise KindError(_("not a table"), self.allowed)
         for lang in value:
             if lang not in LANGUAGES:
-                raise KindError(f"names the language {show(lang)}", self.allowed)
+                raise KindError(_("names the language {lang}").format(lang=show(lang)),
+                                self.allowed)
         out = {}
         for lang in LANGUAGES:
             if lang not in value:
-                raise KindError(f"has no {lang} text", self.allowed)
+                raise KindError(_("has no {lang} text").format(lang=lang), self.allowed)
             items = value[lang] if self.lists else [value[lang]]
             if self.lists and not isinstance(items, list):
-                raise KindError(f"{lang} is not a list", self.allowed)
+                raise KindError(_("{lang} is not a list").format(lang=lang), self.allowed)
             for text in items:
                 if not isinstance(text, str) or not text.strip():
-                    raise KindError(f"{lang}: {show(text)} is not a non-empty string",
-                                    self.allowed)
+                    raise KindError(_("{lang}: {text} is not a non-empty string").format(
+                        lang=lang, text=show(text)), self.allowed)
                 if len(text) > self.limit:
-                    raise KindError(f"{lang} has {len(text)} characters", self.allowed)
+                    raise KindError(_("{lang} has {n} characters").format(
+                        lang=lang, n=len(text)), self.allowed)
             out[lang] = tuple(items) if self.lists else items[0]
         return out
 
@@ -206,13 +210,15 @@ def find_lesson(text: str) -> Path:
         exists = path.exists()
     except (UserFileError, OSError, ValueError) as e:
         problem = os_problem(e) if isinstance(e, OSError) else str(e)
-        raise LessonError(f"lesson {display_path(text)}: {problem}") from None
+        raise LessonError(_("lesson {name}: {problem}").format(
+            name=display_path(text), problem=problem)) from None
     packaged = packaged_lessons()
     if text in packaged:
         return LESSONS_DIR / text
-    what = "is not a folder" if exists else "no such folder"
-    raise LessonError(f"lesson {display_path(text)}: {what}, and not a lesson of the app's "
-                      f"(allowed: a folder of step files, or {', '.join(packaged)})")
+    what = _("is not a folder") if exists else _("no such folder")
+    raise LessonError(_("lesson {name}: {what}, and not a lesson of the app's (allowed: a "
+                        "folder of step files, or {lessons})").format(
+        name=display_path(text), what=what, lessons=", ".join(packaged)))
 
 
 def step_files(folder: Path) -> list[Path]:
@@ -227,12 +233,14 @@ def step_files(folder: Path) -> list[Path]:
                         if p.name.endswith(".toml") and not p.name.startswith(".")),
                        key=lambda p: p.name)
     except OSError as e:
-        raise LessonError(f"{name}: cannot list the lesson folder: {os_problem(e)}") from None
+        raise LessonError(_("{name}: cannot list the lesson folder: {problem}").format(
+            name=name, problem=os_problem(e))) from None
     if not files:
-        raise LessonError(f"{name}: no step files (a lesson is a folder of NN-name.toml "
-                          "files, each a scene with a [step] table)")
+        raise LessonError(_("{name}: no step files (a lesson is a folder of NN-name.toml "
+                            "files, each a scene with a [step] table)").format(name=name))
     if len(files) > MAX_STEPS:
-        raise LessonError(f"{name}: {len(files)} step files (allowed: at most {MAX_STEPS})")
+        raise LessonError(_("{name}: {n} step files (allowed: at most {limit})").format(
+            name=name, n=len(files), limit=MAX_STEPS))
     return files
 
 
@@ -254,11 +262,11 @@ def load_step(path: Path) -> Step:
         LessonError: one line naming the file and the key.
     """
     try:
-        path, name, text = read_text_file(path, "step file")
+        path, name, text = read_text_file(path, N_("step file"))
         doc = parse_toml(text, name)
         if "step" not in doc:
-            raise SceneError(f"{name}: no [step] table (a step file is a scene plus a [step] "
-                             "table with at least title and caption)")
+            raise SceneError(_("{name}: no [step] table (a step file is a scene plus a [step] "
+                               "table with at least title and caption)").format(name=name))
         table = table_from_doc(StepTable, doc.pop("step"), "step", name)
         scene = scene_from_doc(doc, name, path.parent.resolve(), others=("step",))
     except SceneError as e:
@@ -268,43 +276,46 @@ def load_step(path: Path) -> Step:
 
 
 def _fail(name: str, key: str, value: Any, problem: str, allowed: str) -> LessonError:
-    return LessonError(f"{name}: step.{key} = {show(value)}: {problem} (allowed: {allowed})")
+    return LessonError(_("{name}: step.{key} = {value}: {problem} (allowed: {allowed})").format(
+        name=name, key=key, value=show(value), problem=problem, allowed=allowed))
 
 
 def _check(table: StepTable, scene: Scene, name: str) -> Compare | None:
     """The rules tying the [step] table to itself and its scene; returns the comparison."""
     for key in ("title", "caption"):
         if getattr(table, key) is None:
-            raise LessonError(f"{name}: [step] has no {key} "
-                              f"(allowed: {Texts(TITLE_LIMIT).allowed})")
+            raise LessonError(_("{name}: [step] has no {key} (allowed: {allowed})").format(
+                name=name, key=key, allowed=Texts(TITLE_LIMIT).allowed))
     compare = None
     if table.layout == "compare":
         if table.compare is None:
-            raise LessonError(f"{name}: step.layout = \"compare\" needs step.compare (allowed: "
-                              "PATH=V1,V2,..., e.g. material.shininess=8,64,128)")
+            raise LessonError(_('{name}: step.layout = "compare" needs step.compare (allowed: '
+                                'PATH=V1,V2,..., e.g. material.shininess=8,64,128)').format(
+                name=name))
         try:
             compare = parse_compare(table.compare)
         except SceneError as e:  # it says the value and what is allowed
             raise LessonError(f"{name}: step.compare: {e}") from None
     elif table.compare is not None:
-        raise _fail(name, "compare", table.compare, f"given with layout = \"{table.layout}\"",
-                    "compare only with layout = \"compare\"")
+        raise _fail(name, "compare", table.compare,
+                    _('given with layout = "{layout}"').format(layout=table.layout),
+                    _('compare only with layout = "compare"'))
     elif table.layout == "components":
         compare = COMPONENTS
     if table.labels is not None:
         if compare is None:
-            raise _fail(name, "labels", list(table.labels["en"]), "given without a comparison",
-                        "labels only with layout = \"compare\" or \"components\"")
+            raise _fail(name, "labels", list(table.labels["en"]), _("given without a comparison"),
+                        _('labels only with layout = "compare" or "components"'))
         for lang, labels in table.labels.items():
             if len(labels) != len(compare.values):
                 raise _fail(name, f"labels.{lang}", list(labels),
-                            f"{len(labels)} label{'s' if len(labels) != 1 else ''}",
-                            f"one per panel: {len(compare.values)}")
+                            n_("{n} label", "{n} labels", len(labels)).format(n=len(labels)),
+                            _("one per panel: {n}").format(n=len(compare.values)))
     for key in ("probe", "explain"):
         if getattr(table, key) and table.layout != "tutor":
             raise _fail(name, key, getattr(table, key),
-                        f"given with layout = \"{table.layout}\"",
-                        "a probe and the Explain window only with layout = \"tutor\"")
+                        _('given with layout = "{layout}"').format(layout=table.layout),
+                        _('a probe and the Explain window only with layout = "tutor"'))
     try:
         mesh = mesh_for_model(scene.model, scene.shading.mode)
         if compare is not None:

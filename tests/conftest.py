@@ -15,6 +15,9 @@ import sys
 # any test module (or anything it imports) can import OpenGL; ffgl probes that it worked.
 if "OpenGL" not in sys.modules:
     os.environ["PYOPENGL_PLATFORM"] = "egl"
+# The messages the tests read are the English ones, whatever this machine's locale (the app's
+# default language is the system's); a test of the Czech ones asks for them (--lang cs).
+os.environ["LANGUAGE"] = "en"
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
@@ -42,6 +45,20 @@ def pytest_addoption(parser: pytest.Parser) -> None:
                      help="rewrite the reference screenshots instead of comparing with them")
     parser.addoption("--stress-budget", type=int, default=None,
                      help="cases per stress test (default: a small budget in the normal run)")
+
+
+def _use_english() -> None:
+    i18n = sys.modules.get("pv112demo.i18n")  # not imported yet: nothing was translated
+    if i18n is not None:
+        i18n.use("en")
+
+
+@pytest.fixture(autouse=True)
+def _english():
+    """Every test starts in English; one that switches to Czech does not leak it."""
+    _use_english()
+    yield
+    _use_english()
 
 
 @pytest.fixture(autouse=True)

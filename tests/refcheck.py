@@ -21,7 +21,14 @@ import dataclasses
 import numpy as np
 from gpucheck import assert_images_agree, compare_with_core, ffgl_image
 
-from pv112demo.gpu.gizmos import BLUE, GREEN, RED, eye_frame, frustum_corners, light_anchor
+from pv112demo.gpu.gizmos import (
+    BLUE,
+    RED,
+    eye_frame,
+    frustum_color,
+    frustum_corners,
+    light_anchor,
+)
 from pv112demo.gpu.views import WORLD_BACKGROUND, world_camera
 from pv112demo.meshes import mesh_for_model
 from pv112demo.scene import Scene
@@ -54,10 +61,18 @@ def check_world(headless, scene: Scene, rgb: np.ndarray, screen_aspect: float = 
     camera = world_camera(scene, size[0] / size[1])
     bare = scene.copy()
     bare.world_view = dataclasses.replace(bare.world_view, show_model=False)
-    gizmos_only = headless.render(bare, "world", size, screen_aspect)[..., :3]
+    gizmos_only = headless.render(bare, "world", size, screen_aspect, labels=False)[..., :3]
+    # The text labels (placed in the view's pixels, over whatever is there) are left out:
+    # where the scene's view differs from the same view drawn without them (both drawn here,
+    # so the picture under test cannot hide its own pixels this way).
+    labelled = headless.render(scene, "world", size, screen_aspect)[..., :3]
+    unlabelled = headless.render(scene, "world", size, screen_aspect, labels=False)[..., :3]
+    labels = (labelled != unlabelled).any(axis=2)
+    assert labels.any() and labels.mean() < 0.1, f"labels cover {labels.mean():.1%}"
     # Where the model shows: the picture differs from the gizmos alone (an opaque gizmo in
     # front of the model looks the same in both), outside the translucent near plane.
-    model = (rgb != gizmos_only).any(axis=2) & ~near_plane_footprint(scene, size, screen_aspect)
+    model = ((unlabelled != gizmos_only).any(axis=2) & ~labels
+             & ~near_plane_footprint(scene, size, screen_aspect))
     if scene.shading.mode == "gouraud":
         what = _check_gouraud_model(headless, scene, rgb, camera, model)
     else:
@@ -124,7 +139,7 @@ def gizmo_samples(scene: Scene, screen_aspect: float) -> list[tuple[np.ndarray, 
     out = []
     near, far = frustum_corners(cam, screen_aspect)
     for a, b in zip(near, far):
-        out += [(a + t * (b - a), GREEN) for t in (0.3, 0.5, 0.7)]
+        out += [(a + t * (b - a), frustum_color(scene)) for t in (0.3, 0.5, 0.7)]
     out += [(eye + 0.15 * v, RED) for v in (s, u, -f)]  # the eye's axes, 0.3 long
     center = np.asarray(cam.center, dtype=np.float64)
     out += [(eye + t * (center - eye), BLUE) for t in (0.3, 0.6)]
@@ -171,10 +186,11 @@ def check_window(headless, scene: Scene, rgb: np.ndarray, rects: dict,
         x, y, w, h = int(r.x), int(r.y), int(r.w), int(r.h)
         alone = headless.render(scene, name, (w, h), screen_aspect)[..., :3]
         region = rgb[y:y + h, x:x + w, :3]
-        # ImGui widgets drawn over a view (the probe button) are the window's, not the view's.
+        # ImGui widgets drawn over a view (the probe button, the view's name) are the
+        # window's, not the view's.
         mask = np.ones(region.shape[:2], dtype=bool)
         for key, b in rects.items():
-            if key.startswith("button.") and r.contains(b.x, b.y):
+            if key.startswith(("button.", "overlay.")) and r.contains(b.x, b.y):
                 top, left = int(b.y) - y, int(b.x) - x
                 mask[top:top + int(b.h) + 2, left:left + int(b.w) + 2] = False
         assert mask.mean() > 0.95, f"widgets cover {1 - mask.mean():.0%} of the {name} view"

@@ -82,8 +82,7 @@ def test_what_a_frame_repaints(app_factory):  # noqa: F811
     app.render_frame()  # nothing changed: nothing repainted, the canvas is only presented
     assert app.canvas.stats.rects == [] and app.canvas.stats.draw_calls == 0
     x, y = center(st.rects["material.diffuse[1]"])
-    hover(app, x, y)  # a number turns light green, its tooltip appears
-    hover(app, x + 1, y)
+    hover(app, x, y)  # a number turns light green (its tooltip waits: tooltips are delayed)
     assert 0 < app.canvas.stats.pixels < 0.1 * w * h
     screen, world = (st.rects[f"view.{v}"] for v in ("screen", "world"))
     for r in app.canvas.stats.rects:  # the views were not repainted

@@ -243,7 +243,7 @@ def test_the_world_view_draws_the_exact_surface(headless, monkeypatch):
 
     # Without its gizmos (the frustum is drawn over the model) the world view is the model.
     monkeypatch.setattr(views, "build_gizmos", lambda *a, **k: SimpleNamespace(
-        array=lambda which: np.zeros((0, 7), "f4")))
+        array=lambda which: np.zeros((0, 7), "f4"), labels=[]))
     scene = exact_scene("torus", lights=[Light(position=(-2.0, 2.0, 2.0, 1.0))])
     # No specular: the lighting does not depend on which eye looks.
     scene.material = dataclasses.replace(scene.material, specular=(0.0, 0.0, 0.0, 1.0))

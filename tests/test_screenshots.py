@@ -145,6 +145,10 @@ def test_the_soccer_ball_starts_shiny_like_the_tutors(headless):
     tutor = np.asarray(Image.open(HERE / "data/tutor_lightposition_screen.png")
                        .convert("RGB")).astype(float).mean(axis=2) / 255
     scene = load_scene(ROOT / "assets/scenes/light_position.toml")
+    # The tutor's field of view: the start-up scene widens it to 64 degrees so that our finer
+    # ball is not cut at the top (its coarse one is inscribed in the same sphere); the look
+    # (the shading) is compared in the tutor's framing.
+    fields.assign(scene, "camera.fovy", 60.0)
     ours = headless.render(scene, "screen", (256, 256))[..., :3].astype(float).mean(axis=2) / 255
     flat = scene.copy()  # Ka alone, at full ambient: which patch is which
     fields.assign(flat, "shading.terms", ("global_ambient",))

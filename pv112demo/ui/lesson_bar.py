@@ -12,16 +12,17 @@ from __future__ import annotations
 
 from imgui_bundle import imgui
 
+from pv112demo.i18n import N_, _
 from pv112demo.ui import keys
 from pv112demo.ui.layout import Rect
 from pv112demo.ui.state import AppState
 
 #: The words of the bar (and the material grid's tooltip), English, as format strings.
 TEXT = {
-    "step": "step {n} / {count}",
-    "slide": "slide {slide}",
-    "keys": "{next}: next   {previous}: back   {reset}: restore the step",
-    "take": "click: take this material (r: back to the table)",
+    "step": N_("step {n} / {count}"),
+    "slide": N_("slide {slide}"),
+    "keys": N_("{next}: next   {previous}: back   {reset}: restore the step"),
+    "take": N_("click: take this material (r: back to the table)"),
 }
 #: The caption's font size against the interface's.
 CAPTION_SCALE = 1.5
@@ -51,7 +52,7 @@ def bar_height(state: AppState, width: float) -> float:
 
 def indicator(state: AppState) -> str:
     """"step 3 / 24", the step's place in the lesson."""
-    return TEXT["step"].format(n=state.step + 1, count=len(state.lesson.steps))
+    return _(TEXT["step"]).format(n=state.step + 1, count=len(state.lesson.steps))
 
 
 def draw_bar(state: AppState, rect: Rect) -> None:
@@ -69,8 +70,8 @@ def draw_bar(state: AppState, rect: Rect) -> None:
         imgui.text_colored(HEADING, step.title(state.lang))
         if step.table.slide is not None:
             imgui.same_line()
-            imgui.text_colored(GREY, TEXT["slide"].format(slide=step.table.slide))
-        hint = TEXT["keys"].format(next=keys.label("step_next", state.demo),
+            imgui.text_colored(GREY, _(TEXT["slide"]).format(slide=step.table.slide))
+        hint = _(TEXT["keys"]).format(next=keys.label("step_next", state.demo),
                                    previous=keys.label("step_previous", state.demo),
                                    reset=keys.label("reset", state.demo))
         imgui.same_line()
