@@ -253,8 +253,9 @@ class Capture:
 
         real_tip = tooltips.tip
 
-        def tip(text: str) -> None:
-            self.texts.append(("tip", text))
+        def tip(text) -> None:
+            # a lazy tooltip (a function) is made here, as if shown, so that its words are read
+            self.texts.append(("tip", text() if callable(text) else text))
             real_tip(text)
 
         for mod in list(sys.modules.values()):

@@ -190,8 +190,8 @@ def _cell(state: AppState, cell: Cell, rects: dict[str, Rect], text: str) -> str
     color = RED if held else (GREEN_HOVER if imgui.is_item_hovered() else GREEN)
     imgui.get_window_draw_list().add_text(pos, _u32(color), text)
     if not held:
-        tooltips.tip(_("{doc}\nexact value: {exact}\n(drag up/down: {step} per pixel, "
-                       "{low}..{high}; double-click to type)").format(
+        tooltips.tip(lambda: _("{doc}\nexact value: {exact}\n(drag up/down: {step} per pixel, "
+                               "{low}..{high}; double-click to type)").format(
             doc=cell.doc, exact=cell.exact(scene), step=f"{cell.step:g}",
             low=f"{cell.low:g}", high=f"{cell.high:g}"))
     return cell.doc if held else None

@@ -146,7 +146,8 @@ def slider(state: AppState, path: str, label: str, note: str = "",
     s = fi.slider
     shown = float(fields.get(state.scene, path)) if value is None else value
     changed, v = imgui.slider_float(fit(label), shown, s.low, s.high, format or _(s.format))
-    tip(_(fi.doc) + note + "\n" + _("exact value: {exact}").format(exact=exact_value(shown)))
+    tip(lambda: _(fi.doc) + note + "\n"
+        + _("exact value: {exact}").format(exact=exact_value(shown)))
     if changed:
         fields.assign(state.scene, path, float(v))
     return changed
@@ -160,7 +161,8 @@ def drag3(state: AppState, path: str, label: str, note: str = "") -> bool:
     changed, v = imgui.drag_float3(fit(label, numbers(3)), _floats(value[:3]), s.step, s.low,
                                    s.high, s.format)
     relative(state)
-    tip(_(fi.doc) + note + "\n" + _("exact values: {exact}").format(exact=_exact(value[:3])))
+    tip(lambda: _(fi.doc) + note + "\n"
+        + _("exact values: {exact}").format(exact=_exact(value[:3])))
     if changed:
         fields.assign(state.scene, path, (*_floats(v), *value[3:]))
     return changed
@@ -192,7 +194,7 @@ def color(state: AppState, path: str, label: str) -> bool:
                       COLOR_FLAGS | imgui.ColorEditFlags_.no_small_preview
                       | imgui.ColorEditFlags_.no_picker)
     relative(state)
-    tip(doc(path) + "\n" + _("exact values: {exact}").format(exact=_exact(value)))
+    tip(lambda: doc(path) + "\n" + _("exact values: {exact}").format(exact=_exact(value)))
     if imgui.begin_popup(picker):
         pick = imgui.color_picker4 if len(value) == 4 else imgui.color_picker3
         flags = COLOR_FLAGS | imgui.ColorEditFlags_.alpha_bar if len(value) == 4 else COLOR_FLAGS

@@ -12,6 +12,8 @@ The delay is ImGui's (``style.hover_delay_normal`` with the mouse at rest, set b
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from imgui_bundle import imgui
 
 #: Seconds the mouse must rest on an item before its tooltip shows.
@@ -28,10 +30,17 @@ def configure(style: imgui.Style) -> None:
                                            | imgui.HoveredFlags_.allow_when_disabled)
 
 
-def tip(text: str) -> None:
-    """The last item's tooltip, once the mouse has rested on it (see the module's text)."""
+def tip(text: str | Callable[[], str]) -> None:
+    """The last item's tooltip, once the mouse has rested on it (see the module's text).
+
+    ``text`` may be a function that makes it: called only when the tooltip shows (a panel
+    asks for dozens of tooltips a frame and shows at most one; formatting every exact value
+    each frame was a visible share of a frame's time).
+    """
     if text and imgui.is_item_hovered(imgui.HoveredFlags_.for_tooltip):
-        show(text)
+        text = text() if callable(text) else text
+        if text:
+            show(text)
 
 
 def show(text: str) -> None:
