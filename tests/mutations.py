@@ -201,8 +201,8 @@ MUTATIONS: tuple[Mutation, ...] = (
     Mutation("programs: toon lit by the last light, compiled for the first", PROGRAMS,
              "enabled = enabled[:1]", "enabled = enabled[-1:]", GPU),
     # --- the world view and the window -------------------------------------------------------
-    Mutation("gizmos: frustum edges white, not green", "pv112demo/gpu/gizmos.py",
-             "GREEN = (0.0, 1.0, 0.0, 1.0)", "GREEN = (1.0, 1.0, 1.0, 1.0)", GIZMOS),
+    Mutation("gizmos: frustum edges white, not the colour no light has", "pv112demo/gpu/gizmos.py",
+             "edge = frustum_color(scene)", "edge = (1.0, 1.0, 1.0, 1.0)", GIZMOS),
     Mutation("views: the translucent near plane lowers the view's alpha", "pv112demo/gpu/views.py",
              "(moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA, moderngl.ZERO,",
              "(moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA) or (moderngl.ZERO,",

@@ -30,7 +30,6 @@ from pv112demo.scene import Camera, Scene
 from pv112demo.shading import light_in_world
 
 RED = (1.0, 0.0, 0.0, 1.0)
-GREEN = (0.0, 1.0, 0.0, 1.0)
 BLUE = (0.0, 0.0, 1.0, 1.0)
 YELLOW = (1.0, 1.0, 0.0, 1.0)
 NEAR_PLANE = (0.35, 0.4, 0.6, 0.5)
