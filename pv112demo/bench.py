@@ -721,8 +721,8 @@ def window_report(entries: list[dict]) -> list[str]:
                      f"{a['views_cpu_ms']:.2f} | {a['drag_cpu_ms']:.2f} | "
                      f"{a['drag_over_budget']:.2f}x | {a['ui_over_floor_wall']:.2f}x, "
                      f"{a['drag_over_budget_wall']:.2f}x | "
-                     f"{100 * a['damage_fraction']['ui']:.0f}% | "
-                     f"{100 * a['damage_fraction']['drag']:.0f}% |")
+                     f"{100 * a['damage_fraction']['ui']:.1f}% | "
+                     f"{100 * a['damage_fraction']['drag']:.1f}% |")
     lines += ["", note("breakdown"),
               "", "| demo | window | frame | views | ImGui vertex build | ImGui draw | "
               "present | total |", "|---|---|---|---|---|---|---|---|"]

@@ -82,9 +82,19 @@ class _Driver:
         for _ in range(SETTLE_FRAMES):
             app.render_frame()
         rects = app.state.rects
-        # Hover targets: the command window's numbers and the panel's widgets, visited in turn.
-        keys = [k for k in rects if not k.startswith("view.")]
-        self.points = [(r.x + r.w / 2, r.y + r.h / 2) for r in (rects[k] for k in keys[::3])]
+        # Hover targets, visited in turn: the command window's numbers and the panel's tabs
+        # (their rectangles), and the panel's widgets, which record none: a column of points
+        # down the panel, a widget's height apart, where its sliders and fields are.
+        keys = [k for k in rects if not k.startswith(("view.", "window."))]
+        cells = [(r.x + r.w / 2, r.y + r.h / 2) for r in (rects[k] for k in keys[::3])]
+        panel = rects["window.panel"]
+        step = imgui.get_frame_height_with_spacing()
+        tabs_end = max((r.y + r.h for k, r in rects.items() if k.startswith("tab.")),
+                       default=panel.y)
+        column = [(panel.x + 0.7 * panel.w, y) for y in
+                  _frange(tabs_end + step / 2, panel.y + panel.h - step / 2, step)]
+        self.points = [p for pair in zip(cells, column[:len(cells)]) for p in pair] + \
+            cells[len(column):] + column[len(cells):]
         self.k = 0
         cell = rects[DRAG_CELL]
         self.cell = (cell.x + cell.w / 2, cell.y + cell.h / 2)
@@ -173,6 +183,14 @@ class _Driver:
         cache.world_renderer.render(cache.renderer, scene, cache.targets["world"],
                                     cache.screen_aspect())
         self.ctx.finish()
+
+
+def _frange(start: float, stop: float, step: float) -> list[float]:
+    out = []
+    while start < stop:
+        out.append(start)
+        start += step
+    return out
 
 
 def _phases_ms(phases: list[FramePhases]) -> dict[str, float]:
