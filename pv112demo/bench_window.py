@@ -22,6 +22,7 @@ import statistics
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from itertools import zip_longest
 
 from imgui_bundle import imgui
 
@@ -91,10 +92,9 @@ class _Driver:
         step = imgui.get_frame_height_with_spacing()
         tabs_end = max((r.y + r.h for k, r in rects.items() if k.startswith("tab.")),
                        default=panel.y)
-        column = [(panel.x + 0.7 * panel.w, y) for y in
-                  _frange(tabs_end + step / 2, panel.y + panel.h - step / 2, step)]
-        self.points = [p for pair in zip(cells, column[:len(cells)]) for p in pair] + \
-            cells[len(column):] + column[len(cells):]
+        rows = int((panel.y + panel.h - tabs_end) // step)
+        column = [(panel.x + 0.7 * panel.w, tabs_end + (i + 0.5) * step) for i in range(rows)]
+        self.points = [p for pair in zip_longest(cells, column) for p in pair if p is not None]
         self.k = 0
         cell = rects[DRAG_CELL]
         self.cell = (cell.x + cell.w / 2, cell.y + cell.h / 2)
@@ -183,14 +183,6 @@ class _Driver:
         cache.world_renderer.render(cache.renderer, scene, cache.targets["world"],
                                     cache.screen_aspect())
         self.ctx.finish()
-
-
-def _frange(start: float, stop: float, step: float) -> list[float]:
-    out = []
-    while start < stop:
-        out.append(start)
-        start += step
-    return out
 
 
 def _phases_ms(phases: list[FramePhases]) -> dict[str, float]:
