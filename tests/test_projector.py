@@ -314,6 +314,37 @@ def test_a_presets_exact_values_on_hover_and_in_the_panel(app_factory, monkeypat
     assert c.text(st.scene) == "0.43" and c.exact(st.scene) == "0.427451"
 
 
+
+def test_a_long_gl_name_wraps_after_an_underscore_never_inside_a_word(app_factory,  # noqa: F811
+                                                                      monkeypatch):
+    # 1920x1080 at UI scale 2: the panel is too narrow for "GL_LIGHT_MODEL_LOCAL_VIEWER" beside
+    # its box; ImGui's own wrapping cut it as "...LOCAL_VIEWE" / "R"
+    app = app_factory("--demo", "material", "--ui-scale", "2", "--lang", "cs",
+                      size=(1920, 1080))
+    from imgui_bundle import imgui
+
+    from pv112demo.ui.panels import wrapped
+
+    shown: list[str] = []
+    real = imgui.text_unformatted
+    monkeypatch.setattr(imgui, "text_unformatted", lambda t, *a: (shown.append(t), real(t, *a))[1])
+    app.render_frame()
+    name = "GL_LIGHT_MODEL_LOCAL_VIEWER"
+    drawn = [t for t in shown if t.replace("\n", "") == name]
+    assert drawn and "\n" in drawn[0], shown  # it is wrapped here ...
+    assert all(line.endswith("_") for line in drawn[0].split("\n")[:-1])  # ... after a "_"
+    # any width: the words and the name come back whole, breaks only at spaces or after "_",
+    # and a line is wider than asked only where one piece alone is
+    text = "GL_LIGHT_MODEL_LOCAL_VIEWER a GL_SPOT_CUTOFF of 180"
+    for width in (1.0, 40.0, 80.0, 120.0, 200.0, 400.0, 4000.0):
+        lines = wrapped(text, width).split("\n")
+        rebuilt = ""
+        for line in lines:
+            rebuilt += ("" if rebuilt.endswith("_") or not rebuilt else " ") + line
+            pieces = re.findall(r"[^_ ]*_+|[^_ ]+", line)
+            assert imgui.calc_text_size(line).x <= width or len(pieces) == 1, (width, line)
+        assert rebuilt == text, (width, lines)
+
 # --- the panel's pages: what the issue found ------------------------------------------------
 
 

@@ -13,6 +13,7 @@ page's full name shows at every UI scale and window size (ImGui's tab bar shorte
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
@@ -215,7 +216,7 @@ def toggle(label: str, on: bool) -> tuple[bool, bool]:
         return imgui.checkbox(label, on)
     changed, on = imgui.checkbox(f"##{label}", on)
     imgui.same_line(0, style.item_inner_spacing.x)
-    imgui.text_wrapped(label)
+    imgui.text_unformatted(wrapped(label, imgui.get_content_region_avail().x))
     return changed, on
 
 
@@ -280,15 +281,22 @@ def section(title: str) -> None:
 
 
 def wrapped(text: str, width: float) -> str:
-    """``text`` broken into lines no wider than ``width`` (for widgets that do not wrap)."""
+    """``text`` broken into lines no wider than ``width`` (for widgets that do not wrap).
+
+    Lines break between words; a GL name too long for a line breaks after one of its
+    underscores (``GL_LIGHT_MODEL_`` / ``LOCAL_VIEWER``), never inside a word, as ImGui's
+    own wrapping would ("...LOCAL_VIEWE" / "R").
+    """
     lines, line = [], ""
     for word in text.split():
-        candidate = f"{line} {word}".strip()
-        if line and imgui.calc_text_size(candidate).x > width:
-            lines.append(line)
-            line = word
-        else:
-            line = candidate
+        fits = imgui.calc_text_size(word).x <= width
+        for k, piece in enumerate([word] if fits else re.findall(r"[^_]*_+|[^_]+", word)):
+            candidate = line + piece if k else f"{line} {piece}".strip()
+            if line and imgui.calc_text_size(candidate).x > width:
+                lines.append(line)
+                line = piece
+            else:
+                line = candidate
     return "\n".join([*lines, line])
 
 
