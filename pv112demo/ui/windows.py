@@ -20,6 +20,7 @@ from imgui_bundle import imgui
 
 from pv112demo.commands import PAGE_TITLES
 from pv112demo.i18n import N_, _
+from pv112demo.kinds import printable
 from pv112demo.meshes import MeshError
 from pv112demo.ui import keys
 from pv112demo.ui.backend.canvas import Fill, window_fill
@@ -140,7 +141,7 @@ def panel_window(host: Host, name: str, title: str) -> None:
     lo, size = imgui.get_window_pos(), imgui.get_window_size()
     st.frame.rects["window.panel"] = Rect(lo.x, lo.y, size.x, size.y)
     if st.message:
-        imgui.text_wrapped(st.message)
+        imgui.text_wrapped(printable(st.message, 2000))  # one paragraph, controls escaped
         imgui.separator()
     draw_panel(st, host.files, host.run, program_info(host))
 
