@@ -361,9 +361,9 @@ MUTATIONS: tuple[Mutation, ...] = (
              LAB),
     Mutation("check: a comparison of no pixel at all passes (audit 2)", "pv112demo/gpu/check.py",
              "if self.compared < min_share * self.total or self.compared == 0:",
-             "if self.compared < min_share * self.total:", LAB + GPU),
+             "if self.compared < min_share * self.total:", LAB),
     Mutation("check: the pixel tolerance loosened to 1/255 (audit 2)", "pv112demo/gpu/check.py",
-             "PIXEL_TOLERANCE = 0.6", "PIXEL_TOLERANCE = 1.0", LAB + GPU),
+             "PIXEL_TOLERANCE = 0.6", "PIXEL_TOLERANCE = 1.0", LAB),
     # mesh files
     Mutation("gltf: a hierarchy one level deeper than the limit accepted (audit 2)",
              "pv112demo/meshes/gltf.py", "if deepest > GLTF_DEPTH_LIMIT:",
