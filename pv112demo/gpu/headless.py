@@ -7,19 +7,23 @@ import io
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import moderngl
 import numpy as np
-from PIL import Image, ImageDraw, ImageFont
+from PIL import Image
 
-from pv112demo.compare import Variant
-from pv112demo.explain import Explanation
-from pv112demo.gpu.probe import Prober, explain_pixels
 from pv112demo.gpu.renderer import Renderer
 from pv112demo.gpu.views import RenderTarget, WorldViewRenderer, render_screen_view
 from pv112demo.i18n import N_, _
 from pv112demo.scene import Scene
 from pv112demo.userfiles import write_user_file
+
+if TYPE_CHECKING:  # the window imports this module before its first frame: these load later
+    from PIL import ImageFont
+
+    from pv112demo.compare import Variant
+    from pv112demo.explain import Explanation
 
 VIEWS = ("screen", "world")
 #: Height of the label strip above each compare panel, as a fraction of the panel's height.
@@ -118,6 +122,8 @@ class HeadlessRenderer:
         self.renderer = Renderer(self.ctx)
         self.world = WorldViewRenderer(self.ctx)
         self.target = RenderTarget(self.ctx, (1, 1))
+        from pv112demo.gpu.probe import Prober
+
         self.prober = Prober(self.ctx)
 
     def render(self, scene: Scene, view: str = "screen", size: tuple[int, int] = (640, 480),
@@ -150,6 +156,8 @@ class HeadlessRenderer:
         Raises:
             ValueError: a pixel outside the view.
         """
+        from pv112demo.gpu.probe import explain_pixels
+
         self.render(scene, "screen", size)
         return explain_pixels(self.renderer, self.prober, scene, self.target, pixels)
 
@@ -173,6 +181,8 @@ class HeadlessRenderer:
 
 def label_image(image: np.ndarray, text: str) -> np.ndarray:
     """``image`` with a dark strip on top saying ``text`` (a compare panel's label)."""
+    from PIL import ImageDraw
+
     h, w = image.shape[:2]
     strip_h = max(22, int(round(h * LABEL_HEIGHT)))
     strip = Image.new("RGBA", (w, strip_h), (24, 24, 24, 255))
@@ -184,6 +194,7 @@ def label_image(image: np.ndarray, text: str) -> np.ndarray:
 
 def _label_font(pixels: int) -> ImageFont.ImageFont:
     import imgui_bundle
+    from PIL import ImageFont
 
     path = Path(imgui_bundle.__file__).parent / "assets" / "fonts" / "DroidSans.ttf"
     try:

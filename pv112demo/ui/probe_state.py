@@ -8,8 +8,10 @@ waiting to be probed becomes the anchored point, which it then follows.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-from pv112demo.explain import Anchor
+if TYPE_CHECKING:  # the explanation loads when first probed, after the first frame
+    from pv112demo.explain import Anchor
 
 
 @dataclass

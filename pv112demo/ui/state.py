@@ -15,7 +15,6 @@ from pathlib import Path
 from pv112demo import fields, i18n
 from pv112demo.commands import COMMAND_PAGES, Cell, CommandText
 from pv112demo.compare import Compare, Variant, parse_compare
-from pv112demo.explain import TERM_LABELS
 from pv112demo.i18n import N_, _
 from pv112demo.lessons import Lesson
 from pv112demo.materials import presets
@@ -465,6 +464,8 @@ class AppState:
 
     def toggle_term(self, term: str) -> None:
         """Keys 1..5: draw a term of the equation or leave it out (``[shading] terms``)."""
+        from pv112demo.explain import TERM_LABELS  # the explanation loads when first wanted
+
         terms = set(self.scene.shading.terms) ^ {term}
         fields.assign(self.scene, "shading.terms", tuple(t for t in TERMS if t in terms))
         drawn = " + ".join(_(TERM_LABELS[t]) for t in TERMS if t in terms)
