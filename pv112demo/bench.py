@@ -802,6 +802,7 @@ def tutors_report(t: dict) -> list[str]:
         lines.append(f"| {c['demo']} | {w}x{h} @{c['ui_scale']:g} | {c['mode']} | "
                      f"{c['label']} | {p['views']:.2f} | {p['build']:.2f} | {p['draw']:.2f} | "
                      f"{p['swap']:.2f} | {p['total']:.2f} | {r['idle_frames']} |")
+    lines += _synced_breakdown(t["rows"], t.get("sync_frames"))
     start = t.get("start")
     if start:
         pairs = next(iter(start.values()))["pairs"]
@@ -817,6 +818,27 @@ def tutors_report(t: dict) -> list[str]:
                    "not measured | not measured | not measured | ")
                 + ("met" if e["app_wall"] < 0.6 else "**missed**") + " (< 0.6 s) | "
                 + ", ".join(f"{v:.2f}" for v in e["app_wall_runs"]) + " |")
+    return lines
+
+
+def _synced_breakdown(rows: list[dict], frames: int | None) -> list[str]:
+    """The same frames with the GPU finished after each phase: where the pixels' time goes."""
+    if not frames or not any(r.get("phases_sync_ms") for r in rows):
+        return []
+    lines = ["", note("synced", frames=frames), "",
+             "| demo | window | mode | frame | views | build | draw | present | whole frame "
+             "| 3D view px app / tutor |", "|" + "---|" * 10]
+    for r in rows:
+        c, p = r["case"], r.get("phases_sync_ms")
+        if not p:
+            continue
+        w, h = c["size"]
+        app_px, tutor_px = r.get("app_view_pixels"), r.get("tutor_view_pixels")
+        px = (f"{app_px / 1000:.0f}k / {tutor_px / 1000:.0f}k" if app_px and tutor_px
+              else f"{app_px / 1000:.0f}k / -" if app_px else "-")
+        lines.append(f"| {c['demo']} | {w}x{h} @{c['ui_scale']:g} | {c['mode']} | "
+                     f"{c['label']} | {p['views']:.2f} | {p['build']:.2f} | {p['draw']:.2f} | "
+                     f"{p['swap']:.2f} | {p['total']:.2f} | {px} |")
     return lines
 
 

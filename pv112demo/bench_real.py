@@ -58,6 +58,9 @@ SCREEN = (2048, 1200)
 DRAG_CELL = "lights[0].position[0]"
 #: Frames timed per case and round, after the warm-up ones.
 FRAMES, WARM = 60, 8
+#: Frames of each case drawn after the timed ones with the GPU finished after each phase (the
+#: synchronized breakdown; not timed).
+SYNC_FRAMES = 20
 #: Frames the tutor's harness draws before it starts timing (its program, its caches).
 TUTOR_WARM = 30
 #: A worker that says nothing for this long is stuck.
@@ -427,17 +430,15 @@ class WindowDriver:
             self.frame()
         elif case.gesture == "key":
             keys = [getattr(app.keys, name) for name in case.target.split()]
-            held = None
         else:
             raise ValueError(f"unknown gesture {case.gesture!r}")
-        phases: dict[str, list[float]] = {k: [] for k in ("views", "build", "draw", "present",
-                                                            "swap", "total")}
+        names = ("views", "build", "draw", "present", "swap", "total")
+        phases: dict[str, list[float]] = {k: [] for k in names}
+        synced: dict[str, list[float]] = {k: [] for k in names}
         changes = renders = 0
-        for k in range(warm + frames):
-            if k == warm:
-                start, start_cpu = time.perf_counter(), time.process_time()
-                start_x = process_cpu(self.xvfb) if self.xvfb else 0.0
-                renders = sum(app.views.renders.values())
+
+        def step(k: int, into: dict[str, list[float]] | None) -> None:
+            nonlocal x, y, held, changes
             version = st.version
             if case.gesture == "drag":
                 sign = 1 if k % 2 == 0 else -1
@@ -451,17 +452,35 @@ class WindowDriver:
                 app.on_key_event(held, app.keys.ACTION_PRESS, self.wnd.modifiers)
             begin = time.perf_counter()
             self.frame()
-            if k >= warm:
+            if into is phases:
                 changes += st.version != version
+            if into is not None:
                 p = app.last_phases
                 for name in ("views", "build", "draw", "present"):
-                    phases[name].append(getattr(p, name) * 1000.0)
-                phases["swap"].append(self.swap_seconds * 1000.0)
-                phases["total"].append((time.perf_counter() - begin) * 1000.0)
+                    into[name].append(getattr(p, name) * 1000.0)
+                into["swap"].append(self.swap_seconds * 1000.0)
+                into["total"].append((time.perf_counter() - begin) * 1000.0)
+
+        held = None
+        for k in range(warm + frames):
+            if k == warm:
+                start, start_cpu = time.perf_counter(), time.process_time()
+                start_x = process_cpu(self.xvfb) if self.xvfb else 0.0
+                renders = sum(app.views.renders.values())
+            step(k, phases if k >= warm else None)
         wall = time.perf_counter() - start
         cpu = time.process_time() - start_cpu
         x_cpu = (process_cpu(self.xvfb) - start_x) if self.xvfb else 0.0
         renders = sum(app.views.renders.values()) - renders
+        # Untimed: the same gesture with the GPU finished after each phase, so that the
+        # breakdown says where the pixels' time goes (unsynchronized, a software rasterizer's
+        # work waits in the copy to the window: *present* then holds the views' pixels too).
+        app.sync_phases = True
+        try:
+            for k in range(warm + frames, warm + frames + SYNC_FRAMES):
+                step(k, synced)
+        finally:
+            app.sync_phases = False
         if case.gesture == "drag":
             app.on_mouse_release_event(x, y, 1)
         else:
@@ -470,7 +489,15 @@ class WindowDriver:
         return {"wall_ms": 1000.0 * wall / frames, "cpu_ms": 1000.0 * cpu / frames,
                 "x_ms": 1000.0 * x_cpu / frames, "frames": frames, "changes": changes,
                 "view_renders": renders, "idle_frames": self.idle_frames(),
-                "phases_ms": {k: statistics.median(v) for k, v in phases.items()}}
+                "phases_ms": {k: statistics.median(v) for k, v in phases.items()},
+                "phases_sync_ms": {k: statistics.median(v) for k, v in synced.items()},
+                "view_pixels": self.view_pixels()}
+
+    def view_pixels(self) -> int:
+        """The pixels of the 3D views as laid out now (the tutor's: its report's ``view``)."""
+        rects = self.app.state.frame.rects
+        return sum(round(rects[k].w * rects[k].h) for k in ("view.screen", "view.world")
+                   if k in rects)
 
     def close(self) -> None:
         """Close the window."""
@@ -533,8 +560,21 @@ class CaseTimes:
         out["idle_frames"] = max((a["idle_frames"] for a in self.app), default=None)
         out["phases_ms"] = {k: statistics.median(a["phases_ms"][k] for a in self.app)
                             for k in (self.app[0]["phases_ms"] if self.app else {})}
+        out["phases_sync_ms"] = {k: statistics.median(a["phases_sync_ms"][k] for a in self.app)
+                                 for k in (self.app[0]["phases_sync_ms"] if self.app else {})}
         out["tutor_view"] = self.tutor[0]["view"] if self.tutor else None
+        out["app_view_pixels"] = self.app[0]["view_pixels"] if self.app else None
+        out["tutor_view_pixels"] = tutor_view_pixels(out["tutor_view"])
         return out
+
+
+def tutor_view_pixels(view: str | None) -> int | None:
+    """A tutor's 3D views' pixels: its world and screen sub-windows share one size, ``WxH``."""
+    try:
+        w, h = (int(v) for v in (view or "").split("x"))
+    except ValueError:
+        return None
+    return 2 * w * h
 
 
 def ratio_spread(values: list[float]) -> float | None:
@@ -578,7 +618,8 @@ def measure(cases: list[Case], tutors_dir: Path | None, rounds: int, starts: int
     if "Xvfb" in missing:
         return {"skipped": "Xvfb is not installed (apt-get install xvfb): the real window "
                            "was not measured"}
-    result: dict = {"rounds": rounds, "frames": frames, "warm": WARM, "load": [_load()]}
+    result: dict = {"rounds": rounds, "frames": frames, "warm": WARM, "sync_frames": SYNC_FRAMES,
+                    "load": [_load()]}
     server = XServer()
     tmp = tempfile.TemporaryDirectory(prefix="pv112-tutors-")
     try:

@@ -173,7 +173,11 @@ def test_the_real_window_is_timed_without_the_tutors_and_says_so(tmp_path):
         assert row["app_cpu_ms"] > 0 and row["ratio_cpu_ms"] is None
         assert row["scene_changes"] == row["frames"] == 5  # every timed frame changed it
         assert row["idle_frames"] == 0
+        # The synchronized breakdown: the views' pixels paid where they are drawn.
+        assert row["phases_sync_ms"]["views"] > 0 and row["phases_sync_ms"]["total"] > 0
+        assert row["app_view_pixels"] > 0 and row["tutor_view_pixels"] is None
     assert set(result["start"]) == {"material", "position"}
     assert all(0 < s["app_wall"] < 30 for s in result["start"].values())
     report = "\n".join(bench.tutors_report(result))
     assert "not measured" in report and "Start to the first frame" in report
+    assert "GPU finished after each phase" in report
