@@ -490,7 +490,7 @@ def headless_app(argv: Sequence[str], size: tuple[int, int] = WINDOW_SIZE) -> Tu
 
 def _is_context_error(e: Exception) -> bool:
     # Imported only here: the command line does not load GL libraries before it needs them.
-    from pv112demo.gpu.headless import ContextError
+    from pv112demo.gpu.errors import ContextError
 
     return isinstance(e, ContextError)
 

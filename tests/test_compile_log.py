@@ -349,3 +349,34 @@ def test_our_shaders_compile_through_the_helper_with_nothing_to_say(ctx):
         prog, got = compile_program(ctx, *program_shader_sources(key))
         assert prog is not None and got == []
         prog.release()
+
+
+@pytest.mark.gl
+def test_an_app_program_the_driver_refuses_is_one_line_naming_our_file(ctx, tmp_path,
+                                                                      monkeypatch):
+    # A driver stricter than Mesa refusing one of our own shaders: the window and the command
+    # line say where, in one line (a context error: exit 2), never moderngl's raw log with the
+    # #line markers' numbers.
+    from pv112demo.gpu import programs
+    from pv112demo.gpu.compiler import ProgramBuildError
+    from pv112demo.gpu.errors import ContextError
+
+    for f in programs.SHADER_DIR.iterdir():
+        if f.is_file():
+            (tmp_path / f.name).write_text(f.read_text("utf-8"), "utf-8")
+    lighting = (tmp_path / "lighting.glsl").read_text("utf-8").splitlines()
+    n = next(i for i, line in enumerate(lighting) if "vec3 L = safe_normalize(L_vec);" in line)
+    lighting[n] = lighting[n].replace("safe_normalize(L_vec)", "safe_normalise(L_vec)")
+    (tmp_path / "lighting.glsl").write_text("\n".join(lighting) + "\n", "utf-8")
+    monkeypatch.setattr(programs, "program_shader_sources", lambda key: (
+        programs.assemble_source("surface.vert", programs.defines(key), tmp_path),
+        programs.assemble_source("surface.frag", programs.defines(key), tmp_path)))
+    cache = programs.ProgramCache(ctx)
+    key = programs.FeatureKey(mode="phong",
+                              lights=(programs.LightFeatures(True, False, False, True),))
+    with pytest.raises(ProgramBuildError) as raised:
+        cache.get(key)
+    message = str(raised.value)
+    assert isinstance(raised.value, ContextError) and "\n" not in message
+    assert f"{tmp_path.name}/lighting.glsl:{n + 1}:" in message and "phong" in message
+    assert "safe_normalise" in message and key not in cache.programs

@@ -14,6 +14,7 @@ from PIL import Image, ImageDraw, ImageFont
 
 from pv112demo.compare import Variant
 from pv112demo.explain import Explanation
+from pv112demo.gpu.errors import ContextError
 from pv112demo.gpu.probe import Prober, explain_pixels
 from pv112demo.gpu.renderer import Renderer
 from pv112demo.gpu.views import RenderTarget, WorldViewRenderer, render_screen_view
@@ -43,10 +44,6 @@ def _system() -> str:
 def remedy(platform: str | None = None) -> str:
     """What this system needs for OpenGL 3.3, in words (Linux's for any other Unix)."""
     return REMEDIES.get(platform or _system(), REMEDIES["linux"])
-
-
-class ContextError(RuntimeError):
-    """No OpenGL context or window could be made on this machine; the message is one line."""
 
 
 class HeadlessError(ContextError):

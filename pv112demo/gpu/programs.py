@@ -253,8 +253,9 @@ class ProgramCache:
         """The program for ``key``, compiled on first use."""
         prog = self.programs.get(key)
         if prog is None:
-            vs, fs = program_sources(key)
-            prog = self.ctx.program(vertex_shader=vs, fragment_shader=fs)
+            from pv112demo.gpu.compiler import build_program
+
+            prog = build_program(self.ctx, *program_shader_sources(key), what=f"{key.mode} shading")
             self.programs[key] = prog
             self.compiles += 1
         return prog
