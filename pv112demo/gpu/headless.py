@@ -13,6 +13,7 @@ import moderngl
 import numpy as np
 from PIL import Image
 
+from pv112demo.gpu.errors import ContextError
 from pv112demo.gpu.renderer import Renderer
 from pv112demo.gpu.views import RenderTarget, WorldViewRenderer, render_screen_view
 from pv112demo.i18n import N_, _
@@ -47,10 +48,6 @@ def _system() -> str:
 def remedy(platform: str | None = None) -> str:
     """What this system needs for OpenGL 3.3, in words (Linux's for any other Unix)."""
     return REMEDIES.get(platform or _system(), REMEDIES["linux"])
-
-
-class ContextError(RuntimeError):
-    """No OpenGL context or window could be made on this machine; the message is one line."""
 
 
 class HeadlessError(ContextError):

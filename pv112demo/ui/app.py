@@ -50,6 +50,7 @@ from pv112demo.ui.explain_panel import ProbeSession
 from pv112demo.ui.files import FileActions
 from pv112demo.ui.layout import layout
 from pv112demo.ui.state import AppState
+from pv112demo.ui.style import StyleScale
 from pv112demo.ui.view_cache import ViewCache
 from pv112demo.ui.views import per_fragment
 from pv112demo.ui.windows import draw_windows
@@ -117,7 +118,7 @@ class TutorApp(mglw.WindowConfig):
         self.contexts = ImguiContexts(FONT_SIZE)
         self.code_font = self.contexts.code_font
         tooltips.configure(imgui.get_style())
-        self._applied_scale = 1.0
+        self.style_scale = StyleScale(imgui.get_style())
         self._apply_scale()
         self.gui = ImguiRenderer(self.ctx)
         # The headless window has no key codes; it borrows glfw's so tests can press keys.
@@ -378,12 +379,7 @@ class TutorApp(mglw.WindowConfig):
     # -- UI -------------------------------------------------------------------------------------
 
     def _apply_scale(self) -> None:
-        scale = self.state.ui_scale
-        if scale != self._applied_scale:
-            style = imgui.get_style()
-            style.scale_all_sizes(scale / self._applied_scale)
-            style.font_scale_main = scale
-            self._applied_scale = scale
+        self.style_scale.apply(imgui.get_style(), self.state.ui_scale)
 
     def draw_ui(self) -> None:
         """Lay out and draw every window of the frame (:mod:`pv112demo.ui.windows`)."""

@@ -16,6 +16,7 @@ from pv112demo import fields, i18n
 from pv112demo.commands import COMMAND_PAGES, Cell, CommandText
 from pv112demo.compare import Compare, Variant, parse_compare
 from pv112demo.i18n import N_, _
+from pv112demo.kinds import printable
 from pv112demo.lessons import Lesson
 from pv112demo.materials import presets
 from pv112demo.scene import (
@@ -179,8 +180,10 @@ class AppState:
         self.lang = lang
 
     def set_ui_scale(self, scale: float) -> None:
-        """Scale the whole interface (clamped to UI_SCALE_RANGE)."""
+        """Scale the whole interface (clamped to UI_SCALE_RANGE; NaN keeps the scale)."""
         low, high = UI_SCALE_RANGE
+        if math.isnan(float(scale)):  # a typed "nan" compares false with either end
+            return
         self.ui_scale = round(min(max(float(scale), low), high), 2)
         self.message = _("interface at {percent} %").format(percent=round(self.ui_scale * 100))
 
@@ -354,7 +357,7 @@ class AppState:
             return False
         self.set_compare(compare)
         self.message = _("comparing {what} (stop: the panel's Model & normals page or the "
-                         "view's menu)").format(what=text)
+                         "view's menu)").format(what=printable(text))
         return True
 
     def take_variant(self, k: int) -> None:
