@@ -560,10 +560,11 @@ class CaseTimes:
         out["idle_frames"] = max((a["idle_frames"] for a in self.app), default=None)
         out["phases_ms"] = {k: statistics.median(a["phases_ms"][k] for a in self.app)
                             for k in (self.app[0]["phases_ms"] if self.app else {})}
-        out["phases_sync_ms"] = {k: statistics.median(a["phases_sync_ms"][k] for a in self.app)
-                                 for k in (self.app[0]["phases_sync_ms"] if self.app else {})}
+        synced = [a["phases_sync_ms"] for a in self.app if a.get("phases_sync_ms")]
+        out["phases_sync_ms"] = {k: statistics.median(p[k] for p in synced)
+                                 for k in (synced[0] if synced else {})}
         out["tutor_view"] = self.tutor[0]["view"] if self.tutor else None
-        out["app_view_pixels"] = self.app[0]["view_pixels"] if self.app else None
+        out["app_view_pixels"] = self.app[0].get("view_pixels") if self.app else None
         out["tutor_view_pixels"] = tutor_view_pixels(out["tutor_view"])
         return out
 
