@@ -73,20 +73,26 @@ def _text(steps: tuple[Step, ...]) -> str:
 
 
 def _step(obj: Any, step: Step, path: str, before: tuple[Step, ...] = ()) -> Any:
-    if isinstance(step, int) and isinstance(obj, (list, tuple)) and step >= len(obj):
-        # lights[3] of a scene with one light: say which there are
-        where = printable(_text(before))
-        allowed = (_("none") if not obj else f"{where}[0]" if len(obj) == 1
-                   else f"{where}[0]..{where}[{len(obj) - 1}]")
-        raise FieldPathError(_("{path}: no such value in the scene ({where} has {n}; "
-                               "allowed: {allowed})").format(
-            path=printable(path), where=where, n=len(obj), allowed=allowed))
+    # The command window reads every number it shows through here, every frame the scene
+    # changes: plain type and set lookups (is_dataclass and isinstance cost several times more).
     try:
-        if isinstance(step, int):
-            if not isinstance(obj, (list, tuple)):
+        cls = type(obj)
+        if type(step) is int:
+            if cls is not list and cls is not tuple and not isinstance(obj, (list, tuple)):
                 raise TypeError
+            if step >= len(obj):
+                # lights[3] of a scene with one light: say which there are
+                where = printable(_text(before))
+                allowed = (_("none") if not obj else f"{where}[0]" if len(obj) == 1
+                           else f"{where}[0]..{where}[{len(obj) - 1}]")
+                raise FieldPathError(_("{path}: no such value in the scene ({where} has {n}; "
+                                       "allowed: {allowed})").format(
+                    path=printable(path), where=where, n=len(obj), allowed=allowed))
             return obj[step]
-        if not dataclasses.is_dataclass(obj) or step not in _field_names(type(obj)):
+        names = _FIELD_NAMES.get(cls)
+        if names is None:
+            names = _FIELD_NAMES[cls] = _field_names(cls)
+        if step not in names:
             raise AttributeError
         return getattr(obj, step)
     except (IndexError, TypeError, AttributeError):
@@ -94,8 +100,14 @@ def _step(obj: Any, step: Step, path: str, before: tuple[Step, ...] = ()) -> Any
             path=printable(path))) from None
 
 
+#: Each class's field names (empty: not a dataclass), filled as classes are met.
+_FIELD_NAMES: dict[type, frozenset[str]] = {}
+
+
 @cache
 def _field_names(cls: type) -> frozenset[str]:
+    if not dataclasses.is_dataclass(cls):
+        return frozenset()
     return frozenset(f.name for f in dataclasses.fields(cls))
 
 
