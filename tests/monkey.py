@@ -184,9 +184,13 @@ class Monkey:
             cb(self.glfw_window, code, 0, glfw.RELEASE, mods)
 
     def escape_is_safe(self) -> bool:
-        """Esc quits the app unless it closes the key help, probe mode or a dialog first."""
+        """Esc quits the app unless it closes the key help, probe mode or a dialog first
+        (outside a lesson it asks first; the question's Esc would quit)."""
         st = self.app.state
-        return st.show_key_help or st.probe.on or self.app.files.dialog.is_open
+        if st.presentation.confirm_quit:
+            return False
+        return (st.show_key_help or st.probe.on or self.app.files.dialog.is_open
+                or st.lesson is not None)
 
     # -- one event -------------------------------------------------------------------------
 
@@ -232,7 +236,10 @@ class Monkey:
             app.wnd.glfw_mouse_scroll_callback(self.glfw_window, 0.0,
                                                rng.choice([-3, -1, -0.5, 0.5, 1, 3]))
         elif kind == "key":
-            self.key(rng.choice(KEYS), self.mods())
+            name, mods = rng.choice(KEYS), self.mods()
+            if name == "Q" and mods & glfw.MOD_CONTROL:
+                mods &= ~glfw.MOD_CONTROL  # Ctrl Q quits at once (the key table's): not a crash
+            self.key(name, mods)
         elif kind == "type":
             for ch in rng.choice(["8,64,128", "0.5", "-1e30", "abc", "ž", "\u2028", "999999",
                                   "[1, 0, 0]", "lights[3].enabled=true", "nan", "inf",

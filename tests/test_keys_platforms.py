@@ -130,9 +130,9 @@ def test_imgui_is_told_of_cmd(app_factory):
 
 
 def test_every_f_key_shortcut_has_a_second_key():
-    # macOS keeps F11 (show the desktop) and F1 (brightness) for itself.
+    # macOS keeps F11 (show the desktop), F1 (brightness) and F5 for itself.
     f_actions = {s.action for s in keys.SHORTCUTS if s.key.startswith("F") and s.key[1:].isdigit()}
-    assert f_actions == {"fullscreen", "key_help"}
+    assert f_actions == {"fullscreen", "key_help", "present_start", "present_here"}
     for action in f_actions:
         others = [s for s in keys.SHORTCUTS if s.action == action
                   and not (s.key.startswith("F") and s.key[1:].isdigit())]
@@ -161,6 +161,12 @@ def test_the_table_is_one_per_key_and_modifiers():
     for s in keys.SHORTCUTS:
         if not s.key:
             continue
-        k = (s.key, s.ctrl, s.shift if s.ctrl else False, s.demo)
+        # a key without Shift in the table also answers with Shift held, unless a row with
+        # Shift comes first (Shift F5 before F5)
+        k = (s.key, s.ctrl, s.shift, s.demo, s.lesson)
         assert k not in seen or seen[k] == s.action, (s, seen.get(k))
         seen[k] = s.action
+    for s in keys.SHORTCUTS:
+        if s.key and s.shift and not s.ctrl:
+            plain = [t for t in keys.SHORTCUTS if t.key == s.key and not t.shift and not t.ctrl]
+            assert all(keys.SHORTCUTS.index(t) > keys.SHORTCUTS.index(s) for t in plain), s

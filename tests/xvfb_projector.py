@@ -54,7 +54,9 @@ def main(out_dir: str, cell_x: str, cell_y: str) -> None:
         xdotool("mouseup", "1")
         time.sleep(0.5)
         result["pointer_after"] = xdotool("getmouselocation")
-        xdotool("key", "--window", window, "Escape")
+        xdotool("key", "--window", window, "Escape")  # asks: quit?
+        time.sleep(0.5)
+        xdotool("key", "--window", window, "Escape")  # yes
     finish(proc, result)
     result["scene"] = str(scene_log) if scene_log.exists() else None
     print(json.dumps(result))

@@ -72,7 +72,9 @@ def main(out_dir: str, demo: str) -> None:
         result["frames_at_idle_end"] = frames_drawn(frame_log)
         xdotool("mousemove", "400", "300")
         xdotool("windowactivate", "--sync", window)
-        xdotool("key", "--window", window, "Escape")
+        xdotool("key", "--window", window, "Escape")  # asks: quit?
+        time.sleep(0.5)
+        xdotool("key", "--window", window, "Escape")  # yes
     finish(proc, result)
     result["frames"] = frames_drawn(frame_log)
     print(json.dumps(result))

@@ -181,6 +181,8 @@ class TutorApp(mglw.WindowConfig):
         self.relative_mouse = False
         self.command_fit = None
         self.fullscreen = bool(getattr(self.wnd, "fullscreen", False))
+        #: The clock the last frame showed (the next is drawn when the minute changes).
+        self.clock_shown = ""
         self._frame_at_start()
 
     @property
@@ -220,7 +222,8 @@ class TutorApp(mglw.WindowConfig):
         elif st.probe.on:
             st.leave_probe_mode()
         elif st.lesson is not None:
-            st.message = _("Esc does not end a lesson: Ctrl Q quits")
+            st.message = _("{esc} does not end a lesson: {quit} quits").format(
+                esc=keys.label("escape", st.demo), quit=keys.label("quit", st.demo))
         elif p.on:
             self.stop_presenting()
         else:
@@ -285,8 +288,21 @@ class TutorApp(mglw.WindowConfig):
     # -- frames ---------------------------------------------------------------------------------
 
     def wants_frame(self) -> bool:
-        """Whether the next loop iteration must draw (else the window waits for events)."""
-        return self.pending > 0 or self.state.held is not None or self.window_shot is not None
+        """Whether the next loop iteration must draw (else the window waits for events).
+
+        Also while ImGui still holds input events: it takes a key's press and release, or a
+        typed character, one frame at a time (its trickled input queue), so a fast typist's
+        last keys waited in it, unseen, for the next mouse move. And once a minute while
+        presenting, for the clock.
+        """
+        return (self.pending > 0 or self.state.held is not None or self.window_shot is not None
+                or self.contexts.imgui.input_events_queue.size() > 0
+                or self._clock_text() != self.clock_shown)
+
+    def _clock_text(self) -> str:
+        """The lesson bar's clock as it should read now ("" when none is shown)."""
+        p = self.state.presentation
+        return p.clock_text() if p.on and self.state.lesson is not None else ""
 
     def wake(self, frames: int = SETTLE_FRAMES) -> None:
         """Something happened: draw a few frames."""
@@ -310,6 +326,7 @@ class TutorApp(mglw.WindowConfig):
         io = imgui.get_io()
         st.set_held(any(io.mouse_down[b] for b in range(3)))
         st.frame.start()
+        self.clock_shown = self._clock_text()
         self.draw_ui()
         imgui.render()
         self.views.render_requested(self.state)
@@ -463,6 +480,11 @@ class TutorApp(mglw.WindowConfig):
         self.wake()
         if action != self.keys.ACTION_PRESS:
             return
+        if key == self.keys.ESCAPE and self._menu_open():
+            # Esc closes the menu, and only that (it used to quit the app as well). ImGui
+            # closes it on Esc only with keyboard navigation, which the tutor leaves off.
+            imgui.internal.close_popups_except_modals()
+            return
         ctrl, shift = bool(modifiers.ctrl), bool(modifiers.shift)
         if keys.command_is_ctrl() and getattr(modifiers, "super", False):
             ctrl = True  # Cmd on macOS
@@ -483,6 +505,12 @@ class TutorApp(mglw.WindowConfig):
                 ctrl or shortcut.action in ("fullscreen", "key_help")):
             return
         self.run(shortcut.action)
+
+    def _menu_open(self) -> bool:
+        """Whether a right-click menu or a picker is open (not the file dialog: a modal)."""
+        self.contexts.use()
+        return (imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id)
+                and imgui.internal.get_top_most_popup_modal() is None)
 
     def close(self) -> None:
         """Free GL objects and the ImGui context."""

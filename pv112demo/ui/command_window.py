@@ -195,9 +195,10 @@ def _widths(state: AppState, text: CommandText, font: imgui.ImFont | None,
             size: float | None = None) -> list[float]:
     """Each line's width at font size 1, measured at ``size``, kept with the text.
 
-    ``size`` None: the size it is usually drawn at. Measured at the size it will be drawn at where that matters: the font's advances are
-    whole pixels, rounded up at some sizes (Inconsolata's 12.39 is 13 at 26 px), so a line's
-    width at one size scaled to another may be short by up to a pixel a character.
+    ``size`` None: the size it is usually drawn at. Measured at the size it will be drawn
+    at where that matters: the font's advances are whole pixels, rounded up at some sizes
+    (Inconsolata's 12.39 is 13 at 26 px), so a line's width at one size scaled to another may
+    be short by up to a pixel a character.
     """
     base = LARGE * state.ui_scale if size is None else max(1.0, round(size, 2))
     key = ("widths", base, id(font))

@@ -217,7 +217,9 @@ def draw_rows(explanation: Explanation, state: AppState) -> int:
                              min(names + imgui.get_style().cell_padding.x * 2,
                                  imgui.get_content_region_avail().x * 0.4))
     imgui.table_setup_column("formula", imgui.TableColumnFlags_.width_stretch)
-    swatch = imgui.ImVec2(13 * state.ui_scale, 13 * state.ui_scale)
+    side = imgui.get_font_size() * 0.8
+    swatch = imgui.ImVec2(side, side)
+    numbered: set[str] = set()
     for n, row in enumerate(body):
         imgui.table_next_row()
         imgui.table_next_column()
@@ -242,10 +244,19 @@ def draw_rows(explanation: Explanation, state: AppState) -> int:
             text += "   " + _("[off: key {key}]").format(
                 key=keys.label("term_" + row.term, state.demo))
         imgui.text_wrapped(text)
+        if row.value is not None and "explain.number" not in numbered:
+            numbered.add("explain.number")  # where the first colour's numbers are (tests)
+            state.frame.rects["explain.number"] = Rect(*imgui.get_item_rect_min(),
+                                                       *imgui.get_item_rect_size())
         if grey:
             imgui.pop_style_color()
     imgui.end_table()
     return len(body)
+
+
+#: The least height of one falloff plot, in lines of the panel's text (title, ticks, label and
+#: a curve between them).
+CURVE_LINES = 6.5
 
 
 def draw_explain(state: AppState, session: ProbeSession, run: Callable[[str], None]) -> None:
@@ -257,8 +268,12 @@ def draw_explain(state: AppState, session: ProbeSession, run: Callable[[str], No
         text_size = imgui.ImVec2(avail.x * 0.56, avail.y)
         curves_size = (avail.x * 0.44 - imgui.get_style().item_spacing.x, avail.y)
     else:
-        text_size = imgui.ImVec2(avail.x, avail.y * 0.52)
-        curves_size = (avail.x, avail.y * 0.48 - imgui.get_style().item_spacing.y)
+        # two rows of plots, each a few lines tall: at a large UI scale half the column
+        # left them strips whose ticks overlapped (the text above scrolls instead)
+        least = 2 * CURVE_LINES * imgui.get_font_size() + imgui.get_style().item_spacing.y
+        share = min(max(avail.y * 0.48, least), avail.y * 0.7)
+        text_size = imgui.ImVec2(avail.x, avail.y - share)
+        curves_size = (avail.x, share - imgui.get_style().item_spacing.y)
     ex = session.explanation
     if imgui.begin_child("explain_text", text_size):
         if ex is None:

@@ -175,8 +175,17 @@ def command_is_ctrl(platform: str | None = None) -> bool:
     return (platform or sys.platform) == "darwin"
 
 
+#: Keys whose labels are words of the interface's language (the arrows).
+WORD_LABELS = (N_("Right"), N_("Left"), N_("Up"), N_("Down"))
+
+
 def display(text: str, platform: str | None = None) -> str:
-    """A key's label as this system's keyboard says it ("Ctrl Z" is "Cmd Z" on macOS)."""
+    """A key's label as this system's keyboard says it ("Ctrl Z" is "Cmd Z" on macOS).
+
+    The arrows' are words, in the interface's language ("Right" is "šipka vpravo").
+    """
+    if text in WORD_LABELS:
+        return _(text)
     return text.replace("Ctrl", "Cmd") if command_is_ctrl(platform) else text
 
 

@@ -16,8 +16,9 @@ one clicks, stays where it was. The compare layout puts ``count`` screen views (
 ``bottom`` keeps a strip of that height free at the bottom of the window (a caption bar).
 ``commands_min`` is the height the command window's text needs at its least size (in front of
 a class it is large, :mod:`pv112demo.ui.presentation`): the views give it that much, down to
-:data:`VIEW_FLOOR` of the height; without it the code would be fitted into what the views
-leave, and shrink as the UI scale (the panel's width, the caption's height) grows.
+their share of the area and :data:`VIEW_FLOOR` of the height; without it the code would be
+fitted into what the views leave, and shrink as the UI scale (the panel's width, the
+caption's height) grows.
 ``panel_text`` is the panel's text size against the interface's (its width grows with it);
 ``commands_width`` the width the command window's text needs at its least size: the panel
 gives it that, down to :data:`PANEL_FLOOR` of the window's width.
@@ -32,7 +33,7 @@ PANEL_WIDTH = 340.0
 #: The panel's largest share of the window's width (at a large UI scale).
 PANEL_SHARE = 0.27
 #: ... and the least share it keeps when the command window needs the width.
-PANEL_FLOOR = 0.18
+PANEL_FLOOR = 0.15
 #: The screen view's share of the views' row (what the room looks at; wide enough that the
 #: tutor's scenes are whole in it at every size).
 SCREEN_SHARE = 0.55
@@ -104,8 +105,8 @@ def _views_height(count: int, view_w: float, width: float, height: float, usable
     """
     needed = VIEW_SHARE * width * height / max(count * view_w, 1.0)
     top = max(1.0, usable_h - 3 * g - 1.0)
-    if commands_min > 0.0:
-        top = min(top, max(VIEW_FLOOR * usable_h, usable_h - 3 * g - commands_min))
+    if commands_min > 0.0:  # the code's room, unless the views would lose their share
+        top = min(top, max(needed, VIEW_FLOOR * usable_h, usable_h - 3 * g - commands_min))
     ideal = min(view_w * square, usable_h * VIEW_HEIGHT_SHARE)
     return max(1.0, min(max(ideal, needed), top))
 

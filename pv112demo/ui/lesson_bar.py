@@ -27,7 +27,7 @@ TEXT = {
     "next": N_("{key}: next"),
     "previous": N_("{key}: back"),
     "reset": N_("{key}: restore the step"),
-    "jump": N_("go to step {n}: Enter"),
+    "jump": N_("go to step {n}: {key}"),
     "take": N_("click: take this material (r: back to the table)"),
 }
 ACCENT = imgui.ImVec4(0.45, 0.75, 1.0, 1.0)
@@ -92,7 +92,8 @@ def draw_bar(state: AppState, rect: Rect) -> None:
             imgui.text_colored(GREY, _(TEXT["slide"]).format(slide=step.table.slide))
         if p.jump:
             imgui.same_line()
-            imgui.text_colored(ACCENT, _(TEXT["jump"]).format(n=p.jump))
+            imgui.text_colored(ACCENT, _(TEXT["jump"]).format(
+                n=p.jump, key=keys.label("jump_go", state.demo, lesson=True)))
             state.frame.rects["lesson.jump"] = Rect(*imgui.get_item_rect_min(),
                                                     *imgui.get_item_rect_size())
         right_text = hint(state)

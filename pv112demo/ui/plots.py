@@ -154,7 +154,13 @@ def draw_curve(curve: Curve, width: float, height: float) -> None:
     flags = (implot.Flags_.no_menus | implot.Flags_.no_box_select | implot.Flags_.no_mouse_text
              | implot.Flags_.no_legend)
     if implot.begin_plot(f"{curve.title}##{curve.key}", imgui.ImVec2(width, height), flags):
-        implot.setup_axes(curve.x_label, "", implot.AxisFlags_.none, implot.AxisFlags_.none)
+        # A label wider than the plot was cut mid-formula: then it is in the tooltip only.
+        # A low plot's y ticks (0, 0.4, 0.8) were drawn on each other: then none.
+        font = imgui.get_font_size()
+        fits = imgui.calc_text_size(curve.x_label).x <= width - 2 * font
+        y_flags = implot.AxisFlags_.none if height >= 6 * font else \
+            implot.AxisFlags_.no_tick_labels
+        implot.setup_axes(curve.x_label if fits else "", "", implot.AxisFlags_.none, y_flags)
         top = 1.08 * max(1.0, float(np.max(curve.y)) if curve.key == "attenuation" else 1.0)
         implot.setup_axes_limits(0.0, curve.x_max, -0.02, top, imgui.Cond_.always)
         for label, y in curve.references:
@@ -172,7 +178,8 @@ def draw_curve(curve: Curve, width: float, height: float) -> None:
         implot.end_plot()
         from pv112demo.ui.tooltips import tip
 
-        tip(curve.note)  # the plot is the last item: its note once the mouse rests on it
+        # the plot is the last item: its note once the mouse rests on it
+        tip(curve.note if fits else f"{curve.x_label}\n{curve.note}")
 
 
 def draw_curves(scene: Scene, light_index: int | None, explanation: Explanation | None,

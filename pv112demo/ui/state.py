@@ -31,6 +31,7 @@ from pv112demo.scene import (
     SceneError,
     camera_problem,
 )
+from pv112demo.ui import keys
 from pv112demo.ui.frame import Frame
 from pv112demo.ui.history import History
 from pv112demo.ui.presentation import Presentation
@@ -129,6 +130,7 @@ class AppState:
     history: History = field(default_factory=History, repr=False, compare=False)
     presentation: Presentation = field(default_factory=Presentation, repr=False,
                                        compare=False)
+    _fresh_gesture: bool = field(default=False, repr=False, compare=False)
     _variants: tuple[int, list[Variant]] | None = field(default=None, repr=False, compare=False)
     _commands: tuple[tuple, CommandText] | None = field(default=None, repr=False, compare=False)
 
@@ -153,6 +155,11 @@ class AppState:
         The scene as it was before is kept, once per gesture: while a mouse button is held
         (``gesture``), every change after the first belongs to the same step.
         """
+        if self._fresh_gesture:
+            # A new drag: what the status line said was about the one before. (Not at the
+            # press: the line's going would move the panel under the mouse.)
+            self._fresh_gesture = False
+            self.message = ""
         self.version += 1
         self.history.record(self.scene)
 
@@ -192,11 +199,11 @@ class AppState:
     def set_held(self, held: bool) -> None:
         """Whether a mouse button is held this frame (the window sets it every frame).
 
-        A press starts a new gesture (one drag, one step of the undo history) and clears the
-        status line: what it said was about the gesture before.
+        A press starts a new gesture (one drag, one step of the undo history); its first
+        change of the scene clears the status line (:meth:`changed`).
         """
-        if held and not self.history.gesture:
-            self.message = ""
+        if held != self.history.gesture:
+            self._fresh_gesture = held
         self.history.set_gesture(held)
 
     def set_ui_scale(self, scale: float) -> None:
@@ -288,12 +295,14 @@ class AppState:
         self.presentation.start()
         if self.lesson is not None and from_start:
             self.show_step(0)
-        self.message = _("presenting: Ctrl Q quits, F1 shows the keys")
+        self.message = _("presenting: {quit} quits, {help} shows the keys").format(
+            quit=keys.label("quit", self.demo), help=keys.label("key_help", self.demo))
 
     def stop_presenting(self) -> None:
         """Esc without a lesson: the interface's own sizes again."""
         self.presentation.stop()
-        self.message = _("presentation mode off (F5 starts it)")
+        self.message = _("presentation mode off ({key} starts it)").format(
+            key=keys.label("present_start", self.demo))
 
     def blackout(self) -> None:
         """B or ".": a black screen, or back from it."""

@@ -35,7 +35,15 @@ from pv112demo.ui.command_window import (
 from pv112demo.ui.explain_panel import draw_explain
 from pv112demo.ui.host import Host
 from pv112demo.ui.key_help import draw_key_help
-from pv112demo.ui.layout import ROW_MAX, Rect, compare_layout, grid_layout, layout
+from pv112demo.ui.layout import (
+    GAP,
+    ROW_MAX,
+    VIEW_SHARE,
+    Rect,
+    compare_layout,
+    grid_layout,
+    layout,
+)
 from pv112demo.ui.lesson_bar import bar_height, draw_bar
 from pv112demo.ui.panels import draw_panel
 from pv112demo.ui.presentation import UI_SIZE
@@ -234,9 +242,18 @@ def arrange(host: Host, width: float, height: float) -> dict[str, Rect]:
     room = window_width(st, host.code_font, size)
     if room > rects["commands"].w + 0.5:
         rects = make(st, width, height, commands_width=room)
+    # its height at the width it got (the panel keeps PANEL_FLOOR: maybe less than room)
     need = window_height(st, host.code_font, rects["commands"].w)
     if need > rects["commands"].h + 0.5:
         rects = make(st, width, height, commands_min=need, commands_width=room)
+    if need > rects["commands"].h + 0.5:
+        # The views keep their share of the area: a wider row of views (a narrower panel)
+        # lets them be lower, and the code has its height.
+        g = GAP * min(st.ui_scale, 2.0)
+        low = max(1.0, height - need - 3 * g)
+        row = VIEW_SHARE * width * height / low + 2 * g
+        if row > room:
+            rects = make(st, width, height, commands_min=need, commands_width=row)
     return rects
 
 
