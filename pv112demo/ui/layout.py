@@ -33,7 +33,7 @@ PANEL_WIDTH = 340.0
 #: The panel's largest share of the window's width (at a large UI scale).
 PANEL_SHARE = 0.27
 #: ... and the least share it keeps when the command window needs the width.
-PANEL_FLOOR = 0.15
+PANEL_FLOOR = 0.18
 #: The screen view's share of the views' row (what the room looks at; wide enough that the
 #: tutor's scenes are whole in it at every size).
 SCREEN_SHARE = 0.55

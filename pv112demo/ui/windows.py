@@ -45,7 +45,7 @@ from pv112demo.ui.layout import (
     layout,
 )
 from pv112demo.ui.lesson_bar import bar_height, draw_bar
-from pv112demo.ui.panels import draw_panel
+from pv112demo.ui.panels import PANEL_PAGES, draw_panel
 from pv112demo.ui.presentation import UI_SIZE
 from pv112demo.ui.presenter import draw_presentation, push_size
 from pv112demo.ui.state import AppState
@@ -240,6 +240,8 @@ def arrange(host: Host, width: float, height: float) -> dict[str, Rect]:
         return rects
     size = st.frame.sizes.code
     room = window_width(st, host.code_font, size)
+    if "panel" in rects:  # the panel keeps the width of its widest page name
+        room = min(room, width - panel_least() - 3 * GAP * min(st.ui_scale, 2.0))
     if room > rects["commands"].w + 0.5:
         rects = make(st, width, height, commands_width=room)
     # its height at the width it got (the panel keeps PANEL_FLOOR: maybe less than room)
@@ -252,9 +254,21 @@ def arrange(host: Host, width: float, height: float) -> dict[str, Rect]:
         g = GAP * min(st.ui_scale, 2.0)
         low = max(1.0, height - need - 3 * g)
         row = VIEW_SHARE * width * height / low + 2 * g
+        row = min(row, width - panel_least() - 3 * g) if "panel" in rects else row
         if row > room:
             rects = make(st, width, height, commands_min=need, commands_width=row)
     return rects
+
+
+def panel_least() -> float:
+    """The panel's least width: its widest page name's button, the padding, the scrollbar.
+
+    Narrower, the code's room took it and the page names were cut at the panel's edge.
+    """
+    style = imgui.get_style()
+    widest = max(imgui.calc_text_size(_(title)).x for _key, title, _what in PANEL_PAGES)
+    return widest + 2 * (style.frame_padding.x + style.window_padding.x) \
+        + style.scrollbar_size + 2.0
 
 
 def code_floor(host: Host, width: float, height: float) -> float:
