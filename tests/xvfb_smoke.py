@@ -80,7 +80,9 @@ def main(out_dir: str, demo: str) -> None:
         after = np.asarray(ImageGrab.grab(xdisplay=os.environ["DISPLAY"]).convert("RGB"))
         view = (slice(20, 500), slice(20, 500))  # inside the screen view at 1280x720
         result["view_change"] = float(np.abs(after[view].astype(float) - px[view]).mean())
-        xdotool("key", "--window", window, "Escape")
+        xdotool("key", "--window", window, "Escape")  # asks: quit?
+        time.sleep(0.5)
+        xdotool("key", "--window", window, "Escape")  # yes
     finish(proc, result)
     result["frames"] = frames_drawn(frame_log)
     print(json.dumps(result))
