@@ -45,6 +45,7 @@ from pv112demo.ui.backend.canvas import Canvas, Fill
 from pv112demo.ui.backend.context import ImguiContexts
 from pv112demo.ui.backend.imgui_input import ImguiInput
 from pv112demo.ui.backend.imgui_renderer import ImguiRenderer
+from pv112demo.ui.backend.present import find_presenter
 from pv112demo.ui.explain_panel import ProbeSession
 from pv112demo.ui.files import FileActions
 from pv112demo.ui.layout import layout
@@ -59,6 +60,12 @@ TITLES = {"material": "Light & Material", "position": "Light Positioning"}
 SETTLE_FRAMES = 3
 FONT_SIZE = 16.0
 WINDOW_SIZE = (1280, 720)
+
+
+#: glfw's codes of the keys only held with another (Shift, Ctrl, Alt, Super: left and right):
+#: they do not answer the quit question. And the keypad's Enter (moderngl-window names none).
+_MODIFIER_KEYS = range(340, 348)
+_KEYPAD_ENTER = 335
 
 
 def _glfw_keys():
@@ -85,7 +92,15 @@ class TutorApp(mglw.WindowConfig):
         relative_mouse: Whether the cursor is hidden with unlimited (relative) motion, for a
             drag in progress.
         gouraud: Whether the screen view misses a spot or highlight between vertices.
+        presenter: Shows only the changed rectangles of the window's back buffer (GLX with
+            ``GLX_MESA_copy_sub_buffer`` on a software rasterizer), or None: the window swaps.
+        draw_direct: Draw straight into the window's framebuffer, views and all, where it
+            keeps its pixels (with a presenter); None: there only; True: the offscreen
+            window too (tests: both ways draw the same picture); False: never (class
+            attribute).
     """
+
+    draw_direct: bool | None = None
 
     gl_version = (3, 3)
     title = "PV112 lighting tutor"
@@ -123,7 +138,15 @@ class TutorApp(mglw.WindowConfig):
         #: Whether the UI scale follows the system's (no --ui-scale given): ui/hidpi.py.
         self.system_scale = False
         self.input = ImguiInput(self.wnd, keys=self.keys)
-        self.views = ViewCache(self.ctx, self.gui)
+        self.presenter = find_presenter(self.wnd, self.ctx.info["GL_RENDERER"]) \
+            if self.draw_direct is not False else None
+        # Offscreen the window keeps the textures: its pictures are the reference screenshots,
+        # bit for bit (a view drawn elsewhere in a framebuffer rounds a few pixels otherwise).
+        direct = self.presenter is not None or (self.draw_direct is True
+                                                and self.wnd.name == "headless")
+        self._exposed = True
+        self._presented_size = tuple(self.wnd.buffer_size)
+        self.views = ViewCache(self.ctx, self.gui, direct=direct)
         self.probe = ProbeSession(self.ctx)
         self.gouraud = GouraudCheck()
         self.files = FileActions(state, lambda what: self.views.targets[what].read(),
@@ -142,6 +165,12 @@ class TutorApp(mglw.WindowConfig):
             "quit": self.wnd.close,
             "probe": state.toggle_probe_mode,
             "escape": self.escape,
+            "present_start": lambda: self.present(True),
+            "present_here": lambda: self.present(False),
+            "blackout": state.blackout,
+            "jump_digit": state.jump_digit,
+            "jump_go": state.jump,
+            "notes": state.toggle_notes,
             "step_next": lambda: state.step_by(1),
             "step_previous": lambda: state.step_by(-1),
             "step_first": lambda: state.show_step(0),
@@ -157,7 +186,7 @@ class TutorApp(mglw.WindowConfig):
             "per_fragment": lambda: per_fragment(state),
             **{f"term_{t}": (lambda t=t: state.toggle_term(t)) for t in TERMS},
         }
-        self.canvas = Canvas(self.ctx, self.gui)
+        self.canvas = Canvas(self.ctx, self.gui, target=self.wnd.fbo if direct else None)
         self.fills: list[Fill] = []
         self.sync_phases = False
         self.last_phases = FramePhases(0.0, 0.0, 0.0, 0.0)
@@ -169,6 +198,8 @@ class TutorApp(mglw.WindowConfig):
         self.relative_mouse = False
         self.command_fit = None
         self.fullscreen = bool(getattr(self.wnd, "fullscreen", False))
+        #: The clock the last frame showed (the next is drawn when the minute changes).
+        self.clock_shown = ""
         self._frame_at_start()
 
     @property
@@ -176,18 +207,67 @@ class TutorApp(mglw.WindowConfig):
         """The model renderer (programs, meshes) both views draw with."""
         return self.views.renderer
 
-    def run(self, action: str) -> None:
-        """Run one of the window's actions by name (keys, menus and buttons all do)."""
-        self.actions[action]()
+    def run(self, action: str, char: str | None = None) -> None:
+        """Run one of the window's actions by name (keys, menus and buttons all do).
+
+        ``char``: the character typed, for an action that takes it (a step's digit).
+        """
+        if char is not None:
+            self.actions[action](char)
+        else:
+            self.actions[action]()
 
     def escape(self) -> None:
-        """Esc: close the key help; else leave probe mode; else quit."""
-        if self.state.show_key_help:
-            self.state.show_key_help = False
-        elif self.state.probe.on:
-            self.state.leave_probe_mode()
-        else:
+        """Esc: close what is open; never quit in a lesson; else ask once, then quit.
+
+        In order: the quit question (a second Esc quits), the key help, the notes, a typed
+        step number, the black screen, probe mode; then, without a lesson, presentation
+        mode; then, without a lesson, the question. A clicker's start/stop button sends Esc:
+        in a lesson it never ends the window (Ctrl Q does).
+        """
+        st, p = self.state, self.state.presentation
+        if p.confirm_quit:
             self.wnd.close()
+        elif st.show_key_help:
+            st.show_key_help = False
+        elif p.notes:
+            p.notes = False
+        elif p.jump:
+            p.jump = ""
+        elif p.black:
+            p.black = False
+        elif st.probe.on:
+            st.leave_probe_mode()
+        elif st.lesson is not None:
+            st.message = _("{esc} does not end a lesson: {quit} quits").format(
+                esc=keys.label("escape", st.demo), quit=keys.label("quit", st.demo))
+        elif p.on:
+            self.stop_presenting()
+        else:
+            p.confirm_quit = True
+
+    def answer_quit(self, yes: bool) -> None:
+        """The quit question's answer (Enter, Esc or a click: yes; any other key: no)."""
+        self.state.presentation.confirm_quit = False
+        if yes:
+            self.wnd.close()
+
+    def present(self, from_start: bool) -> None:
+        """F5 / Shift F5: presentation mode, fullscreen (if it is not yet)."""
+        p = self.state.presentation
+        self.state.present(from_start)
+        if not self.fullscreen:
+            self.toggle_fullscreen()
+            p.fullscreen_by_us = self.fullscreen
+        self.wake()
+
+    def stop_presenting(self) -> None:
+        """Esc while presenting without a lesson: the window as it was before F5."""
+        p = self.state.presentation
+        if p.fullscreen_by_us and self.fullscreen:
+            self.toggle_fullscreen()
+        p.fullscreen_by_us = False
+        self.state.stop_presenting()
 
     def toggle_fullscreen(self) -> None:
         """F11: fullscreen on the primary monitor, or back to the window."""
@@ -225,8 +305,39 @@ class TutorApp(mglw.WindowConfig):
     # -- frames ---------------------------------------------------------------------------------
 
     def wants_frame(self) -> bool:
-        """Whether the next loop iteration must draw (else the window waits for events)."""
-        return self.pending > 0 or self.state.held is not None or self.window_shot is not None
+        """Whether the next loop iteration must draw (else the window waits for events).
+
+        Also while ImGui still holds input events: it takes a key's press and release, or a
+        typed character, one frame at a time (its trickled input queue), so a fast typist's
+        last keys waited in it, unseen, for the next mouse move. And once a minute while
+        presenting, for the clock.
+        """
+        return (self.pending > 0 or self.state.held is not None or self.window_shot is not None
+                or self.contexts.imgui.input_events_queue.size() > 0
+                or self._clock_text() != self.clock_shown)
+
+    def _clock_text(self) -> str:
+        """The lesson bar's clock as it should read now ("" when none is shown)."""
+        p = self.state.presentation
+        return p.clock_text() if p.on and self.state.lesson is not None else ""
+
+    def idle(self) -> None:
+        """Between frames: what waits for the scene to settle (the Gouraud hint's check).
+
+        A frame is drawn only if the answer changed (the hint's bar comes or goes): an idle
+        window draws nothing.
+        """
+        if self.gouraud.due_in() != 0.0:
+            return
+        st = self.state
+        before = self.gouraud.answer
+        if self.gouraud.check(st.scene, st.version, busy=st.history.gesture) != before:
+            self.wake()
+
+    def wait_seconds(self, longest: float = 0.5) -> float:
+        """How long an idle window may wait for events (until the hint's check is due)."""
+        due = self.gouraud.due_in()
+        return longest if due is None else min(longest, max(due, 0.001))
 
     def wake(self, frames: int = SETTLE_FRAMES) -> None:
         """Something happened: draw a few frames."""
@@ -248,12 +359,15 @@ class TutorApp(mglw.WindowConfig):
         self.input.new_frame(frame_time)
         imgui.new_frame()
         io = imgui.get_io()
-        st.history.set_gesture(any(io.mouse_down[b] for b in range(3)))
+        st.set_held(any(io.mouse_down[b] for b in range(3)))
         st.frame.start()
+        self.gouraud.begin_frame()
+        self.clock_shown = self._clock_text()
         self.draw_ui()
         imgui.render()
         self.views.render_requested(self.state)
         built = time.perf_counter()
+        views_built = self.views.render_seconds  # direct views render in the canvas's draw
         self.set_relative_mouse(st.frame.relative_drag)
         self.wnd.use()
         self.canvas.draw(imgui.get_draw_data(), tuple(self.fills), self.views.take_changed())
@@ -264,9 +378,9 @@ class TutorApp(mglw.WindowConfig):
         if self.sync_phases:
             self.ctx.finish()
         end = time.perf_counter()
-        self.last_phases = FramePhases(self.views.render_seconds,
-                                       built - start - self.views.render_seconds,
-                                       drawn - built, end - drawn)
+        views = self.views.render_seconds
+        self.last_phases = FramePhases(views, built - start - views_built,
+                                       drawn - built - (views - views_built), end - drawn)
         if self.window_shot is not None:
             (path, replace), self.window_shot = self.window_shot, None
             # A failure goes to the status line; a file that appeared meanwhile is kept.
@@ -275,6 +389,36 @@ class TutorApp(mglw.WindowConfig):
         if st.version != version:
             self.wake()  # the UI changed the scene: show the result, then settle
         self.last_frame_ms = (time.perf_counter() - start) * 1000.0
+
+    def swap(self) -> None:
+        """Show the frame just drawn (what ``run_loop`` calls after each; it polls events too).
+
+        With a presenter only the rectangles the canvas repainted are copied to the window
+        (all of it after an expose); otherwise the buffers are swapped.
+        """
+        if self.presenter is None:
+            self.wnd.swap_buffers()
+            return
+        import glfw
+
+        size = self.canvas.size
+        if size != self._presented_size:
+            # The back buffer keeps the size it had until a swap makes the window system look
+            # at the window again (a copy never does): swap once, then draw all of it again.
+            self.wnd.swap_buffers()
+            self._presented_size = size
+            self.canvas.invalidate()
+            self.wake()
+            return
+        w, h = size
+        self.presenter.present([(0, 0, w, h)] if self._exposed else self.canvas.stats.rects, h)
+        self._exposed = False
+        glfw.poll_events()
+
+    def on_refresh(self) -> None:
+        """The window system lost the window's pixels (uncovered, restored): show them again."""
+        self._exposed = True
+        self.wake()
 
     def set_relative_mouse(self, on: bool) -> None:
         """Hide the cursor and take unlimited motion while a drag needs it.
@@ -388,23 +532,39 @@ class TutorApp(mglw.WindowConfig):
     def on_unicode_char_entered(self, char) -> None:  # noqa: D102
         wanted = self.input.on_unicode_char_entered(char)
         self.wake()
-        if wanted or self.files.dialog.is_open:
+        if wanted or self.files.dialog.is_open or self.state.presentation.confirm_quit:
             return
-        shortcut = keys.find_char(char, self.state.demo)
+        shortcut = keys.find_char(char, self.state.demo, self.state.lesson is not None)
         if shortcut is not None:
-            self.run(shortcut.action)
+            self.run(shortcut.action, char if shortcut.action == "jump_digit" else None)
 
     def on_key_event(self, key, action, modifiers) -> None:  # noqa: D102
         # The key whose character is on it (a Czech Z is where US has Y), for ImGui too.
         key = keys.translate(key, self.keys, self.key_name)
+        if key == _KEYPAD_ENTER:
+            key = self.keys.ENTER  # what the keypad's Enter does, its row's does
         wanted = self.input.on_key_event(key, action, modifiers)
         self.wake()
         if action != self.keys.ACTION_PRESS:
             return
+        if key == self.keys.ESCAPE and self._menu_open():
+            # Esc closes the menu, and only that (it used to quit the app as well). ImGui
+            # closes it on Esc only with keyboard navigation, which the tutor leaves off.
+            imgui.internal.close_popups_except_modals()
+            return
         ctrl, shift = bool(modifiers.ctrl), bool(modifiers.shift)
         if keys.command_is_ctrl() and getattr(modifiers, "super", False):
             ctrl = True  # Cmd on macOS
-        shortcut = keys.find(key, self.keys, self.state.demo, ctrl, shift)
+        shortcut = keys.find(key, self.keys, self.state.demo, ctrl, shift,
+                             self.state.lesson is not None)
+        if self.state.presentation.confirm_quit:
+            # The question takes the next key: Esc or Enter quits, any other stays.
+            if key in (self.keys.ESCAPE, self.keys.ENTER, _KEYPAD_ENTER) or (
+                    shortcut is not None and shortcut.action == "quit"):
+                self.answer_quit(True)
+            elif key not in _MODIFIER_KEYS:
+                self.answer_quit(False)
+            return
         if shortcut is None:
             return
         # Typing in a field keeps its keys, except Ctrl ones (undo, zoom) and Esc, F1, F11.
@@ -412,6 +572,12 @@ class TutorApp(mglw.WindowConfig):
                 ctrl or shortcut.action in ("fullscreen", "key_help")):
             return
         self.run(shortcut.action)
+
+    def _menu_open(self) -> bool:
+        """Whether a right-click menu or a picker is open (not the file dialog: a modal)."""
+        self.contexts.use()
+        return (imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id)
+                and imgui.internal.get_top_most_popup_modal() is None)
 
     def close(self) -> None:
         """Free GL objects and the ImGui context."""
@@ -566,23 +732,30 @@ def run_loop(app: TutorApp) -> None:
         import glfw
 
         wait = glfw.wait_events_timeout
-        glfw.set_window_refresh_callback(wnd._window, lambda _w: app.wake())  # noqa: SLF001
+        glfw.set_window_refresh_callback(wnd._window, lambda _w: app.on_refresh())  # noqa: SLF001
     timer = mglw.timers.clock.Timer()
     timer.start()
     # For the real-window test: how many frames have been drawn so far, rewritten after each
     # one, so that it can tell that an idle window draws none.
     log = os.environ.get("PV112DEMO_FRAME_LOG")
+    # For the benchmark's start-up time: when the first frame was on screen, then quit.
+    first = os.environ.get("PV112DEMO_FIRST_FRAME")
     while not wnd.is_closing:
+        if not app.wants_frame():
+            app.idle()
         if app.wants_frame() or wait is None:
             t, dt = timer.next_frame()
             wnd.use()
             wnd.render(t, dt)
             if not wnd.is_closing:
-                wnd.swap_buffers()  # also polls events
+                app.swap()  # also polls events
             if log:
                 Path(log).write_text(f"{app.frames}\n")
+            if first:
+                Path(first).write_text(f"{time.time():.6f} {time.process_time():.6f}\n")
+                wnd.close()
         else:
-            wait(0.5)
+            wait(app.wait_seconds())
     if log:
         Path(log).write_text(f"{app.frames}\n")
     scene_log = os.environ.get("PV112DEMO_SCENE_LOG")
