@@ -247,8 +247,8 @@ MUTATIONS: tuple[Mutation, ...] = (
              "(moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA) or (moderngl.ZERO,",
              GIZMOS + ("tests/test_app.py::test_reference_window_screenshot",)),
     Mutation("app: an idle window keeps drawing", "pv112demo/ui/app.py",
-             "return self.pending > 0 or self.state.held is not None or self.window_shot",
-             "return True or self.state.held is not None or self.window_shot", WINDOW),
+             "return (self.pending > 0 or self.state.held is not None",
+             "return (True or self.state.held is not None", WINDOW),
     # --- issue 20: the survivors of the audit (the explanation, back faces, overlays, edges) --
     Mutation("explain: Kl and Kq swapped in the printed attenuation (issue 20)", EXPLAIN_PY,
              'f"{k1} * {d} + {k2} * {d}^2) = {result}"',
