@@ -189,10 +189,13 @@ def test_the_probe_reads_a_view_drawn_straight_into_the_window(app_factory, monk
     r = st.frame.rects["view.screen"]
     x, y = r.x + r.w / 2 - 0.25 * r.h, r.y + r.h * 0.5  # on the torus' left rim
     press(app, app.keys.I)
+    # the window's pixel before the click: once probed, the point's marker and vectors are
+    # drawn over it
+    window = app.read_window()[int(y), int(x), :3].astype(int)
     drag(app, x, y, x, y)  # a click
     ex = app.probe.explanation
     assert ex is not None and ex.hit
+    assert ex.pixel == (int(x - r.x), int(y - r.y))
     # the colour the probe says was drawn is the window's own pixel there, within rounding
-    window = app.read_window()[int(y), int(x), :3].astype(int)
     assert np.abs(np.asarray(ex.drawn) - window).max() <= 1
     assert np.abs(ex.drawn - ex.color[:3] * 255).max() <= 1.0
