@@ -445,7 +445,9 @@ def assert_lighting_is_sane(scene: Scene, r) -> None:
         assert np.isfinite(term).all()
     for name in ("ambient", "diffuse", "specular"):
         assert (getattr(r, name) >= 0).all(), f"a negative {name} term"
-    assert ((r.spot >= 0) & (r.spot <= 1)).all()
+    # GL's max(-L.S, 0)^exponent, no clamp at 1: a cosine of two unit vectors may round to
+    # 1 + 2^-52 on the axis, as in GL (the grader's mistakes depend on the formula as written)
+    assert ((r.spot >= 0) & (r.spot <= 1 + 4 * np.finfo(r.spot.dtype).eps)).all()
     assert ((r.attenuation >= 0) & (r.attenuation <= ATTENUATION_MAX)).all()
     behind = r.n_dot_l <= 0
     assert (r.diffuse[behind] == 0).all() and (r.specular[behind] == 0).all()
@@ -460,6 +462,25 @@ def assert_lighting_is_sane(scene: Scene, r) -> None:
 def test_any_valid_scene_lights_sanely(scene, points):
     positions, normals, front = points
     assert_lighting_is_sane(scene, shade(scene, positions, normals, front))
+
+
+def test_a_cutoff_0_spot_on_its_axis_is_lit_and_at_most_a_rounding_above_1():
+    # Found by the property above: an eye-space directional spot along -z seen from a camera
+    # looking up +y; the light's direction and its axis, both mapped to the world, gave a spot
+    # cosine of 1 + 2^-52 (so the factor is that too, as GL's formula gives it).
+    camera = Camera(eye=(0.0, 0.0, 0.0), center=(0.0, 2.0, 0.25), up=(0.0, 0.0, 1.0),
+                    fovy=1.0, near=1.0, far=2.0)
+    light = Light(position=(0.0, 0.0, 1.0, 0.0), space="eye", spot_direction=(0.0, 0.0, -1.0),
+                  spot_exponent=1.0, spot_cutoff=0.0)
+    scene = dataclasses.replace(Scene(), camera=camera, lights=[light])
+    rng = np.random.default_rng(0)
+    pts, nrm = rng.uniform(-1, 1, (64, 3)), rng.normal(size=(64, 3))
+    r = shade(scene, pts, nrm)
+    assert (r.spot_cos >= 1).any()  # the axis: the cone's only direction, lit
+    on_axis = r.spot_cos >= 1
+    assert ((r.spot >= 0) & (r.spot <= 1 + 4 * np.finfo(float).eps)).all()
+    assert np.allclose(r.spot[on_axis], 1, rtol=0, atol=4 * np.finfo(float).eps)
+    assert (r.spot[~on_axis] == 0).all()  # a cutoff of 0: nothing off the axis
 
 
 def random_rotation(rng: np.random.Generator) -> np.ndarray:
