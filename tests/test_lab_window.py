@@ -460,3 +460,35 @@ def test_the_lab_and_the_modern_form_in_czech_show_no_untranslated_word(app_fact
     assert driver
     misses = [m for m in capture.misses(frozenset(own)) if m[1] not in driver]
     assert misses == [], "\n".join(f"{fn}: {t!r} {w}" for fn, t, w in misses[:20])
+
+
+@pytest.mark.xvfb
+def test_the_lab_in_a_real_window_typed_with_xdotool_and_saved_from_outside(tmp_path):
+    """The issue's test: a correct line typed with xdotool zeroes the difference view; saved
+    from outside, the file's new text is shown (tests/xvfb_lab.py drives the real window; its
+    waits are generous hang guards, the latency it measures is reported, not asserted)."""
+    import json
+    import shutil
+
+    if shutil.which("xvfb-run") is None or shutil.which("xdotool") is None:
+        pytest.skip("xvfb-run or xdotool not installed (apt-get install xvfb xdotool)")
+    p = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1400x900x24", sys.executable,
+                        str(ROOT / "tests" / "xvfb_lab.py"), str(tmp_path)],
+                       capture_output=True, text=True, timeout=400, cwd=ROOT / "tests")
+    assert p.returncode == 0, p.stderr
+    r = json.loads(p.stdout.strip().splitlines()[-1])
+    assert r["window"] and r["returncode"] == 0, r
+    assert r["start"]["compiled"] and r["start"]["passed"] is False and r["start"]["max"] > 100
+    # typed: the right line, every scene passes, the difference view on screen is zero
+    assert r["typed_line"] == RIGHT
+    assert r["typed"]["passed"] and all(r["typed"]["battery"]) and r["typed"]["max"] <= 0.6
+    view = r["difference_view"]
+    assert view["other"] == 0 and view["black"] > 1000, view
+    # Ctrl S wrote it; idle, nothing is drawn while the file is watched
+    assert r["saved"] == {"dirty": False, "file_has_right_line": True}
+    assert r["idle_frames"] == 0
+    # each save from outside was shown: a new picture (the diffuse term halved, then 3/4)
+    shown = r["reloaded"]
+    assert [s["reloads"] for s in shown] == list(range(1, len(shown) + 1))
+    assert all(s["passed"] is False for s in shown)
+    assert len({round(s["max"], 3) for s in shown}) == 2

@@ -417,6 +417,9 @@ class LabSession:
             "conflict": bool(doc is not None and doc.conflict is not None),
             "renders": self.renders,
             "rects": {k: [r.x, r.y, r.w, r.h] for k, r in self.rects.items()},
+            "line_height": self.editor.editor.get_line_height(),
+            "first_row": self.editor.editor.get_first_visible_row(),
+            "text": self.editor.text,
         }
         text = json.dumps(data)
         if text != self._logged:
