@@ -47,7 +47,7 @@ BASE_SCENE = SCENES_DIR / "light_material.toml"
 QUICK_OUTPUT = ROOT / "bench-quick"
 #: What a full run writes into the repository.
 RESULT_FILES = ("BENCHMARKS.md", "bench_front.png", "bench_results.json")
-PARTS = ("front", "exact", "features", "lights", "core", "window")
+PARTS = ("front", "exact", "features", "lights", "core", "window", "lab")
 FRONT_MODES = ("gouraud", "phong", "flat")
 FULL_TESSELLATION = (8, 16, 28, 48, 64, 96, 128, 192, 256, 384, 512)
 QUICK_TESSELLATION = (8, 28, 64, 256)
@@ -645,6 +645,8 @@ def render_report(result: dict) -> str:
                          f"{c['mean_diff_255']:.5f} |")
     if "window" in result:
         lines += window_report(result["window"])
+    if "lab" in result:
+        lines += lab_report(result["lab"])
     if "front" in result:
         lines += uses_report(rows)
     return "\n".join(lines)
@@ -738,6 +740,25 @@ def window_report(entries: list[dict]) -> list[str]:
     return lines
 
 
+def lab_report(entries: list[dict]) -> list[str]:
+    """The shader lab's drag frame against the tutor's, and the reload latency."""
+    from pv112demo.bench_window import LAB_EXERCISE, RELOADS
+    from pv112demo.lab.document import POLL_SECONDS
+
+    lines = ["", "## The shader lab", "",
+             note("lab", exercise=LAB_EXERCISE, poll=f"{POLL_SECONDS:g}", reloads=RELOADS), "",
+             "| window | UI scale | lab views px | tutor drag ms | lab drag ms | lab / tutor | "
+             "lab / tutor, wall | reload s (median) | reload s (max) |", "|" + "---|" * 9]
+    for a in entries:
+        size = "x".join(map(str, a["size"]))
+        px = "x".join(map(str, a["views_px"]))
+        lines.append(f"| {size} | {a['ui_scale']:g} | 3 x {px} | {a['tutor_drag_cpu_ms']:.2f} | "
+                     f"{a['lab_drag_cpu_ms']:.2f} | {a['lab_over_tutor']:.2f}x | "
+                     f"{a['lab_over_tutor_wall']:.2f}x | {a['reload_median_s']:.3f} | "
+                     f"{max(a['reload_s']):.3f} |")
+    return lines
+
+
 def uses_report(rows: list[Measurement]) -> list[str]:
     """What the app uses, from this run's front."""
     lines = ["", "## What the app uses", ""]
@@ -804,6 +825,10 @@ def run(quick: bool, size: tuple[int, int], rounds: int, out_dir: Path,
 
         # Last: it makes its own contexts.
         result["window"] = [w.as_dict() for w in window_frames(max(3, rounds // 2))]
+    if "lab" in parts:
+        from pv112demo.bench_window import lab_frames
+
+        result["lab"] = [r.as_dict() for r in lab_frames(max(3, rounds // 2))]
     result["seconds"] = time.perf_counter() - started
     report = render_report(result)
     print(report)

@@ -224,3 +224,185 @@ def window_frames(rounds: int) -> list[WindowResult]:
 
     return [measure_window(demo, size, scale, rounds, headless_app)
             for size, scale in CASES for demo in ("material", "position")]
+
+
+# --- the shader lab (issue 25 item 4) ------------------------------------------------------------
+
+#: The exercise the lab's frames show (its template: the student's picture differs, every
+#: view has something to draw), and the reload loop's waits.
+LAB_EXERCISE = "03-phong"
+RELOADS = 7
+
+
+def drag_one_pixel(app: TutorApp, x: float, y: float, dy: int) -> tuple[float, float]:
+    """Press at (x, y), move ``dy`` pixels (the timed frame), release; (wall, CPU) seconds."""
+    ctx = app.ctx
+    app.on_mouse_position_event(x, y, 0, 0)
+    app.render_frame()
+    app.on_mouse_press_event(x, y, 1)
+    app.render_frame()
+    ctx.finish()
+    start, start_cpu = time.perf_counter(), time.process_time()
+    app.on_mouse_position_event(x, y + dy, 0, dy)
+    app.render_frame()
+    ctx.finish()
+    elapsed = (time.perf_counter() - start, time.process_time() - start_cpu)
+    app.on_mouse_release_event(x, y + dy, 1)
+    app.render_frame(frame_time=0.5)  # the next press is a new click, not a double click
+    ctx.finish()
+    return elapsed
+
+
+@dataclass
+class LabResult:
+    """The lab's drag frame against the tutor's, at one size and UI scale (CPU and wall)."""
+
+    size: tuple[int, int]
+    ui_scale: float
+    times: dict[str, Timing]
+    views_px: tuple[int, int]
+    reload_s: list[float]
+
+    def lab_over_tutor(self, cpu: bool = True) -> float:
+        """The lab's drag frame over the tutor's, median per round (the target: at most 1.5)."""
+        lab, tutor = self.times["lab_drag"], self.times["tutor_drag"]
+        return paired_ratio(lab.cpu_timing(), tutor.cpu_timing()) if cpu else \
+            paired_ratio(lab, tutor)
+
+    def as_dict(self) -> dict:
+        """For bench_results.json."""
+        return {"size": list(self.size), "ui_scale": self.ui_scale,
+                **{f"{k}_ms": t.ms for k, t in self.times.items()},
+                **{f"{k}_cpu_ms": t.cpu_ms for k, t in self.times.items()},
+                **{f"{k}_spread": t.spread for k, t in self.times.items()},
+                "lab_over_tutor": self.lab_over_tutor(),
+                "lab_over_tutor_wall": self.lab_over_tutor(cpu=False),
+                "views_px": list(self.views_px), "reload_s": self.reload_s,
+                "reload_median_s": statistics.median(self.reload_s) if self.reload_s
+                else float("nan")}
+
+
+def reload_latency(app: TutorApp, path, count: int = RELOADS) -> list[float]:
+    """Seconds from a save by another program to the lab's views showing it.
+
+    The save is a new file renamed over the student's (VS Code, vim); the window's loop runs
+    as ``run_loop`` runs it (idle, wait until the next poll, a frame when something changed).
+    """
+    import os
+
+    lab = app.rooms.lab
+    out = []
+    for k in range(count):
+        text = path.read_text()
+        factor = "0.5" if k % 2 == 0 else "0.75"
+        marker = "\n// saved elsewhere " + factor + "\n"
+        text = text.split("\n// saved elsewhere")[0].rstrip("\n") + marker
+        tmp = path.with_name(path.name + ".swp")
+        tmp.write_text(text.replace("max(dot(normN, L), 0.0)",
+                                    f"max(dot(normN, L), 0.0) * {factor}", 1)
+                       if "* 0." not in text else text)
+        renders = lab.renders
+        start = time.perf_counter()
+        os.replace(tmp, path)
+        deadline = start + 10.0
+        while lab.renders == renders and time.perf_counter() < deadline:
+            if not app.wants_frame():
+                app.idle()
+            if app.wants_frame():
+                app.render_frame()
+                app.ctx.finish()
+            else:
+                time.sleep(app.wait_seconds())
+        out.append(time.perf_counter() - start)
+        settle(app)  # the battery is graded in the pause after a reload, as a student pauses
+    return out
+
+
+def settle(app: TutorApp, seconds: float = 5.0) -> None:
+    """Run the window's loop until nothing is due but the file's next look."""
+    lab = app.rooms.lab
+    end = time.perf_counter() + seconds
+    while time.perf_counter() < end:
+        if not app.wants_frame():
+            app.idle()
+        if app.wants_frame():
+            app.render_frame()
+        elif lab._battery_due is None:
+            return
+        else:
+            time.sleep(app.wait_seconds())
+
+
+def measure_lab(size: tuple[int, int], ui_scale: float, rounds: int,
+                make_app: Callable[[list[str], tuple[int, int]], TutorApp],
+                folder) -> LabResult:
+    """The lab's drag frame against the tutor's, interleaved; and the reload latency.
+
+    The lab's: a number of the exercise's window dragged (the three views drawn again: the
+    student's program and the core's reference); the tutor's: a command-window number (both
+    views).
+    """
+    from pathlib import Path
+
+    from pv112demo.lab.exercises import load_exercise
+
+    path = Path(folder) / "student.frag"
+    template = load_exercise(LAB_EXERCISE).templates["fragment"][1]
+    path.write_text(template)
+    scale = ["--ui-scale", f"{ui_scale:g}"]
+    tutor_app = make_app(["--demo", "material", *scale], size)
+    lab_app = make_app(["--lab", str(path), *scale], size)
+    try:
+        for app in (tutor_app, lab_app):
+            for _ in range(SETTLE_FRAMES):
+                app.render_frame()
+        lab_app.rooms.lab.battery_delay = 0.0
+        # the number scrolled into the exercise's window, as a student scrolls to it
+        pane = lab_app.state.frame.rects["window.exercise"]
+        for _ in range(40):
+            r = lab_app.state.frame.rects[DRAG_CELL]
+            if r.y + r.h < pane.y + pane.h - 4:
+                break
+            lab_app.on_mouse_position_event(pane.x + pane.w / 2, pane.y + pane.h / 2, 0, 0)
+            lab_app.on_mouse_scroll_event(0.0, -1.0)
+            for _ in range(2):
+                lab_app.render_frame()
+        cells = {}
+        for name, app in (("tutor", tutor_app), ("lab", lab_app)):
+            r = app.state.frame.rects[DRAG_CELL]
+            cells[name] = (r.x + r.w / 2, r.y + r.h / 2)
+        up = {"tutor": True, "lab": True}
+
+        def drag(name: str, app: TutorApp):
+            def frame() -> tuple[float, float]:
+                app.ctx.__enter__()
+                imgui.set_current_context(app.contexts.imgui)
+                dy = -1 if up[name] else 1
+                up[name] = not up[name]
+                return drag_one_pixel(app, *cells[name], dy)
+            return frame
+
+        lab = lab_app.rooms.lab
+        renders = lab.renders
+        times = interleaved({"tutor_drag": drag("tutor", tutor_app),
+                             "lab_drag": drag("lab", lab_app)}, rounds)
+        assert lab.renders > renders, "the lab's drag frames drew no views"
+        lab_app.ctx.__enter__()
+        imgui.set_current_context(lab_app.contexts.imgui)
+        settle(lab_app)
+        reloads = reload_latency(lab_app, path)
+        return LabResult(size, ui_scale, times, lab.size, reloads)
+    finally:
+        for app in (tutor_app, lab_app):
+            app.close()
+            app.wnd.destroy()
+
+
+def lab_frames(rounds: int) -> list[LabResult]:
+    """The lab against the tutor at every case of :data:`CASES`."""
+    import tempfile
+
+    from pv112demo.cli import headless_app
+
+    with tempfile.TemporaryDirectory() as folder:
+        return [measure_lab(size, scale, rounds, headless_app, folder) for size, scale in CASES]

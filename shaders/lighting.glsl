@@ -58,7 +58,11 @@ vec3 safe_normalize(vec3 v) {
 // x^s for x >= 0 with pow(0, 0) = 1 (spec 2.1.1); GLSL's pow is undefined at x = 0.
 // (Not "gl_pow": GLSL reserves the gl_ prefix.)
 float pow_gl(float x, float s) {
+#ifdef LAB_PREVIEW
+    return pow(x, s);  // the shader lab's preview: pow(0, 0) as the driver has it (the lab allows both)
+#else
     return x > 0.0 ? pow(x, s) : (s == 0.0 ? 1.0 : 0.0);
+#endif
 }
 
 // 1 / (Kc + Kl d + Kq d^2); without Kl and Kq the constant 1 / Kc (d unused: no 0 * inf).

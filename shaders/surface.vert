@@ -4,7 +4,9 @@
 // on; the G-buffer also the object-space position (the probe solves the triangle's barycentric
 // weights from it), and so does an exact surface (exact.glsl starts its ray there). Defines:
 // SHADING_GOURAUD | SHADING_PHONG | SHADING_FLAT | SHADING_TOON | SHADING_CONSTANT | GBUFFER,
-// EXACT_SURFACE, plus features.glsl's.
+// EXACT_SURFACE, LAB_PREVIEW (the shader lab's reference while a slider is dragged: the normal
+// normalized per vertex, as the lab's slide 23 vertex shader does; lighting.glsl: the driver's
+// pow(0, 0), as a student's shader has it), plus features.glsl's.
 
 // The attributes' locations are the lecture's (slides 5-6: the normal is attribute 2); the
 // command window's modern form (pv112demo/modern.py) shows glVertexAttribPointer(2, ...).
@@ -48,7 +50,11 @@ void main() {
     v_back_color = TWO_SIDE_ON ? lighting(world.xyz, N, false, color) : v_front_color;
 #else
     v_position = world.xyz;
+#ifdef LAB_PREVIEW
+    v_normal = normalize(N);  // the shader lab's reference while dragging: as slide 23's
+#else
     v_normal = N;
+#endif
     v_color = color;
 #endif
 #if defined(GBUFFER) || defined(EXACT_SURFACE)

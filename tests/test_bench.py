@@ -121,3 +121,18 @@ def test_the_window_frame_breakdown_runs_quick_and_prints_numbers(tmp_path, caps
                 assert parts, f"no breakdown for {demo} {size} {frame}"
     assert (tmp_path / "BENCHMARKS.md").exists()
     assert (ROOT / "BENCHMARKS.md").read_bytes() == committed
+
+
+@pytest.mark.gl
+def test_the_labs_drag_frame_and_reload_are_measured(tmp_path, capsys):
+    committed = (ROOT / "BENCHMARKS.md").read_bytes()
+    assert bench.main(["--quick", "--only", "lab", "--rounds", "3",
+                       "--output", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    number = r"\d+\.\d\d"
+    for size, scale in (("1280x720", "1"), ("1920x1080", "2")):
+        row = re.search(rf"\| {size} \| {scale} \| 3 x \d+x\d+ \| ({number}) \| ({number}) \| "
+                        rf"({number})x \| ({number})x \| (\d\.\d+) \| (\d\.\d+) \|", out)
+        assert row, f"no lab row for {size}"
+        assert 0.0 < float(row.group(5)) < 10.0  # every reload was seen (the loop's own guard)
+    assert (ROOT / "BENCHMARKS.md").read_bytes() == committed

@@ -46,7 +46,9 @@ def student_file(tmp_path: Path, wrong: bool = True) -> Path:
 
 
 def frames(app, n: int = 3) -> None:
+    """Frames, and between them what the window's loop does (the lab's battery, its file)."""
     for _ in range(n):
+        app.idle()
         app.render_frame()
 
 
@@ -102,7 +104,7 @@ def select_line(app, lab, line: int) -> None:
 
 
 def difference_pixels(app, lab) -> np.ndarray:
-    texture, _id = lab._textures["difference"]
+    texture = lab._pictures["difference"].color
     w, h = texture.size
     return np.frombuffer(texture.read(), np.uint8).reshape(h * w, 4)[:, :3]
 
@@ -177,7 +179,7 @@ def test_a_save_from_another_editor_is_shown_at_the_first_poll(app_factory, tmp_
     clock = Clock()
     path = student_file(tmp_path, wrong=False)
     app, lab = lab_app(app_factory, "--lab", str(path), clock=clock)
-    before = lab._textures["yours"][0].read()
+    before = lab._pictures["yours"].color.read()
     doc = app.state.lab.document
     # idle: nothing to draw, and the window waits no longer than the next poll
     app.pending = 0
@@ -200,7 +202,7 @@ def test_a_save_from_another_editor_is_shown_at_the_first_poll(app_factory, tmp_
     app.idle()  # the first poll after the save
     assert app.wants_frame() and doc.reloads == 1 and lab.editor.text == new
     frames(app)
-    assert lab.renders == renders + 1 and lab._textures["yours"][0].read() != before
+    assert lab.renders == renders + 1 and lab._pictures["yours"].color.read() != before
     assert not lab.graded.passed  # half the diffuse term is wrong, and it shows
 
 
@@ -492,3 +494,39 @@ def test_the_lab_in_a_real_window_typed_with_xdotool_and_saved_from_outside(tmp_
     assert [s["reloads"] for s in shown] == list(range(1, len(shown) + 1))
     assert all(s["passed"] is False for s in shown)
     assert len({round(s["max"], 3) for s in shown}) == 2
+
+
+def test_while_dragging_the_gpus_views_agree_with_the_grader(app_factory):
+    """During a drag the views are the GPU's alone (the app's own shader as the reference,
+    the difference drawn by a shader): for every exercise's reference solution on every scene
+    of its battery, the difference is as zero as the grader's; for a wrong one it is not."""
+    from pv112demo.lab.exercises import packaged_exercises
+
+    solutions = ROOT / "tests" / "lab_solutions"
+    for name in packaged_exercises():
+        ex = load_exercise(name)
+        solution = sorted((solutions / name).glob("solution.*"))[0]
+        app, lab = lab_app(app_factory, "--lab", str(solution), "--exercise", name)
+        st = app.state
+        for k in range(len(ex.scenes)):
+            st.lab.show_scene(st, k)
+            frames(app, 1)
+            assert lab.graded.passed and not lab.previewing
+            st.history.set_gesture(True)  # a mouse button held: the frame a drag draws
+            st.changed()
+            lab.render_requested(st)
+            st.history.set_gesture(False)
+            assert lab.previewing
+            diff = difference_pixels(app, lab).astype(int)
+            black = (diff == 0).all(axis=1)
+            assert (black | (diff == NOT_DRAWN).all(axis=1)).all(), (name, k)
+            assert black.sum() > 1000
+        app.close()
+    path = ROOT / "tests" / "lab_solutions" / "01-difuzni" / "solution.frag"
+    app, lab = lab_app(app_factory, "--lab", str(path))
+    lab.editor.set_text(lab.editor.text.replace("normalize(N)", "-normalize(N)"))
+    frames(app, 1)
+    app.state.history.set_gesture(True)
+    app.state.changed()
+    lab.render_requested(app.state)
+    assert lab.previewing and difference_pixels(app, lab).max() > 200

@@ -280,6 +280,11 @@ class LabRenderer:
 
     def _begin(self, kind: str, size: tuple[int, int], clear: tuple[float, ...]):
         fbo, textures, depth = self._target(kind, size)
+        self._use(fbo, size, clear)
+        return fbo, textures, depth
+
+    def _use(self, fbo: moderngl.Framebuffer, size: tuple[int, int],
+             clear: tuple[float, ...]) -> None:
         ctx = self.ctx
         fbo.use()
         ctx.viewport = (0, 0, *size)
@@ -288,7 +293,6 @@ class LabRenderer:
         ctx.depth_func = "<"
         ctx.front_face = "ccw"
         fbo.clear(*clear, depth=1.0)
-        return fbo, textures, depth
 
     @staticmethod
     def _read(texture: moderngl.Texture, dtype: str) -> np.ndarray:
@@ -321,6 +325,19 @@ class LabRenderer:
         self._draw_mesh(prog, gm)
         return Picture(self._read(textures[0], "f4" if unrounded else "f1"),
                        self._covered(depth))
+
+    def draw_to(self, compiled: Compiled, scene: Scene, fbo: moderngl.Framebuffer,
+                size: tuple[int, int]) -> None:
+        """The student's picture of the scene drawn into ``fbo``, left on the GPU.
+
+        The window's lab shows it as it is while a slider is dragged (no read-back); the
+        grading draws with :meth:`draw`.
+        """
+        prog = compiled.program
+        fill(prog, compiled.bindings, lab_values(scene, size[0] / size[1]))
+        gm = self.mesh(scene)
+        self._use(fbo, size, (*scene.shading.background, 1.0))
+        self._draw_mesh(prog, gm)
 
     def _draw_mesh(self, prog: moderngl.Program, gm: GpuMesh, extra: tuple | None = None,
                    cache: bool = False) -> None:

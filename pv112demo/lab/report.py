@@ -29,9 +29,10 @@ from pv112demo.userfiles import write_user_file
 RAMP_TOP = 64.0
 NOT_DRAWN = (34, 34, 46)
 STRAY = (255, 0, 255)
-#: The ramp's colours, from just over the tolerance to RAMP_TOP.
-_RAMP = np.array([(90, 0, 0), (200, 30, 0), (255, 140, 0), (255, 230, 60), (255, 255, 255)],
-                 dtype=np.float64)
+#: The ramp's colours, from just over the tolerance to RAMP_TOP (0..255; the window's lab draws
+#: the same ramp on the GPU while a slider is dragged).
+RAMP_COLORS = ((90, 0, 0), (200, 30, 0), (255, 140, 0), (255, 230, 60), (255, 255, 255))
+_RAMP = np.array(RAMP_COLORS, dtype=np.float64)
 #: Each picture is enlarged to at least this many pixels across.
 REPORT_WIDTH = 384
 IMAGES = ("yours", "reference", "difference")

@@ -598,6 +598,7 @@ def window_shots(state: AppState, size: tuple[int, int] = WINDOW_SIZE,
             if k is not None:
                 app.state.show_step(k)
             for _frame in range(SETTLE_FRAMES):
+                app.idle()  # what waits between frames (the lab's battery) is in the picture
                 app.render_frame()
             yield app.read_window()
     finally:

@@ -37,6 +37,7 @@ from imgui_bundle import imgui
 
 from pv112demo.commands import XYZW, CommandText, Line, cell
 from pv112demo.gpu.compile_log import Diagnostic
+from pv112demo.gpu.programs import FeatureKey, ProgramCache, assemble_source, defines
 from pv112demo.i18n import N_, _
 from pv112demo.lab.document import LabDocument
 from pv112demo.lab.exercises import BatteryScene, Exercise, packaged_exercises
@@ -105,6 +106,135 @@ class SceneResult:
     over: int
 
 
+class _Picture:
+    """A view's picture on the GPU: a colour texture (what ImGui shows), a depth texture.
+
+    Duck-typed as :class:`pv112demo.gpu.views.RenderTarget` (``ctx``, ``fbo``, ``size``): the
+    app's renderer draws the reference into it while a slider is dragged.
+    """
+
+    def __init__(self, ctx: moderngl.Context, size: tuple[int, int], dtype: str,
+                 depth: bool) -> None:
+        self.ctx = ctx
+        self.size = size
+        self.color = ctx.texture(size, 4, dtype=dtype)
+        self.color.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        self.depth = ctx.depth_texture(size) if depth else None
+        self.fbo = ctx.framebuffer([self.color], self.depth)
+        self.texture_id = 0
+        self.drawn = False
+
+    def release(self) -> None:
+        """Free the textures."""
+        self.fbo.release()
+        self.color.release()
+        if self.depth is not None:
+            self.depth.release()
+
+
+#: The difference view drawn on the GPU as :func:`pv112demo.lab.report.difference_image`
+#: draws it (the same ramp and colours, given as uniforms): the largest channel's difference
+#: in 1/255 between the student's picture (8 bits) and the reference (unrounded).
+_DIFFERENCE_VS = """#version 330
+void main() {
+    vec2 p = vec2(float((gl_VertexID & 1) * 4 - 1), float((gl_VertexID & 2) * 2 - 1));
+    gl_Position = vec4(p, 0.0, 1.0);
+}
+"""
+_DIFFERENCE_FS = """#version 330
+uniform sampler2D yours;
+uniform sampler2D reference;
+uniform sampler2D yours_depth;
+uniform sampler2D reference_depth;
+uniform float tolerance;
+uniform float top;
+uniform vec3 stops[5];
+uniform vec3 not_drawn;
+uniform vec3 stray;
+out vec4 color;
+void main() {
+    ivec2 p = ivec2(gl_FragCoord.xy);
+    bool a = texelFetch(yours_depth, p, 0).r < 1.0;
+    bool b = texelFetch(reference_depth, p, 0).r < 1.0;
+    vec3 rgb;
+    if (!a && !b) {
+        rgb = not_drawn;
+    } else if (a != b) {
+        rgb = stray;
+    } else {
+        vec3 d = abs(texelFetch(yours, p, 0).rgb
+                     - clamp(texelFetch(reference, p, 0).rgb, 0.0, 1.0)) * 255.0;
+        float e = max(d.r, max(d.g, d.b));
+        if (e <= tolerance) {
+            rgb = vec3(0.0);
+        } else if (e >= 255.0) {
+            rgb = stray;
+        } else {
+            float t = clamp((log(e) - log(tolerance)) / (log(top) - log(tolerance)), 0.0, 1.0);
+            float x = t * 4.0;
+            int i = min(int(x), 3);
+            rgb = mix(stops[i], stops[i + 1], x - float(i)) / 255.0;
+        }
+    }
+    color = vec4(rgb, 1.0);
+}
+"""
+
+
+class _LabPrograms(ProgramCache):
+    """The app's programs as the lab's reference while a slider is dragged (``LAB_PREVIEW``).
+
+    The normal is normalized per vertex as slide 23's vertex shader does (the app's shader sees
+    the N a student's fragment shader sees), and pow(0, 0) is the driver's (the grader allows
+    it either way).
+    """
+
+    def get(self, key: FeatureKey) -> moderngl.Program:
+        """The program for ``key``, compiled on first use."""
+        prog = self.programs.get(key)
+        if prog is None:
+            header = defines(key) + "#define LAB_PREVIEW\n"
+            prog = self.ctx.program(vertex_shader=assemble_source("surface.vert", header).text,
+                                    fragment_shader=assemble_source("surface.frag", header).text)
+            self.programs[key] = prog
+            self.compiles += 1
+        return prog
+
+
+class _DifferenceProgram:
+    """Draws the difference view from the two pictures on the GPU."""
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        from pv112demo.lab.report import NOT_DRAWN, RAMP_COLORS, STRAY
+
+        self.ctx = ctx
+        self.program = ctx.program(vertex_shader=_DIFFERENCE_VS, fragment_shader=_DIFFERENCE_FS)
+        self.vao = ctx.vertex_array(self.program, [])
+        p = self.program
+        p["stops"].write(np.asarray(RAMP_COLORS, dtype="f4").tobytes())
+        p["not_drawn"].value = tuple(c / 255 for c in NOT_DRAWN)
+        p["stray"].value = tuple(c / 255 for c in STRAY)
+        p["top"].value = RAMP_TOP
+        for unit, name in enumerate(("yours", "reference", "yours_depth", "reference_depth")):
+            p[name].value = unit
+
+    def draw(self, out: _Picture, yours: _Picture, ref: _Picture, tolerance: float) -> None:
+        """``out`` = the difference of ``yours`` and ``ref``."""
+        ctx = self.ctx
+        self.program["tolerance"].value = tolerance
+        for unit, texture in enumerate((yours.color, ref.color, yours.depth, ref.depth)):
+            texture.use(unit)
+        out.fbo.use()
+        ctx.viewport = (0, 0, *out.size)
+        ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND | moderngl.CULL_FACE)
+        self.vao.render(moderngl.TRIANGLES, vertices=3)
+
+    def release(self) -> None:
+        """Free the program."""
+        self.vao.release()
+        self.program.release()
+
+
 class LabSession:
     """The lab's program, pictures and grades on the window's GL context.
 
@@ -143,7 +273,11 @@ class LabSession:
         self._drawn: tuple | None = None
         self._battery_for: tuple | None = None
         self._battery_due: float | None = None
-        self._textures: dict[str, tuple[moderngl.Texture, int]] = {}
+        self._pictures: dict[str, _Picture] = {}
+        self._previewed: tuple | None = None
+        self._renderer = None
+        self._difference: _DifferenceProgram | None = None
+        self.previewing = False
         self._changed: set[int] = set()
         self._pixel_for: tuple | None = None
         self._numbers: tuple[int, CommandText] | None = None
@@ -252,7 +386,9 @@ class LabSession:
             if what is not None:
                 state.message = doc.message
                 changed = True
-        if self._battery_due is not None and now >= self._battery_due:
+        # the battery after the views are on screen (a reload's frame first: it is what the
+        # student waits for), in a later pause of the window
+        if not changed and self._battery_due is not None and now >= self._battery_due:
             self.grade_battery(state)
             changed = True
         if changed:
@@ -287,34 +423,57 @@ class LabSession:
 
     def texture_id(self, kind: str) -> int | None:
         """The ImGui id of a view's picture (None before it was first drawn)."""
-        found = self._textures.get(kind)
-        return None if found is None else found[1]
+        found = self._pictures.get(kind)
+        return None if found is None or not found.drawn else found.texture_id
 
-    def _upload(self, kind: str, picture: np.ndarray) -> None:
-        h, w = picture.shape[:2]
-        found = self._textures.get(kind)
-        if found is None or found[0].size != (w, h):
+    def _picture(self, kind: str) -> _Picture:
+        """A view's picture at the views' size (remade, and registered again, when it moves)."""
+        found = self._pictures.get(kind)
+        if found is None or found.size != self.size:
             if found is not None:
-                self.gui.remove_texture(found[1])
-                found[0].release()
-            texture = self.ctx.texture((w, h), 4)
-            found = self._textures[kind] = (texture, self.gui.register_texture(texture,
-                                                                                opaque=True))
-        found[0].write(np.ascontiguousarray(picture[..., :4], dtype=np.uint8).tobytes())
-        self._changed.add(found[1])
+                self.gui.remove_texture(found.texture_id)
+                found.release()
+            fmt = "f4" if kind == "reference" else "f1"  # the reference unrounded (see preview)
+            found = self._pictures[kind] = _Picture(self.ctx, self.size, fmt,
+                                                    depth=kind != "difference")
+            found.texture_id = self.gui.register_texture(found.color, opaque=True)
+        return found
+
+    def _show(self, kind: str, picture: np.ndarray) -> None:
+        """A view's picture computed on the CPU (top row first), into its texture."""
+        target = self._picture(kind)
+        rows = np.ascontiguousarray(picture[::-1, :, :4])
+        if target.color.dtype == "f4":
+            rows = rows.astype(np.float32) / 255.0
+        target.color.write(rows.tobytes())
+        target.drawn = True
+        self._changed.add(target.texture_id)
 
     def render_requested(self, state: AppState) -> None:
-        """Draw the three views if the scene, the program or their size changed."""
+        """Draw the three views if the scene, the program or their size changed.
+
+        While a mouse button is held (a slider or a number dragged) the views are the GPU's
+        alone (:meth:`_preview`): the student's program, the app's own shader (held to the
+        core by the tests) and their difference, no read-back; once it is let go, the core's
+        exact reference and the comparison with its numbers (:meth:`_grade`).
+        """
         ex = state.lab.exercise
         if ex is None or self.slot.current is None:
             return
-        if self._battery_due is not None and self.clock() >= self._battery_due:
-            self.grade_battery(state)
         key = (state.version, self._program, ex.name, self.size)
+        if state.history.gesture:
+            if key not in (self._drawn, self._previewed):
+                self._previewed = key
+                self._preview(state, ex)
+            return
         if key == self._drawn:
             self._explain(state)
             return
         self._drawn = key
+        self._grade(state, ex)
+
+    def _grade(self, state: AppState, ex: Exercise) -> None:
+        """The scene graded at the views' size: the student's picture, the core's, the errors."""
         scene, self.notes = lab_scene(ex, state.scene)
         battery = BatteryScene(ex.scenes[state.lab.scene_index].name,
                                ex.scenes[state.lab.scene_index].title, scene)
@@ -325,12 +484,37 @@ class LabSession:
             state.message = str(e)
             return
         self.graded = graded
+        self.previewing = False
         self.renders += 1
-        self._upload("yours", graded.picture.image)
-        self._upload("reference", graded.reference.image())
-        self._upload("difference", difference_image(graded.errors, ex.tolerance))
+        self._show("yours", graded.picture.image)
+        self._show("reference", graded.reference.image())
+        self._show("difference", difference_image(graded.errors, ex.tolerance))
         self._explain(state)
         self.write_log(state)
+
+    def _preview(self, state: AppState, ex: Exercise) -> None:
+        """The three views drawn by the GPU alone (a drag: every frame of it)."""
+        from pv112demo.gpu.renderer import Renderer
+        from pv112demo.gpu.views import render_screen_view
+
+        scene, self.notes = lab_scene(ex, state.scene)
+        if self._renderer is None:
+            self._renderer = Renderer(self.ctx)
+            self._renderer.programs = _LabPrograms(self.ctx)
+            self._difference = _DifferenceProgram(self.ctx)
+        yours, ref, diff = (self._picture(k) for k in LAB_VIEWS)
+        try:
+            self.lab.draw_to(self.slot.current, scene, yours.fbo, self.size)
+            render_screen_view(self._renderer, scene, ref)
+        except MeshError as e:
+            state.message = str(e)
+            return
+        self._difference.draw(diff, yours, ref, ex.tolerance)
+        for target in (yours, ref, diff):
+            target.drawn = True
+            self._changed.add(target.texture_id)
+        self.previewing = True
+        self.renders += 1
 
     def _explain(self, state: AppState) -> None:
         probe = state.lab.probe
@@ -430,10 +614,13 @@ class LabSession:
 
     def release(self) -> None:
         """Free the programs, targets and pictures."""
-        for texture, tex_id in self._textures.values():
-            self.gui.remove_texture(tex_id)
-            texture.release()
-        self._textures.clear()
+        for picture in self._pictures.values():
+            self.gui.remove_texture(picture.texture_id)
+            picture.release()
+        self._pictures.clear()
+        if self._renderer is not None:
+            self._renderer.release()
+            self._difference.release()
         self.slot.release()
         self.lab.release()
 
@@ -555,7 +742,7 @@ def lab_view_window(host: Host, name: str, title: str) -> None:
     session.rects[kind] = st.frame.rects[f"view.{name}"] = rect
     tex = session.texture_id(kind)
     if tex is not None:
-        image(tex, imgui.ImVec2(side, side), flip_v=False)
+        image(tex, imgui.ImVec2(side, side))
     else:
         imgui.dummy(imgui.ImVec2(side, side))
     view_title(rect, _(VIEW_TITLES[kind]), st.ui_scale)
@@ -587,7 +774,9 @@ def lab_view_window(host: Host, name: str, title: str) -> None:
         scene = ex.scenes[st.lab.scene_index]
         _wrapped(GREY, scene.heading(st.lang), pos.x + side)
     else:
-        _legend(ex, session.graded, side)
+        _legend(ex, None if session.previewing else session.graded, side)
+        if session.previewing:
+            _wrapped(GREY, _("dragging: the core's numbers when you let go"), pos.x + side)
 
 
 def _wrapped(color: imgui.ImVec4, text: str, right: float) -> None:
@@ -650,6 +839,8 @@ def exercise_window(host: Host, name: str, title: str) -> None:
     st = host.state
     session = host.rooms.lab
     ex = st.lab.exercise
+    lo, size = imgui.get_window_pos(), imgui.get_window_size()
+    st.frame.rects["window.exercise"] = Rect(lo.x, lo.y, size.x, size.y)
     imgui.set_next_item_width(min(imgui.get_content_region_avail().x * 0.6,
                                   28 * imgui.get_font_size()))
     names = packaged_exercises()
@@ -686,6 +877,12 @@ def exercise_window(host: Host, name: str, title: str) -> None:
         for line in diagnosis_lines(grade_):
             imgui.text(line)
         imgui.pop_text_wrap_pos()
+    _numbers(host)
+    _battery(st, session, ex)
+
+
+def _battery(st: AppState, session: LabSession, ex: Exercise) -> None:
+    """The battery's scenes, pass or fail each; a click shows one."""
     imgui.separator_text(_("the battery: every scene must pass"))
     results = {r.name: r for r in session.battery or []}
     for k, scene in enumerate(ex.scenes):
@@ -704,7 +901,12 @@ def exercise_window(host: Host, name: str, title: str) -> None:
         lo = imgui.get_item_rect_min()
         size = imgui.get_item_rect_size()
         st.frame.rects[f"lab.scene.{k}"] = Rect(lo.x, lo.y, size.x, size.y)
-    # the scene's numbers, dragged like the tutors'
+
+
+def _numbers(host: Host) -> None:
+    """The exercise's numbers as the command window's cells (drag them as the tutors')."""
+    st = host.state
+    session = host.rooms.lab
     imgui.separator_text(_("the numbers the exercise gives (drag them)"))
     if session._numbers is None or session._numbers[0] != st.version:
         session._numbers = (st.version, CommandText.of_lines(number_lines(st), st.scene))
@@ -715,6 +917,7 @@ def exercise_window(host: Host, name: str, title: str) -> None:
                             st.frame.rects, text.texts) or description
     if description:
         st.frame.hint = description
+
 
 
 #: The scene's numbers in the exercise window, against the command window's declarations.
