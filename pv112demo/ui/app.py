@@ -367,8 +367,13 @@ class TutorApp(mglw.WindowConfig):
         self.fills = draw_windows(self, *self.wnd.size)
 
     def code(self, exact: bool = False) -> str:
-        """The command window's text (``exact``: every digit of every number)."""
+        """The command window's text (``exact``: every digit of every number), in its form."""
         st = self.state
+        if st.lab.code == "modern":
+            from pv112demo.commands import line_text
+
+            return "\n".join(line_text(line, st.scene, exact)
+                             for line in st.command_window_text().lines)
         return command_text(st.scene, st.demo, st.page, st.light_index, exact)
 
     def copy_code(self) -> None:

@@ -470,6 +470,20 @@ def shading_page(state: AppState, info: str, run: Callable[[str], None]) -> None
                           tuple(sorted(_floats(v), reverse=True)))
         for n in range(4):
             color(state, f"shading.toon_colors[{n}]", _("band {n}").format(n=n))
+    section(_("shaders (slide 2: modern OpenGL has no built-in lighting)"))
+    modern = state.lab.code == "modern"
+    label = (_("the 1997 calls ({key})") if modern else _("modern OpenGL ({key})")).format(
+        key=keys.label("code_form", state.demo))
+    if imgui.button(label):
+        run("code_form")
+    tip(_("The command window: the tutors' 1997 calls, or the same scene as a modern OpenGL "
+          "program sets it (the normal buffer, the uniforms, the shader)"))
+    label = _("the shader lab ({key})").format(key=keys.label("lab", state.demo))
+    next_on_line(imgui.calc_text_size(label).x + 2 * imgui.get_style().frame_padding.x)
+    if imgui.button(label):
+        run("lab")
+    tip(_("Write the lighting in GLSL beside the exact reference: an editor, your picture, the "
+          "core's and their difference (python app.py --lab FILE watches your own file)"))
     imgui.separator()
     imgui.text_wrapped(info)
 
