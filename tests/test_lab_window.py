@@ -382,7 +382,18 @@ def test_c_switches_the_form_and_the_explain_row_highlights_its_lines(app_factor
     assert "glVertexAttribPointer(2, 3, GL_FLOAT" in text and "glLightfv" not in text
     view = app.rooms.modern
     assert view.remade == 1
-    st.probe.on, st.probe.term = True, "diffuse"
+    app.run("probe")
+    frames(app)
+    r = st.frame.rects["view.screen"]
+    click(app, r.x + r.w / 2, r.y + r.h / 3)  # a point of the torus, explained
+    frames(app)
+    row = st.frame.rects["explain.row.global ambient"]
+    click(app, row.x + row.w / 2, row.y + row.h / 2)  # a row of the Explain window
+    frames(app)
+    assert st.probe.term == "global ambient"
+    shader = view.shader.text.split("\n")
+    assert any("vec3 global =" in shader[n - 1] for n in view.editor._highlighted)
+    st.probe.term = "diffuse"
     frames(app)
     lines = view.editor._highlighted
     shader = view.shader.text.split("\n")

@@ -39,6 +39,8 @@ CLICK_SLOP = 3.0
 ARROW_PIXELS = 70.0
 ARC_PIXELS = 24.0
 GREY = imgui.ImVec4(0.55, 0.55, 0.55, 1.0)
+#: The colour of the row whose lines the modern command window's shader highlights.
+CHOSEN = imgui.ImVec4(1.0, 0.95, 0.5, 1.0)
 #: The rows whose lines the modern command window's shader can highlight (their labels).
 SELECTABLE = (*TERM_COMMENTS, *TERM_STATEMENTS)
 HEADING = imgui.ImVec4(0.95, 0.85, 0.45, 1.0)
@@ -231,10 +233,17 @@ def draw_rows(explanation: Explanation, state: AppState) -> int:
         if row.label.startswith("GL_LIGHT") or row.label in ("equation", "Gouraud"):
             imgui.text_colored(GREY if grey else HEADING, label)
         elif row.label in SELECTABLE:
-            # a term's row selects its lines in the modern command window's shader
+            # a click on a term's row highlights its lines in the modern command window's shader
             chosen = state.probe.term == row.label
-            if imgui.selectable(f"{label}##row{n}", chosen)[0]:
+            if chosen:
+                imgui.text_colored(CHOSEN, label)
+            else:
+                imgui.text(label)
+            if imgui.is_item_clicked():
                 state.probe.term = None if chosen else row.label
+            lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+            state.frame.rects[f"explain.row.{row.label}"] = Rect(lo.x, lo.y, hi.x - lo.x,
+                                                                  hi.y - lo.y)
             tip(_("Click: highlight the lines of the shader that compute this (the command "
                   "window's modern form, key {key})").format(
                 key=keys.label("code_form", state.demo)))

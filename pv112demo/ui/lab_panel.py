@@ -284,6 +284,7 @@ class LabSession:
         self._log = os.environ.get("PV112DEMO_LAB_LOG")
         self._logged: str | None = None
         self.rects: dict[str, Rect] = {}
+        self.exercise_names: list[str] | None = None
 
     # ---- the document and the program -------------------------------------------------------
 
@@ -843,7 +844,9 @@ def exercise_window(host: Host, name: str, title: str) -> None:
     st.frame.rects["window.exercise"] = Rect(lo.x, lo.y, size.x, size.y)
     imgui.set_next_item_width(min(imgui.get_content_region_avail().x * 0.6,
                                   28 * imgui.get_font_size()))
-    names = packaged_exercises()
+    if session.exercise_names is None:  # listed once (not a folder listing a frame)
+        session.exercise_names = packaged_exercises()
+    names = session.exercise_names
     if imgui.begin_combo("##exercise", f"{ex.name}: {ex.title(st.lang)}"):
         for other in names:
             if imgui.selectable(other, other == ex.name)[0] and other != ex.name:
