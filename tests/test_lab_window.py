@@ -255,7 +255,9 @@ def test_the_probe_on_a_view_shows_the_references_terms_beside_yours(app_factory
     assert p.error > 100 and p.factors[0]["n.L"] > 0.3
 
 
-def test_the_lab_opens_and_closes_from_the_tutor_and_keeps_its_text(app_factory):
+def test_the_lab_opens_and_closes_from_the_tutor_and_keeps_its_text(app_factory, tmp_path,
+                                                                    monkeypatch):
+    monkeypatch.chdir(tmp_path)  # the edits of a template not saved are kept here at the close
     app = app_factory("--demo", "material")
     st = app.state
     torus = st.scene.model.shape
@@ -294,7 +296,8 @@ def test_the_scenes_numbers_drag_like_the_tutors(app_factory, tmp_path):
     assert lab.graded.passed  # the right shader is right in the moved scene too
 
 
-def test_a_lesson_step_can_be_the_lab(app_factory):
+def test_a_lesson_step_can_be_the_lab(app_factory, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # the edits of a template not saved are kept here at the close
     app = app_factory("--lesson", "pv112-05")
     st = app.state
     steps = st.lesson.steps
@@ -507,7 +510,7 @@ def test_the_lab_in_a_real_window_typed_with_xdotool_and_saved_from_outside(tmp_
     assert len({round(s["max"], 3) for s in shown}) == 2
 
 
-def test_while_dragging_the_gpus_views_agree_with_the_grader(app_factory):
+def test_while_dragging_the_gpus_views_agree_with_the_grader(app_factory, tmp_path):
     """During a drag the views are the GPU's alone (the app's own shader as the reference,
     the difference drawn by a shader): for every exercise's reference solution on every scene
     of its battery, the difference is as zero as the grader's; for a wrong one it is not."""
@@ -516,7 +519,9 @@ def test_while_dragging_the_gpus_views_agree_with_the_grader(app_factory):
     solutions = ROOT / "tests" / "lab_solutions"
     for name in packaged_exercises():
         ex = load_exercise(name)
-        solution = sorted((solutions / name).glob("solution.*"))[0]
+        given = sorted((solutions / name).glob("solution.*"))[0]
+        solution = tmp_path / f"{name}{given.suffix}"  # a copy: the lab may write beside it
+        solution.write_text(given.read_text())
         app, lab = lab_app(app_factory, "--lab", str(solution), "--exercise", name)
         st = app.state
         for k in range(len(ex.scenes)):
@@ -533,7 +538,7 @@ def test_while_dragging_the_gpus_views_agree_with_the_grader(app_factory):
             assert (black | (diff == NOT_DRAWN).all(axis=1)).all(), (name, k)
             assert black.sum() > 1000
         app.close()
-    path = ROOT / "tests" / "lab_solutions" / "01-difuzni" / "solution.frag"
+    path = tmp_path / "01-difuzni.frag"
     app, lab = lab_app(app_factory, "--lab", str(path))
     lab.editor.set_text(lab.editor.text.replace("normalize(N)", "-normalize(N)"))
     frames(app, 1)

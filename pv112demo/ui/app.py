@@ -209,11 +209,12 @@ class TutorApp(mglw.WindowConfig):
             st.lab.open_named(st, last)
 
     def save(self) -> None:
-        """Ctrl S: the lab's shader (to its file); outside the lab, the scene (a dialog)."""
+        """Ctrl S: the lab's shader, to its file (outside the lab it says where saving is)."""
         if self.state.lab.is_open:
             self.rooms.lab.save(self)
         else:
-            self.files.ask_save()
+            self.state.message = _("Ctrl S saves the shader lab's shader; a scene is saved on "
+                                   "the File & interface page")
 
     def toggle_fullscreen(self) -> None:
         """F11: fullscreen on the primary monitor, or back to the window."""

@@ -70,7 +70,7 @@ SHORTCUTS: tuple[Shortcut, ...] = (
                                        "(buffers, uniforms, the shader)")),
     Shortcut("L", "Ctrl L", "lab", N_("the shader lab: write the lighting in GLSL (again: "
                                       "back to the tutor)"), ctrl=True),
-    Shortcut("S", "Ctrl S", "save", N_("save: the lab's shader, else the scene"), ctrl=True),
+    Shortcut("S", "Ctrl S", "save", N_("the shader lab: save your shader"), ctrl=True),
     Shortcut("NUMBER_1", "1", "term_emission", N_("emission on/off")),
     Shortcut("NUMBER_2", "2", "term_global_ambient", N_("global ambient on/off")),
     Shortcut("NUMBER_3", "3", "term_ambient", N_("lights' ambient on/off")),
