@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import os
 import sys
+from pathlib import Path
 
 # PyOpenGL picks its platform once, on first import; the fixed-function oracle (tests/ffgl.py)
 # drives an EGL context, which PyOpenGL 3.1.x sees only with its "egl" platform. Set before
@@ -64,6 +65,48 @@ def _english():
     _use_english()
     yield
     _use_english()
+
+
+#: Where a test with cwd = the project would write by mistake (a default name in the current
+#: folder, a copy kept at a window's close): looked at around every test.
+_WATCHED = ("", "tests", "shaders", "shaders/lab", "assets", "docs")
+#: Caches the tools write into the current folder by design.
+_CACHES = {"__pycache__", ".pytest_cache", ".hypothesis", ".ruff_cache", ".venv",
+           "pv112demo.egg-info"}
+#: On CI's clean clone a changed file is a test's doing too; on a developer's machine it may
+#: be their editor's (saved while the suite runs), so there only files made or removed count.
+_STRICT = os.environ.get("CI") == "true" or os.environ.get("PV112DEMO_NO_SKIP") == "1"
+
+
+def _editors_own(name: str) -> bool:
+    """vim's swap files, emacs's locks and backups: an editor's, never a test's."""
+    return name.startswith((".", "#")) or name.endswith("~")
+
+
+def _project_files() -> dict[str, tuple[int, int]]:
+    root = Path(__file__).resolve().parent.parent
+    out = {}
+    for folder in _WATCHED:
+        with os.scandir(root / folder) as entries:
+            for e in entries:
+                if e.name in _CACHES or _editors_own(e.name):
+                    continue
+                st = e.stat(follow_symlinks=False)
+                out[f"{folder}/{e.name}"] = ((st.st_size, st.st_mtime_ns) if _STRICT and
+                                            e.is_file(follow_symlinks=False) else (0, 0))
+    return out
+
+
+@pytest.fixture(autouse=True)
+def _no_project_file_changed():
+    """No test writes into the project (its files are the user's, its folder the cwd of the
+    run): after every test, and every fixture's teardown (autouse: torn down last), the
+    project's folders hold the same files (on CI, unchanged too)."""
+    before = _project_files()
+    yield
+    after = _project_files()
+    changed = sorted(k for k in before.keys() | after.keys() if before.get(k) != after.get(k))
+    assert not changed, f"the test changed project files: {changed}"
 
 
 @pytest.fixture(autouse=True)
@@ -139,9 +182,13 @@ def headless(ctx):
 
 
 @pytest.fixture
-def app_factory():
+def app_factory(monkeypatch):
     """Whole windows, headless, from command-line flags (``app_factory("--demo", "position")``),
-    settled; closed after the test."""
+    settled; closed after the test.
+
+    ``monkeypatch`` first: a test's ``monkeypatch.chdir(tmp_path)`` is undone only after the
+    windows are closed (a close writes the lab's unsaved edits into the current folder).
+    """
     from pv112demo.cli import headless_app
     from pv112demo.ui.app import SETTLE_FRAMES
 

@@ -29,7 +29,10 @@ SUBSET = ["tests/test_normal_overlay.py", "tests/test_canvas.py", "tests/test_im
           "tests/test_app.py", "tests/test_terms.py", "tests/test_compare.py",
           "tests/test_explain_ui.py", "tests/test_gpu.py",
           # the shader lab: the students' shaders and the grader's own under macOS's rules
-          "tests/test_lab_grader.py::test_every_correct_shader_passes_every_scene"]
+          "tests/test_lab_grader.py::test_every_correct_shader_passes_every_scene",
+          # the lab in the window: the editor, the views, the drag's GPU-only views
+          "tests/test_lab_window.py::test_typing_the_right_line_makes_the_difference_zero",
+          "tests/test_lab_window.py::test_while_dragging_the_gpus_views_agree_with_the_grader"]
 #: The tests of the subset that compare with the fixed-function oracle, and real windows.
 LEFT_OUT = ["-m", "not xvfb", "-k", "not fixed_function_gl and not reference_window_screenshot"]
 OVERRIDES = {"3.3FC": "330", "4.1FC": "410"}

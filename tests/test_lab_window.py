@@ -162,6 +162,44 @@ def test_errors_keep_the_last_shader_on_screen_and_are_marked_at_their_line(app_
     assert lab.renders == drawn + 1 and lab.slot.current is good and lab.graded.passed
 
 
+#: A driver's log for an undeclared ``normalN`` at line {line}, as moderngl wraps it: Mesa's
+#: is this machine's own; NVIDIA's, AMD's (and Intel's) on Windows are their forms
+#: (tests/data/compile_logs has where each form was seen).
+VENDOR_LOGS = {
+    "nvidia": '0({line}) : error C1503: undefined variable "normalN"\n',
+    "amd": "ERROR: 0:{line}: 'normalN' : undeclared identifier \n"
+           "ERROR: 1 compilation errors.  No code generated\n\n",
+}
+
+
+@pytest.mark.parametrize("vendor", ["mesa", *VENDOR_LOGS])
+def test_a_drivers_errors_are_marked_at_the_students_own_line(app_factory, tmp_path,
+                                                              monkeypatch, vendor):
+    import moderngl
+
+    path = student_file(tmp_path, wrong=False)
+    text = path.read_text().replace(RIGHT, "vec3 normN = normalize(normalN);")
+    bad_line = text.split("\n").index("    vec3 normN = normalize(normalN);") + 1
+    if vendor != "mesa":
+        real = moderngl.Context.program
+
+        def program(self, *args, fragment_shader=None, **kwargs):
+            if fragment_shader is not None and "normalN" in fragment_shader:
+                raise moderngl.Error("GLSL Compiler failed\n\nfragment_shader\n"
+                                     "===============\n"
+                                     + VENDOR_LOGS[vendor].format(line=bad_line))
+            return real(self, *args, fragment_shader=fragment_shader, **kwargs)
+
+        monkeypatch.setattr(moderngl.Context, "program", program)
+    path.write_text(text)
+    app, lab = lab_app(app_factory, "--lab", str(path))
+    assert not lab.compiled_ok
+    errors = [d for d in lab.diagnostics if d.severity == "error"]
+    assert errors and all((d.file, d.line) == ("student.frag", bad_line) for d in errors)
+    assert "normalN" in errors[0].message
+    assert bad_line in lab.editor.marked, lab.diagnostics
+
+
 def test_an_unbounded_loop_is_refused_before_it_runs(app_factory, tmp_path):
     path = student_file(tmp_path, wrong=False)
     app, lab = lab_app(app_factory, "--lab", str(path))
@@ -236,6 +274,54 @@ def test_the_window_closed_with_unsaved_edits_keeps_them(app_factory, tmp_path):
     kept = [p for p in tmp_path.iterdir() if ".unsaved" in p.name]
     assert len(kept) == 1 and kept[0].read_text().endswith("// not saved\n")
     assert "// not saved" not in path.read_text()
+
+
+def test_unsaved_edits_kept_at_the_close_never_replace_a_file(app_factory, tmp_path, monkeypatch,
+                                                              capsys):
+    # a template never saved: its copy goes to the current folder, beside the earlier copies
+    monkeypatch.chdir(tmp_path)
+    earlier = tmp_path / "shader.unsaved-001.frag"
+    earlier.write_text("// yesterday's edits\n")
+    app, lab = lab_app(app_factory, "--lab", "--exercise", "01-difuzni")
+    assert app.state.lab.document.path is None
+    lab.editor.set_text(lab.editor.text + "// today\n")
+    frames(app)
+    app.close()
+    assert earlier.read_text() == "// yesterday's edits\n"
+    assert (tmp_path / "shader.unsaved-002.frag").read_text().endswith("// today\n")
+    assert "shader.unsaved-002.frag" in capsys.readouterr().out
+
+
+@pytest.mark.needs("posix", "a folder made read-only with chmod")
+def test_unsaved_edits_go_elsewhere_when_their_folder_is_read_only(app_factory, tmp_path,
+                                                                   monkeypatch, capsys):
+    if os.geteuid() == 0:  # root writes into a read-only folder: make the write itself fail
+        from pv112demo import userfiles
+
+        real = userfiles.write_user_file
+
+        def refused(target, *args, **kwargs):
+            if Path(target).parent == tmp_path / "mine":
+                raise userfiles.UserFileError(f"{target}: read-only file system")
+            return real(target, *args, **kwargs)
+
+        monkeypatch.setattr(userfiles, "write_user_file", refused)
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "here").mkdir()
+    path = student_file(tmp_path / "mine", wrong=False)
+    monkeypatch.chdir(tmp_path / "here")
+    app, lab = lab_app(app_factory, "--lab", str(path))
+    lab.editor.set_text(lab.editor.text + "// not lost\n")
+    frames(app)
+    (tmp_path / "mine").chmod(0o555)
+    try:
+        app.close()
+    finally:
+        (tmp_path / "mine").chmod(0o755)
+    kept = list((tmp_path / "here").iterdir())
+    assert [p.name for p in kept] == [path.name + ".unsaved-001.frag"]
+    assert kept[0].read_text().endswith("// not lost\n")
+    assert str(kept[0].name) in capsys.readouterr().out
 
 
 def test_the_probe_on_a_view_shows_the_references_terms_beside_yours(app_factory, tmp_path):
@@ -546,3 +632,12 @@ def test_while_dragging_the_gpus_views_agree_with_the_grader(app_factory, tmp_pa
     app.state.changed()
     lab.render_requested(app.state)
     assert lab.previewing and difference_pixels(app, lab).max() > 200
+
+
+def test_a_file_without_its_last_newline_opens_without_edits(app_factory, tmp_path):
+    from pv112demo.ui.lab_panel import editor_title
+
+    path = student_file(tmp_path, wrong=False)
+    path.write_text(path.read_text().rstrip("\n"))
+    app, lab = lab_app(app_factory, "--lab", str(path))
+    assert not app.state.lab.document.dirty and "*" not in editor_title(app.state)

@@ -26,6 +26,8 @@ from __future__ import annotations
 
 import json
 import os
+import sys
+import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -298,9 +300,10 @@ class LabSession:
         doc = state.lab.document
         if doc is not self._document:
             self._document = doc
+            clean = not doc.dirty
             self.editor.set_text(doc.text)
             doc.text = self.editor.text  # as the editor holds it (a last newline)
-            if not doc.dirty and self.editor.normalized(doc.saved) == doc.text:
+            if clean:  # a file without its last newline is not an edit
                 doc.saved = doc.text
         self.compile(state)
 
@@ -573,13 +576,23 @@ class LabSession:
         doc = self._document
         if doc is None or not doc.dirty:
             return None
-        folder = doc.path.parent if doc.path is not None else Path.cwd()
         stem = (doc.path.name if doc.path is not None else "shader") + ".unsaved"
-        target = next_free(folder, stem, doc.path.suffix if doc.path is not None else ".frag")
-        try:
-            return write_user_file(target, doc.text.encode("utf-8"), N_("shader file"))
-        except UserFileError:
-            return None
+        suffix = doc.path.suffix if doc.path is not None else ".frag"
+        # beside the file; where it cannot go (a read-only folder, a full disk), the next
+        folders = [doc.path.parent] if doc.path is not None else []
+        folders += [Path.cwd(), Path.home(), Path(tempfile.gettempdir())]
+        error = ""
+        for folder in dict.fromkeys(folders):
+            try:  # never over a file: a name not taken, and write_user_file refuses to replace
+                return write_user_file(next_free(folder, stem, suffix),
+                                       doc.text.encode("utf-8"), N_("shader file"))
+            except (UserFileError, OSError) as e:
+                error = str(e)
+        # nowhere to write: the text itself, so that it can still be copied from the terminal
+        print(_("your unsaved shader could not be kept ({error}); its text:").format(
+            error=error), file=sys.stderr)
+        print(doc.text, file=sys.stderr)
+        return None
 
     # ---- the log (real-window tests) ------------------------------------------------------------
 
