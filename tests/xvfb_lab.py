@@ -63,6 +63,18 @@ def difference_view(window: str, log: dict, shot: Path) -> dict:
             "other": int((~black & ~grey).sum()), "screenshot": str(shot)}
 
 
+def settled(frame_log: Path, quiet: float = 1.0, seconds: float = 30.0) -> int:
+    """The frames drawn once the window has drawn none for ``quiet`` seconds."""
+    deadline = time.time() + seconds
+    drawn, since = frames_drawn(frame_log) or 0, time.time()
+    while time.time() < deadline and time.time() - since < quiet:
+        time.sleep(0.05)
+        now = frames_drawn(frame_log) or 0
+        if now != drawn:
+            drawn, since = now, time.time()
+    return drawn
+
+
 def save_elsewhere(path: Path, text: str) -> None:
     tmp = path.with_name(path.name + ".swp")
     tmp.write_text(text)
@@ -134,7 +146,13 @@ def main(out_dir: str) -> None:
             time.sleep(0.3)
         result["latency_s"] = latencies
         result["latency_median_s"] = statistics.median(latencies)
-        xdotool("key", "--window", window, "ctrl+l")  # back to the tutor (the editor has Esc)
+        # back to the tutor (in the lab the editor has Esc); Esc only once the window drew the
+        # tutor: on a loaded machine an Esc sent sooner reaches the editor, and nothing quits
+        drawn = settled(frame_log)  # the last reload's battery drawn too
+        xdotool("key", "--window", window, "ctrl+l")
+        deadline = time.time() + 30
+        while time.time() < deadline and (frames_drawn(frame_log) or 0) <= drawn:
+            time.sleep(0.05)
         time.sleep(0.5)
         xdotool("key", "--window", window, "Escape")
     finish(proc, result)

@@ -229,8 +229,10 @@ CATALOGUE: tuple[Mistake, ...] = (
         "light_position.xyz - v."),
         "L", _variant(to_light=_L_unnormalized)),
     Mistake("L_from_light", N_("L points from the light"), N_(
-        "Your picture is the reference with L pointing from the light to the surface: L points "
-        "from the surface to the light, normalize(light_position.xyz - v)."),
+        "Your picture is the reference with L pointing from the light to the surface (or N "
+        "pointing into it: with a directional light the two look the same): L points from the "
+        "surface to the light, normalize(light_position.xyz) for a directional light, "
+        "normalize(light_position.xyz - v) for a point light; N is normalize(N)."),
         "L", _variant(to_light=_L_from_light)),
     Mistake("light_world_space", N_("the light in world space"), N_(
         "Your picture is the reference with the light in world space while N and v are in eye "
