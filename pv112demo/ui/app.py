@@ -161,8 +161,8 @@ class TutorApp(mglw.WindowConfig):
             "frame_world": self.frame_world,
             "per_fragment": lambda: per_fragment(state),
             "code_form": lambda: state.lab.toggle_code(state),
-            "lab": self.toggle_lab,
-            "save": self.save,
+            "lab": lambda: self.rooms.toggle_lab(state),
+            "save": lambda: self.rooms.save(self),
             **{f"term_{t}": (lambda t=t: state.toggle_term(t)) for t in TERMS},
         }
         self.canvas = Canvas(self.ctx, self.gui)
@@ -195,27 +195,9 @@ class TutorApp(mglw.WindowConfig):
         elif self.state.probe.on:
             self.state.leave_probe_mode()
         elif self.state.lab.is_open:
-            self.toggle_lab()
+            self.rooms.toggle_lab(self.state)
         else:
             self.wnd.close()
-
-    def toggle_lab(self) -> None:
-        """Ctrl L: the shader lab on its last exercise (the first at first), or back."""
-        st = self.state
-        if st.lab.is_open:
-            st.lab.close(st)
-            st.message = _("back to the tutor (Ctrl L: the shader lab again)")
-        else:
-            last = next(reversed(st.lab.documents), "01-difuzni")
-            st.lab.open_named(st, last)
-
-    def save(self) -> None:
-        """Ctrl S: the lab's shader, to its file (outside the lab it says where saving is)."""
-        if self.state.lab.is_open:
-            self.rooms.lab.save(self)
-        else:
-            self.state.message = _("Ctrl S saves the shader lab's shader; a scene is saved on "
-                                   "the File & interface page")
 
     def toggle_fullscreen(self) -> None:
         """F11: fullscreen on the primary monitor, or back to the window."""

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 
 import moderngl
 
+from pv112demo.i18n import _
 from pv112demo.ui.backend.imgui_renderer import ImguiRenderer
 from pv112demo.ui.state import AppState
 
@@ -59,6 +60,27 @@ class Rooms:
 
             self._modern = ModernView()
         return self._modern
+
+    def toggle_lab(self, state: AppState) -> None:
+        """Ctrl L: the shader lab on its last exercise (the first at first), or back."""
+        if state.lab.is_open:
+            state.lab.close(state)
+            state.message = _("back to the tutor (Ctrl L: the shader lab again)")
+        else:
+            last = next(reversed(state.lab.documents), "01-difuzni")
+            state.lab.open_named(state, last)
+
+    def save(self, host) -> None:
+        """Ctrl S: the lab's shader, to its file (outside the lab it says where saving is).
+
+        Args:
+            host: The window (its state, its file dialog).
+        """
+        if host.state.lab.is_open:
+            self.lab.save(host)
+        else:
+            host.state.message = _("Ctrl S saves the shader lab's shader; a scene is saved on "
+                                   "the File & interface page")
 
     def due_in(self, state: AppState) -> float | None:
         """Seconds until a room has something to do between frames (None: nothing)."""
