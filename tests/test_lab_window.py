@@ -496,6 +496,50 @@ def test_c_switches_the_form_and_the_explain_row_highlights_its_lines(app_factor
     assert st.lab.code == "1997"
 
 
+def _drag_light_x(app_factory, form: str) -> tuple:
+    """Light 0's x dragged 50 px up in the command window's ``form`` (scrolled to it first, as a
+    student does): (the scene, the value before)."""
+    app = app_factory("--demo", "material", "--code", form)
+    st = app.state
+    frames(app)
+    pane = st.frame.rects["window.commands"]
+    for _ in range(40):
+        r = st.frame.rects["lights[0].position[0]"]
+        if r.y + r.h < pane.y + pane.h - 4:
+            break
+        app.on_mouse_position_event(pane.x + pane.w / 4, pane.y + pane.h / 2, 0, 0)
+        app.on_mouse_scroll_event(0.0, -1.0)
+        frames(app, 2)
+    x, y = r.x + r.w / 2, r.y + r.h / 2
+    before = st.scene.lights[0].position[0]
+    app.on_mouse_position_event(x, y, 0, 0)
+    app.render_frame()
+    app.on_mouse_press_event(x, y, 1)
+    app.render_frame()
+    for k in range(1, 6):
+        app.on_mouse_position_event(x, y - 10 * k, 0, -10)
+        app.render_frame()
+    app.on_mouse_release_event(x, y - 50, 1)
+    frames(app)
+    return app, before
+
+
+def test_the_modern_forms_uniform_numbers_drag_like_the_tutors(app_factory):
+    tutor, before = _drag_light_x(app_factory, "1997")
+    app, before_modern = _drag_light_x(app_factory, "modern")
+    st = app.state
+    after = st.scene.lights[0].position[0]
+    assert before_modern == before and after != before
+    assert after == pytest.approx(tutor.state.scene.lights[0].position[0])  # the same step
+    # the call shows the new position (homogeneous: its largest |c| made 1), the cells the
+    # scene's numbers in the comment below it
+    shown = [line_text(line, st.scene, exact=True) for line in st.command_window_text().lines]
+    call = next(t for t in shown if 'glUniform4f(loc("lights[0].position")' in t)
+    x, y, z, w = (float(a) for a in UNIFORM.search(call).group(3).split(","))
+    assert np.allclose(np.array([x, y, z]) / w, st.scene.lights[0].position[:3], atol=0.02)
+    assert x / w == pytest.approx(after, abs=0.02)
+
+
 def test_a_lesson_step_may_show_the_modern_form(app_factory):
     app = app_factory("--lesson", "pv112-05")
     st = app.state
