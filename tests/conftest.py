@@ -90,8 +90,12 @@ def _editors_own(name: str) -> bool:
 
 def _project_files() -> dict[str, tuple[int, int]]:
     root = Path(__file__).resolve().parent.parent
-    out = {}
+    out: dict[str, tuple[int, int]] = {}
+    if not (root / "pv112demo").is_dir():  # a copy of this file in a throwaway project
+        return out
     for folder in _WATCHED:
+        if not (root / folder).is_dir():
+            continue
         with os.scandir(root / folder) as entries:
             for e in entries:
                 if e.name in _CACHES or _editors_own(e.name):
