@@ -117,3 +117,82 @@ def test_merge_covers_every_rectangle_with_a_few_disjoint_ones():
             got[y0:y1, x0:x1] += 1
         assert (got[want == 1] == 1).all(), "every damaged pixel exactly once"
         assert got.max() == 1, "no pixel painted twice"
+
+
+# --- the window's own picture: drawn straight in, or through a texture of its own -----------
+
+
+def _window_in(app_factory, monkeypatch, direct: bool | None, *argv: str):
+    from pv112demo.ui.app import TutorApp
+
+    monkeypatch.setattr(TutorApp, "draw_direct", direct)
+    app = app_factory(*argv)
+    assert app.canvas.direct == bool(direct) and app.views.direct == bool(direct)
+    return app
+
+
+def _frames(app, moves: int = 3) -> list[np.ndarray]:
+    """The window at start, after a rotation and a number drag, and after a hover."""
+    st = app.state
+    shots = [app.read_window()]
+    gestures.rotate_model(st, 25, 10)
+    app.render_frame()
+    settle(app)
+    shots.append(app.read_window())
+    x, y = center(st.frame.rects["lights[0].position[0]"])
+    drag(app, x, y, x, y - 9, steps=moves)
+    settle(app)
+    shots.append(app.read_window())
+    views = sorted(k for k in st.frame.rects if k.startswith("view."))
+    hover(app, *center(st.frame.rects[views[-1]]))
+    settle(app)
+    shots.append(app.read_window())
+    return shots
+
+
+@pytest.mark.parametrize("argv", [("--demo", "material"), ("--demo", "position"),
+                                  ("--demo", "material", "--compare",
+                                   "material.shininess=8,64,128")])
+def test_views_painted_straight_into_the_window(app_factory, monkeypatch, argv):  # noqa: F811
+    """A software rasterizer's real window draws into its own picture, its views rendered
+    into their rectangles (the offscreen window here, made to): the picture through a texture
+    but where the rasterizer rounds differently at another place in the window (an edge pixel
+    by 1/255, a label's glyph falling exactly between two texels)."""
+    offscreen = _window_in(app_factory, monkeypatch, None, *argv)  # the references' way
+    assert not offscreen.canvas.direct and offscreen.presenter is None
+    texture = _frames(offscreen)
+    app = _window_in(app_factory, monkeypatch, True, *argv)
+    painted = _frames(app)
+    for k, (a, b) in enumerate(zip(texture, painted)):
+        diff = np.abs(a.astype(int) - b.astype(int)).max(axis=2)
+        assert (diff > 3).mean() < 0.002, f"frame {k}: {(diff > 3).mean():.2%} pixels differ"
+        assert (diff > 0).mean() < 0.003, f"frame {k}: {(diff > 0).mean():.2%} pixels differ"
+    # nothing over a view changed while hovering it: it was not drawn again
+    renders, repairs = dict(app.views.renders), dict(app.views.repairs)
+    views = sorted(k for k in app.state.frame.rects if k.startswith("view."))
+    hover(app, *center(app.state.frame.rects[views[0]]))
+    settle(app)
+    assert app.views.renders == renders and app.views.repairs == repairs
+    # its pixels, wanted (a screenshot, the probe), come from its own target
+    name = views[0].removeprefix("view.")
+    assert app.views.targets[name].size == app.views.offscreen(name).size
+    shot = app.views.targets[name].read()
+    r = app.state.frame.rects[views[0]]
+    window = app.read_window()[int(r.y):int(r.y + r.h), int(r.x):int(r.x + r.w)]
+    differ = np.abs(shot.astype(int) - window.astype(int)).max(axis=2) > 3
+    assert differ.mean() < 0.05  # the view's title strip and probe button lie over it
+
+
+def test_the_probe_reads_a_view_drawn_straight_into_the_window(app_factory, monkeypatch):  # noqa: F811
+    app = _window_in(app_factory, monkeypatch, True, "--demo", "material")
+    st = app.state
+    r = st.frame.rects["view.screen"]
+    x, y = r.x + r.w / 2 - 0.25 * r.h, r.y + r.h * 0.5  # on the torus' left rim
+    press(app, app.keys.I)
+    drag(app, x, y, x, y)  # a click
+    ex = app.probe.explanation
+    assert ex is not None and ex.hit
+    # the colour the probe says was drawn is the window's own pixel there, within rounding
+    window = app.read_window()[int(y), int(x), :3].astype(int)
+    assert np.abs(np.asarray(ex.drawn) - window).max() <= 1
+    assert np.abs(ex.drawn - ex.color[:3] * 255).max() <= 1.0

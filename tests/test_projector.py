@@ -584,12 +584,21 @@ def test_the_soccer_ball_is_whole_in_its_view(headless):
 def test_the_gouraud_hint_and_its_one_click_switch(app_factory):  # noqa: F811
     app = app_factory("--demo", "material")
     st = app.state
+    now = [0.0]
+    app.gouraud.clock = lambda: now[0]  # the hint waits for the change to settle: our clock
     assert "button.per_fragment" not in st.frame.rects  # the tutor's torus: nothing missed
     st.scene.lights[0] = dataclasses.replace(st.scene.lights[0], spot_cutoff=10.0,
                                              spot_direction=(2.0, -2.0, -2.0))
     st.changed()
-    settle(app)
     app.render_frame()
+    settle(app)
+    checks = app.gouraud.checks
+    assert not app.wants_frame() and "button.per_fragment" not in st.frame.rects  # not yet
+    assert 0.0 < app.wait_seconds() <= app.gouraud.settle  # the idle window wakes for it
+    now[0] += app.gouraud.settle
+    app.idle()  # the change has settled: checked between frames, and the bar wants a frame
+    assert app.gouraud.checks == checks + 1 and app.wants_frame()
+    settle(app)
     miss = app.gouraud.check(st.scene, st.version)
     assert miss is not None and miss.kind == "spot"
     assert "button.per_fragment" in st.frame.rects
@@ -619,6 +628,35 @@ def test_a_sharp_highlight_between_vertices_is_hinted_too():
     assert m is not None and m.kind == "highlight" and m.difference > 0.2
     scene.shading.mode = "phong"
     assert missed(scene) is None
+
+
+def test_the_hint_is_checked_once_a_change_settles(monkeypatch):
+    """No check while the scene keeps changing (keys, typed values, drags), one at the end."""
+    from pv112demo import gouraud
+
+    calls = []
+    monkeypatch.setattr(gouraud, "missed", lambda scene: calls.append(1) or "miss")
+    now = [100.0]
+    check = gouraud.GouraudCheck(clock=lambda: now[0])
+    scene = load_scene(ROOT / "assets/scenes/light_material.toml")
+    for version in range(1, 6):  # a key a frame, 20 ms apart: nothing checked
+        check.begin_frame()
+        assert check.check(scene, version) is None
+        assert 0.0 < check.due_in() <= check.settle
+        now[0] += 0.02
+    assert calls == []
+    now[0] += check.settle
+    check.begin_frame()
+    assert check.due_in() is None  # nobody asked this frame (the hint is not on screen)
+    assert check.check(scene, 5) == "miss" and calls == [1]  # settled: checked once
+    assert check.check(scene, 5) == "miss" and calls == [1] and check.due_in() is None
+    check.check(scene, 6)
+    now[0] += 1.0
+    assert check.check(scene, 6, busy=True) == "miss" and calls == [1]  # a drag goes on
+    assert check.check(scene, 6) == "miss" and calls == [1, 1]
+    scene.shading.mode = "phong"  # nothing to miss: answered at once, no check
+    assert check.check(scene, 7) is None and calls == [1, 1] and check.due_in() is None
+    assert check.checks == 2
 
 
 # --- a real window ---------------------------------------------------------------------------

@@ -342,9 +342,11 @@ def missing_uniforms(prog: moderngl.Program, key: FeatureKey) -> list[str]:
 
 def _set(prog: moderngl.Program, name: str, value) -> None:
     # The compiler drops uniforms a specialized program does not use; skip those (the tests
-    # check with required_uniforms that none the key needs is among them).
-    if name in prog:
-        prog[name].value = value
+    # check with required_uniforms that none the key needs is among them). ``prog.get``: a
+    # dict lookup (``name in prog`` walks every member: moderngl has no __contains__).
+    member = prog.get(name, None)
+    if member is not None:
+        member.value = value
 
 
 def _material_values(out: dict[str, object], prefix: str, m: Material) -> None:
@@ -406,8 +408,9 @@ def set_lighting_uniforms(prog: moderngl.Program, scene: Scene, key: FeatureKey)
     """Fill the lighting uniforms of ``prog`` (compiled for ``key``) from the scene."""
     for name, value in lighting_uniforms(scene, key).items():
         if isinstance(value, np.ndarray):
-            if name in prog:
-                prog[name].write(value.tobytes())
+            member = prog.get(name, None)  # a dict lookup (``in`` walks every member)
+            if member is not None:
+                member.write(value.tobytes())
         else:
             _set(prog, name, value)
 

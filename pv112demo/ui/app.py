@@ -45,6 +45,7 @@ from pv112demo.ui.backend.canvas import Canvas, Fill
 from pv112demo.ui.backend.context import ImguiContexts
 from pv112demo.ui.backend.imgui_input import ImguiInput
 from pv112demo.ui.backend.imgui_renderer import ImguiRenderer
+from pv112demo.ui.backend.present import find_presenter
 from pv112demo.ui.explain_panel import ProbeSession
 from pv112demo.ui.files import FileActions
 from pv112demo.ui.layout import layout
@@ -88,8 +89,16 @@ class TutorApp(mglw.WindowConfig):
         relative_mouse: Whether the cursor is hidden with unlimited (relative) motion, for a
             drag in progress.
         gouraud: Whether the screen view misses a spot or highlight between vertices.
+        presenter: Shows only the changed rectangles of the window's back buffer (GLX with
+            ``GLX_MESA_copy_sub_buffer`` on a software rasterizer), or None: the window swaps.
+        draw_direct: Draw straight into the window's framebuffer, views and all, where it
+            keeps its pixels (with a presenter); None: there only; True: the offscreen
+            window too (tests: both ways draw the same picture); False: never (class
+            attribute).
         rooms: The shader lab and the modern code's shader, made when first shown.
     """
+
+    draw_direct: bool | None = None
 
     gl_version = (3, 3)
     title = "PV112 lighting tutor"
@@ -127,7 +136,15 @@ class TutorApp(mglw.WindowConfig):
         #: Whether the UI scale follows the system's (no --ui-scale given): ui/hidpi.py.
         self.system_scale = False
         self.input = ImguiInput(self.wnd, keys=self.keys)
-        self.views = ViewCache(self.ctx, self.gui)
+        self.presenter = find_presenter(self.wnd, self.ctx.info["GL_RENDERER"]) \
+            if self.draw_direct is not False else None
+        # Offscreen the window keeps the textures: its pictures are the reference screenshots,
+        # bit for bit (a view drawn elsewhere in a framebuffer rounds a few pixels otherwise).
+        direct = self.presenter is not None or (self.draw_direct is True
+                                                and self.wnd.name == "headless")
+        self._exposed = True
+        self._presented_size = tuple(self.wnd.buffer_size)
+        self.views = ViewCache(self.ctx, self.gui, direct=direct)
         self.probe = ProbeSession(self.ctx)
         self.rooms = Rooms(self.ctx, self.gui)
         self.gouraud = GouraudCheck()
@@ -165,7 +182,7 @@ class TutorApp(mglw.WindowConfig):
             "save": lambda: self.rooms.save(self),
             **{f"term_{t}": (lambda t=t: state.toggle_term(t)) for t in TERMS},
         }
-        self.canvas = Canvas(self.ctx, self.gui)
+        self.canvas = Canvas(self.ctx, self.gui, target=self.wnd.fbo if direct else None)
         self.fills: list[Fill] = []
         self.sync_phases = False
         self.last_phases = FramePhases(0.0, 0.0, 0.0, 0.0)
@@ -239,16 +256,29 @@ class TutorApp(mglw.WindowConfig):
         return self.pending > 0 or self.state.held is not None or self.window_shot is not None
 
     def idle(self) -> None:
-        """Between frames: what is due (the lab's watched file, its battery).
+        """Between frames: what is due (the hint's check, the lab's file and battery).
 
-        A frame is drawn only if that changed what is shown: an idle window draws nothing.
+        The Gouraud hint's check once the scene settled; the lab's watched file and its battery.
+        A frame is drawn only if that changed what is shown (the hint's bar comes or goes, the
+        lab's pictures): an idle window draws nothing.
         """
         if self.rooms.idle(self.state):
             self.wake()
+        if self.gouraud.due_in() != 0.0:
+            return
+        st = self.state
+        before = self.gouraud.answer
+        if self.gouraud.check(st.scene, st.version, busy=st.history.gesture) != before:
+            self.wake()
 
     def wait_seconds(self, longest: float = 0.5) -> float:
-        """How long an idle window may wait for events (until something between frames is due)."""
-        due = self.rooms.due_in(self.state)
+        """How long an idle window may wait for events (until something between frames is due).
+
+        The hint's check, the lab's file or battery: the soonest.
+        """
+        dues = [d for d in (self.gouraud.due_in(), self.rooms.due_in(self.state))
+                if d is not None]
+        due = min(dues) if dues else None
         return longest if due is None else min(longest, max(due, 0.001))
 
     def wake(self, frames: int = SETTLE_FRAMES) -> None:
@@ -273,11 +303,13 @@ class TutorApp(mglw.WindowConfig):
         io = imgui.get_io()
         st.history.set_gesture(any(io.mouse_down[b] for b in range(3)))
         st.frame.start()
+        self.gouraud.begin_frame()
         self.draw_ui()
         imgui.render()
         self.views.render_requested(self.state)
         self.rooms.render_requested(self.state)
         built = time.perf_counter()
+        views_built = self.views.render_seconds  # direct views render in the canvas's draw
         self.set_relative_mouse(st.frame.relative_drag)
         self.wnd.use()
         self.canvas.draw(imgui.get_draw_data(), tuple(self.fills),
@@ -289,9 +321,9 @@ class TutorApp(mglw.WindowConfig):
         if self.sync_phases:
             self.ctx.finish()
         end = time.perf_counter()
-        self.last_phases = FramePhases(self.views.render_seconds,
-                                       built - start - self.views.render_seconds,
-                                       drawn - built, end - drawn)
+        views = self.views.render_seconds
+        self.last_phases = FramePhases(views, built - start - views_built,
+                                       drawn - built - (views - views_built), end - drawn)
         if self.window_shot is not None:
             (path, replace), self.window_shot = self.window_shot, None
             # A failure goes to the status line; a file that appeared meanwhile is kept.
@@ -300,6 +332,36 @@ class TutorApp(mglw.WindowConfig):
         if st.version != version:
             self.wake()  # the UI changed the scene: show the result, then settle
         self.last_frame_ms = (time.perf_counter() - start) * 1000.0
+
+    def swap(self) -> None:
+        """Show the frame just drawn (what ``run_loop`` calls after each; it polls events too).
+
+        With a presenter only the rectangles the canvas repainted are copied to the window
+        (all of it after an expose); otherwise the buffers are swapped.
+        """
+        if self.presenter is None:
+            self.wnd.swap_buffers()
+            return
+        import glfw
+
+        size = self.canvas.size
+        if size != self._presented_size:
+            # The back buffer keeps the size it had until a swap makes the window system look
+            # at the window again (a copy never does): swap once, then draw all of it again.
+            self.wnd.swap_buffers()
+            self._presented_size = size
+            self.canvas.invalidate()
+            self.wake()
+            return
+        w, h = size
+        self.presenter.present([(0, 0, w, h)] if self._exposed else self.canvas.stats.rects, h)
+        self._exposed = False
+        glfw.poll_events()
+
+    def on_refresh(self) -> None:
+        """The window system lost the window's pixels (uncovered, restored): show them again."""
+        self._exposed = True
+        self.wake()
 
     def set_relative_mouse(self, on: bool) -> None:
         """Hide the cursor and take unlimited motion while a drag needs it.
@@ -604,12 +666,14 @@ def run_loop(app: TutorApp) -> None:
         import glfw
 
         wait = glfw.wait_events_timeout
-        glfw.set_window_refresh_callback(wnd._window, lambda _w: app.wake())  # noqa: SLF001
+        glfw.set_window_refresh_callback(wnd._window, lambda _w: app.on_refresh())  # noqa: SLF001
     timer = mglw.timers.clock.Timer()
     timer.start()
     # For the real-window test: how many frames have been drawn so far, rewritten after each
     # one, so that it can tell that an idle window draws none.
     log = os.environ.get("PV112DEMO_FRAME_LOG")
+    # For the benchmark's start-up time: when the first frame was on screen, then quit.
+    first = os.environ.get("PV112DEMO_FIRST_FRAME")
     while not wnd.is_closing:
         if not app.wants_frame():
             app.idle()
@@ -618,9 +682,12 @@ def run_loop(app: TutorApp) -> None:
             wnd.use()
             wnd.render(t, dt)
             if not wnd.is_closing:
-                wnd.swap_buffers()  # also polls events
+                app.swap()  # also polls events
             if log:
                 Path(log).write_text(f"{app.frames}\n")
+            if first:
+                Path(first).write_text(f"{time.time():.6f} {time.process_time():.6f}\n")
+                wnd.close()
         else:
             wait(app.wait_seconds())
     if log:
