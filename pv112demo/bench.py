@@ -52,7 +52,7 @@ BASE_SCENE = SCENES_DIR / "light_material.toml"
 QUICK_OUTPUT = ROOT / "bench-quick"
 #: What a full run writes into the repository.
 RESULT_FILES = ("BENCHMARKS.md", "bench_front.png", "bench_results.json")
-PARTS = ("front", "exact", "features", "lights", "core", "window", "tutors")
+PARTS = ("front", "exact", "features", "lights", "core", "window", "lab", "tutors")
 #: The real window against the tutors: rounds, frames a case and round, start-up pairs.
 TUTOR_ROUNDS, TUTOR_FRAMES, TUTOR_STARTS = 5, 60, 7
 QUICK_TUTOR_ROUNDS, QUICK_TUTOR_FRAMES, QUICK_TUTOR_STARTS = 2, 30, 3
@@ -653,6 +653,8 @@ def render_report(result: dict) -> str:
                          f"{c['mean_diff_255']:.5f} |")
     if "window" in result:
         lines += window_report(result["window"])
+    if "lab" in result:
+        lines += lab_report(result["lab"])
     if "tutors" in result:
         lines += tutors_report(result["tutors"])
     if "front" in result:
@@ -745,6 +747,25 @@ def window_report(entries: list[dict]) -> list[str]:
             lines.append(f"| {a['demo']} | {size} @{a['ui_scale']:g} | {what} | "
                          f"{p['views']:.2f} | {p['build']:.2f} | {p['draw']:.2f} | "
                          f"{p['present']:.2f} | {p['total']:.2f} |")
+    return lines
+
+
+def lab_report(entries: list[dict]) -> list[str]:
+    """The shader lab's drag frame against the tutor's, and the reload latency."""
+    from pv112demo.bench_window import LAB_EXERCISE, RELOADS
+    from pv112demo.lab.document import POLL_SECONDS
+
+    lines = ["", "## The shader lab", "",
+             note("lab", exercise=LAB_EXERCISE, poll=f"{POLL_SECONDS:g}", reloads=RELOADS), "",
+             "| window | UI scale | lab views px | tutor drag ms | lab drag ms | lab / tutor | "
+             "lab / tutor, wall | reload s (median) | reload s (max) |", "|" + "---|" * 9]
+    for a in entries:
+        size = "x".join(map(str, a["size"]))
+        px = "x".join(map(str, a["views_px"]))
+        lines.append(f"| {size} | {a['ui_scale']:g} | 3 x {px} | {a['tutor_drag_cpu_ms']:.2f} | "
+                     f"{a['lab_drag_cpu_ms']:.2f} | {a['lab_over_tutor']:.2f}x | "
+                     f"{a['lab_over_tutor_wall']:.2f}x | {a['reload_median_s']:.3f} | "
+                     f"{max(a['reload_s']):.3f} |")
     return lines
 
 
@@ -916,6 +937,10 @@ def run(quick: bool, size: tuple[int, int], rounds: int, out_dir: Path,
 
         # Last: it makes its own contexts.
         result["window"] = [w.as_dict() for w in window_frames(max(3, rounds // 2))]
+    if "lab" in parts:
+        from pv112demo.bench_window import lab_frames
+
+        result["lab"] = [r.as_dict() for r in lab_frames(max(3, rounds // 2))]
     if "tutors" in parts:
         from pv112demo.bench_real import all_cases, measure
 

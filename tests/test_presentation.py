@@ -26,6 +26,10 @@ from pv112demo.ui.presentation import (
     Presentation,
 )
 
+#: The step with a probed pixel (the reflection vector: its Explain window), by its name:
+#: steps added to the lesson move the numbers.
+REFLECTION = str(1 + [s.name for s in load_lesson("pv112-05").steps].index("12-vektor-odrazu"))
+
 pytestmark = pytest.mark.gl
 HALL = (1920, 1080)
 
@@ -114,7 +118,7 @@ def test_f5_starts_from_step_one_and_shift_f5_from_here(app_factory):
 
 
 def test_esc_never_quits_during_a_lesson_ctrl_q_does(app_factory):
-    app = app_factory("--lesson", "pv112-05", "--step", "12")
+    app = app_factory("--lesson", "pv112-05", "--step", REFLECTION)
     for _ in range(5):  # a clicker's start/stop button sends Esc
         press(app, "ESCAPE")
         assert not app.wnd.is_closing
@@ -240,7 +244,7 @@ def test_text_for_the_back_of_the_hall(app_factory, scale):
     sizes = measured(tutor)
     assert sizes["caption_cap"] >= CAPTION_CAP, sizes
     assert sizes["code_em"] >= 20.0, sizes
-    explain = app_factory("--lesson", "pv112-05", "--step", "12", "--ui-scale", scale,
+    explain = app_factory("--lesson", "pv112-05", "--step", REFLECTION, "--ui-scale", scale,
                           size=HALL)
     sizes = measured(explain)
     assert sizes["caption_cap"] >= CAPTION_CAP, sizes
@@ -279,7 +283,7 @@ def test_each_size_has_its_own_scale(app_factory):
 
 
 def test_at_ui_scale_2_nothing_collapses(app_factory):
-    app = app_factory("--lesson", "pv112-05", "--step", "12", "--ui-scale", "2", size=HALL)
+    app = app_factory("--lesson", "pv112-05", "--step", REFLECTION, "--ui-scale", "2", size=HALL)
     rects = app.state.frame.rects
     screen, world = rects["view.screen"], rects["view.world"]
     usable = rects["lesson.bar"].y

@@ -49,6 +49,7 @@ from pv112demo.ui.backend.present import find_presenter
 from pv112demo.ui.explain_panel import ProbeSession
 from pv112demo.ui.files import FileActions
 from pv112demo.ui.layout import layout
+from pv112demo.ui.rooms import Rooms
 from pv112demo.ui.state import AppState
 from pv112demo.ui.style import StyleScale
 from pv112demo.ui.view_cache import ViewCache
@@ -59,6 +60,8 @@ TITLES = {"material": "Light & Material", "position": "Light Positioning"}
 #: Frames drawn after an event, so ImGui's hover and active states settle before idling.
 SETTLE_FRAMES = 3
 FONT_SIZE = 16.0
+#: What a key does in a text being typed, not in the window (the lab's editor: its own undo).
+TEXT_KEYS = ("undo", "redo", "escape")
 WINDOW_SIZE = (1280, 720)
 
 
@@ -98,6 +101,7 @@ class TutorApp(mglw.WindowConfig):
             keeps its pixels (with a presenter); None: there only; True: the offscreen
             window too (tests: both ways draw the same picture); False: never (class
             attribute).
+        rooms: The shader lab and the modern code's shader, made when first shown.
     """
 
     draw_direct: bool | None = None
@@ -148,6 +152,7 @@ class TutorApp(mglw.WindowConfig):
         self._presented_size = tuple(self.wnd.buffer_size)
         self.views = ViewCache(self.ctx, self.gui, direct=direct)
         self.probe = ProbeSession(self.ctx)
+        self.rooms = Rooms(self.ctx, self.gui)
         self.gouraud = GouraudCheck()
         self.files = FileActions(state, lambda what: self.views.targets[what].read(),
                                  self.shoot_window)
@@ -184,6 +189,9 @@ class TutorApp(mglw.WindowConfig):
             "key_help": state.toggle_key_help,
             "frame_world": self.frame_world,
             "per_fragment": lambda: per_fragment(state),
+            "code_form": lambda: state.lab.toggle_code(state),
+            "lab": lambda: self.rooms.toggle_lab(state),
+            "save": lambda: self.rooms.save(self),
             **{f"term_{t}": (lambda t=t: state.toggle_term(t)) for t in TERMS},
         }
         self.canvas = Canvas(self.ctx, self.gui, target=self.wnd.fbo if direct else None)
@@ -221,9 +229,9 @@ class TutorApp(mglw.WindowConfig):
         """Esc: close what is open; never quit in a lesson; else ask once, then quit.
 
         In order: the quit question (a second Esc quits), the key help, the notes, a typed
-        step number, the black screen, probe mode; then, without a lesson, presentation
-        mode; then, without a lesson, the question. A clicker's start/stop button sends Esc:
-        in a lesson it never ends the window (Ctrl Q does).
+        step number, the black screen, probe mode, the shader lab (outside a lesson); then,
+        without a lesson, presentation mode; then, without a lesson, the question. A clicker's
+        start/stop button sends Esc: in a lesson it never ends the window (Ctrl Q does).
         """
         st, p = self.state, self.state.presentation
         if p.confirm_quit:
@@ -238,6 +246,8 @@ class TutorApp(mglw.WindowConfig):
             p.black = False
         elif st.probe.on:
             st.leave_probe_mode()
+        elif st.lab.is_open and st.lesson is None:
+            self.rooms.toggle_lab(st)
         elif st.lesson is not None:
             st.message = _("{esc} does not end a lesson: {quit} quits").format(
                 esc=keys.label("escape", st.demo), quit=keys.label("quit", st.demo))
@@ -322,11 +332,14 @@ class TutorApp(mglw.WindowConfig):
         return p.clock_text() if p.on and self.state.lesson is not None else ""
 
     def idle(self) -> None:
-        """Between frames: what waits for the scene to settle (the Gouraud hint's check).
+        """Between frames: what is due (the hint's check, the lab's file and battery).
 
-        A frame is drawn only if the answer changed (the hint's bar comes or goes): an idle
-        window draws nothing.
+        The Gouraud hint's check once the scene settled; the lab's watched file and its battery.
+        A frame is drawn only if that changed what is shown (the hint's bar comes or goes, the
+        lab's pictures): an idle window draws nothing.
         """
+        if self.rooms.idle(self.state):
+            self.wake()
         if self.gouraud.due_in() != 0.0:
             return
         st = self.state
@@ -335,8 +348,13 @@ class TutorApp(mglw.WindowConfig):
             self.wake()
 
     def wait_seconds(self, longest: float = 0.5) -> float:
-        """How long an idle window may wait for events (until the hint's check is due)."""
-        due = self.gouraud.due_in()
+        """How long an idle window may wait for events (until something between frames is due).
+
+        The hint's check, the lab's file or battery: the soonest.
+        """
+        dues = [d for d in (self.gouraud.due_in(), self.rooms.due_in(self.state))
+                if d is not None]
+        due = min(dues) if dues else None
         return longest if due is None else min(longest, max(due, 0.001))
 
     def wake(self, frames: int = SETTLE_FRAMES) -> None:
@@ -366,11 +384,13 @@ class TutorApp(mglw.WindowConfig):
         self.draw_ui()
         imgui.render()
         self.views.render_requested(self.state)
+        self.rooms.render_requested(self.state)
         built = time.perf_counter()
         views_built = self.views.render_seconds  # direct views render in the canvas's draw
         self.set_relative_mouse(st.frame.relative_drag)
         self.wnd.use()
-        self.canvas.draw(imgui.get_draw_data(), tuple(self.fills), self.views.take_changed())
+        self.canvas.draw(imgui.get_draw_data(), tuple(self.fills),
+                         self.views.take_changed() | self.rooms.take_changed())
         if self.sync_phases:
             self.ctx.finish()
         drawn = time.perf_counter()
@@ -465,8 +485,13 @@ class TutorApp(mglw.WindowConfig):
         self.fills = draw_windows(self, *self.wnd.size)
 
     def code(self, exact: bool = False) -> str:
-        """The command window's text (``exact``: every digit of every number)."""
+        """The command window's text (``exact``: every digit of every number), in its form."""
         st = self.state
+        if st.lab.code == "modern":
+            from pv112demo.commands import line_text
+
+            return "\n".join(line_text(line, st.scene, exact)
+                             for line in st.command_window_text().lines)
         return command_text(st.scene, st.demo, st.page, st.light_index, exact)
 
     def copy_code(self) -> None:
@@ -567,9 +592,12 @@ class TutorApp(mglw.WindowConfig):
             return
         if shortcut is None:
             return
-        # Typing in a field keeps its keys, except Ctrl ones (undo, zoom) and Esc, F1, F11.
+        # Typing in a field keeps its keys, except Ctrl ones (undo, zoom) and Esc, F1, F11;
+        # in a text editor (the lab's) also its undo and redo, and Esc.
         if (wanted or self.files.dialog.is_open) and not (
                 ctrl or shortcut.action in ("fullscreen", "key_help")):
+            return
+        if imgui.get_io().want_text_input and shortcut.action in TEXT_KEYS:
             return
         self.run(shortcut.action)
 
@@ -587,6 +615,10 @@ class TutorApp(mglw.WindowConfig):
         self.ctx.__enter__()
         self.contexts.use()
         self.probe.release()
+        kept = self.rooms.unsaved()
+        if kept is not None:  # the lab's edits were not saved: nothing typed is lost
+            print(_("your unsaved shader is in {path}").format(path=kept))
+        self.rooms.release()
         self.views.release()
         self.canvas.release()
         self.gui.release()
@@ -711,6 +743,7 @@ def window_shots(state: AppState, size: tuple[int, int] = WINDOW_SIZE,
             if k is not None:
                 app.state.show_step(k)
             for _frame in range(SETTLE_FRAMES):
+                app.idle()  # what waits between frames (the lab's battery) is in the picture
                 app.render_frame()
             yield app.read_window()
     finally:

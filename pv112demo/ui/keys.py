@@ -76,6 +76,11 @@ SHORTCUTS: tuple[Shortcut, ...] = (
     Shortcut("I", "i", "probe", N_("probe mode: click the screen view to explain a pixel")),
     Shortcut("V", "v", "frame_world", N_("frame the world view: the eye, the model, every "
                                          "light")),
+    Shortcut("C", "c", "code_form", N_("the command window: the 1997 calls or modern OpenGL "
+                                       "(buffers, uniforms, the shader)")),
+    Shortcut("L", "Ctrl L", "lab", N_("the shader lab: write the lighting in GLSL (again: "
+                                      "back to the tutor)"), ctrl=True),
+    Shortcut("S", "Ctrl S", "save", N_("the shader lab: save your shader"), ctrl=True),
     # Without a lesson the digits switch the terms; in one they type a step's number (the
     # Explain window's boxes switch the terms there).
     Shortcut("NUMBER_1", "1", "term_emission", N_("emission on/off"), lesson=False),
