@@ -388,8 +388,10 @@ MUTATIONS: tuple[Mutation, ...] = (
     Mutation("scene: nine lights accepted (audit 2)", "pv112demo/scene.py",
              "if len(raw) > MAX_LIGHTS:", "if len(raw) > MAX_LIGHTS + 1:", SCENE),
     Mutation("scene: a newline written unescaped in a TOML string (audit 2)",
-             "pv112demo/scene.py", 'c if c >= " " else f"\\\\u{ord(c):04x}"',
-             'c if c >= " " or c in "\\t\\n" else f"\\\\u{ord(c):04x}"', SCENE + WRITES),
+             "pv112demo/scene.py", 'c if " " <= c != "\\x7f" else',
+             'c if " " <= c != "\\x7f" or c in "\\t\\n" else', SCENE + WRITES),
+    Mutation("scene: DEL (U+007F) written raw in a TOML string (gaps)", "pv112demo/scene.py",
+             'c if " " <= c != "\\x7f" else', 'c if " " <= c else', SCENE + WRITES),
     # writing a user's files
     Mutation("userfiles: a file growing past the limit silently cut at it (audit 2)",
              "pv112demo/userfiles.py", "chunk = os.read(fd, min(_CHUNK, limit + 1 - total))",

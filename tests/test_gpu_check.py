@@ -76,3 +76,40 @@ def test_a_picture_of_another_size_than_the_gbuffer_is_refused():
     off = compare_image(Scene(), gb, np.clip(right.astype(int) + 3, 0, 255))
     assert off.over == 24 and off.max_error == pytest.approx(3.0, abs=0.6)
     assert off.failures(min_share=1.0)
+
+
+def _hemisphere(size: int = 16) -> GBuffer:
+    """A G-buffer of a ``size`` x ``size`` patch of a sphere's front: every pixel covered."""
+    u, v = np.meshgrid(np.linspace(-0.7, 0.7, size), np.linspace(-0.7, 0.7, size))
+    normal = np.dstack([u, v, np.sqrt(1.0 - u**2 - v**2)])
+    covered = np.ones((size, size), dtype=bool)
+    return GBuffer(normal.copy(), normal, covered, np.ones((size, size, 4)), covered)
+
+
+def test_a_picture_off_by_up_to_one_8_bit_step_is_refused():
+    # A shader that truncates where GL rounds is off by up to one step (1/255): the tolerance
+    # (0.6/255, PIXEL_TOLERANCE) refuses it; a tolerance of a whole step would let it pass.
+    gb = _hemisphere()
+    exact = shade(Scene(), gb.position[gb.covered], gb.normal[gb.covered]).color * 255.0
+    truncated = np.floor(exact).astype(np.uint8).reshape(16, 16, 4)
+    assert (exact - np.floor(exact)).max() > 0.9  # some pixel is nearly a whole step off
+    c = compare_image(Scene(), gb, truncated)
+    assert 0.9 < c.max_error < 1.0  # within one 8-bit step everywhere ...
+    assert c.failures(min_share=1.0)  # ... and still refused
+    rounded = np.round(exact).astype(np.uint8).reshape(16, 16, 4)
+    assert compare_image(Scene(), gb, rounded).failures(min_share=1.0) == []
+
+
+def test_a_comparison_of_no_pixel_at_all_fails_saying_so():
+    # The grader asks for min_share=0 (a lab scene may cover little), so "0 of 0 pixels wrong"
+    # must not pass: a model moved out of view is compared nowhere and proves nothing.
+    gb = _hemisphere()
+    right = np.round(shade(Scene(), gb.position[gb.covered], gb.normal[gb.covered]).color
+                     * 255.0).astype(np.uint8).reshape(16, 16, 4)
+    nowhere = compare_image(Scene(), gb, right, only=np.zeros((16, 16), dtype=bool))
+    assert nowhere.compared == 0
+    failures = nowhere.failures(min_share=0.0)
+    assert len(failures) == 1 and failures[0].startswith("compared too little: 0 px compared")
+    empty = GBuffer(gb.position, gb.normal, gb.front, gb.color, np.zeros((16, 16), dtype=bool))
+    assert compare_image(Scene(), empty, right).failures(min_share=0.0)
+    assert compare_image(Scene(), gb, right).failures(min_share=0.0) == []

@@ -6,7 +6,9 @@ import dataclasses
 from pathlib import Path
 
 import pytest
+import tomllib
 from hypothesis import given
+from hypothesis import strategies as st
 from strategies import scenes
 
 from pv112demo import fields
@@ -16,6 +18,7 @@ from pv112demo.scene import (
     Material,
     Scene,
     SceneError,
+    _toml_value,
     dumps_scene,
     load_scene,
     loads_scene,
@@ -121,6 +124,26 @@ def test_example_round_trip(tmp_path):
 def test_round_trip_any_valid_scene(scene):
     assert loads_scene(dumps_scene(scene)) == scene
     assert validate_scene(scene) == scene
+
+
+#: What TOML's basic strings refuse raw: U+0000-U+001F and DEL (U+007F).
+_CONTROLS = "".join(map(chr, [*range(0x20), 0x7F]))
+
+
+@given(st.text(alphabet=st.sampled_from(_CONTROLS) | st.characters(codec="utf-8")))
+def test_any_string_written_to_toml_reads_back_as_itself(text):
+    # DEL was written raw and tomllib refused the whole file ("Illegal character '\x7f'")
+    assert tomllib.loads(f"k = {_toml_value(text)}\n")["k"] == text
+
+
+@pytest.mark.parametrize("char", list(_CONTROLS[1:]),
+                         ids=[f"U+{ord(c):04X}" for c in _CONTROLS[1:]])
+def test_a_control_character_or_del_in_a_saved_path_loads_back(tmp_path, char):
+    # NUL aside: no file name holds it (the scene refuses it, saying so)
+    scene = Scene()
+    scene.model = dataclasses.replace(scene.model, path=str(tmp_path / f"a{char}b.obj"))
+    save_scene(scene, tmp_path / "s.toml")
+    assert load_scene(tmp_path / "s.toml").model.path == scene.model.path
 
 
 def test_model_path_is_relative_to_the_scene_file(tmp_path):
