@@ -369,9 +369,16 @@ def test_stale_temporaries_of_the_file_are_removed_by_its_next_save(tmp_path):
 
 
 _SLOW_SAVE = """
-import os, sys, time
+import os, signal, sys, time
 from pathlib import Path
 from pv112demo import userfiles
+# SIGINT's disposition is inherited: a test run started where SIGINT is ignored (a
+# background job of a shell without job control, nohup-like runners) gives this child
+# SIG_IGN, and Python then installs no KeyboardInterrupt handler. Say which one is meant.
+if sys.argv[2] == "ignored":
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+else:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 real_fsync = os.fsync
 def slow_fsync(fd):
     print("saving", flush=True)
@@ -386,17 +393,22 @@ print("saved", flush=True)
 """
 
 
-@pytest.mark.parametrize(("sig", "status"), [("SIGTERM", -15), ("SIGINT", 130)])
+@pytest.mark.parametrize(("sig", "status", "sigint"), [
+    ("SIGTERM", -15, "default"), ("SIGINT", 130, "default"), ("SIGINT", 0, "ignored")])
 @pytest.mark.needs("posix", "SIGTERM and SIGINT sent to a process")
-def test_a_signal_during_a_save_leaves_no_temporary(tmp_path, sig, status):
+def test_a_signal_during_a_save_leaves_no_temporary(tmp_path, sig, status, sigint):
     # Before: .out.png.*.tmp stayed in 50 of 50 SIGTERM runs. Now the signal waits until the
-    # save is done (or undone), then stops the process as it asked.
+    # save is done (or undone), then stops the process as it asked; a SIGINT the process
+    # ignores (nohup, a background job) stays ignored: the save finishes, exit 0.
+    # The child's SIGINT disposition is set by the child, not inherited from whatever ran
+    # pytest: under a pytest started with SIGINT ignored the SIGINT case exited 0, not 130
+    # (as in the mutation run's WRITES subsets, 2026-12-21).
     import signal
     import sys
 
     target = tmp_path / "out.png"
     target.write_bytes(b"old")
-    child = subprocess.Popen([sys.executable, "-c", _SLOW_SAVE, str(target)],
+    child = subprocess.Popen([sys.executable, "-c", _SLOW_SAVE, str(target), sigint],
                              stdout=subprocess.PIPE, text=True)
     try:
         assert child.stdout.readline() == "saving\n"  # inside the save, temporary written
