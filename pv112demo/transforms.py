@@ -159,8 +159,13 @@ def rotation_angle_axis(q: Sequence[float]) -> tuple[float, tuple[float, float, 
     g = glm.normalize(_quat(q))
     if g.w < 0.0:
         g = -g
-    axis = glm.axis(g)
-    return math.degrees(glm.angle(g)), (axis.x + 0.0, axis.y + 0.0, axis.z + 0.0)  # no -0.0
+    # Not glm.axis: it divides by sqrt(1 - w^2), which is 1e-8 where the normalized w rounds to
+    # 1 - 2^-53, and gave a zero axis for (7.2421875, 0, 0, 0) and a short one near identity.
+    s = math.sqrt(g.x * g.x + g.y * g.y + g.z * g.z)
+    if s == 0.0:
+        return 0.0, (0.0, 0.0, 1.0)
+    axis = (g.x / s + 0.0, g.y / s + 0.0, g.z / s + 0.0)  # + 0.0: no -0.0
+    return math.degrees(2.0 * math.atan2(s, g.w)), axis
 
 
 def model_matrix(model: Model) -> np.ndarray:

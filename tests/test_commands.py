@@ -210,6 +210,14 @@ def test_model_transform_lines_are_cells_in_gl_order(material_scene):
     assert "/* normals not transformed at all" in command_text(s, "position")
 
 
+def test_a_quaternion_with_negative_w_prints_its_angle_in_0_to_180(material_scene):
+    # (-w, -x, -y, -z) is the same 30 degrees about +y; it must not read glRotatef(330, 0, -1, 0)
+    q = axis_angle_quaternion((0.0, 1.0, 0.0), 30.0)
+    s = material_scene
+    s.model = dataclasses.replace(s.model, orientation=tuple(-c for c in q))
+    assert "glRotatef( 30.00 , 0.00 , 1.00 , 0.00 );" in command_text(s, "material").splitlines()
+
+
 def test_dragging_a_scale_cell_jumps_over_zero(material_scene):
     from pv112demo.ui.state import AppState
 

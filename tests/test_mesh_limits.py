@@ -281,6 +281,34 @@ def test_the_limits_let_real_files_through(tmp_path):
     assert mh.load_mesh_file(glb(tmp_path, "wide.glb", wide)).triangle_count == n
 
 
+def test_the_depth_limit_itself_loads_and_one_level_more_is_refused(tmp_path):
+    limit = gltf.GLTF_DEPTH_LIMIT
+    assert mh.load_mesh_file(write(tmp_path, "deep.gltf", _chain(limit))).triangle_count == 1
+    deeper = write(tmp_path, "deeper.gltf", _chain(limit + 1))
+    with pytest.raises(mh.MeshError) as info:
+        mh.load_mesh_file(deeper)
+    assert one_line(str(info.value)) == (f"{deeper}: the node hierarchy is {limit + 1} levels "
+                                         f"deep; at most {limit}")
+
+
+@pytest.mark.parametrize(("mode", "name"), [(5, "TRIANGLE_STRIP"), (6, "TRIANGLE_FAN")])
+def test_strips_and_fans_count_toward_the_triangle_limit(tmp_path, mode, name):
+    # 2000 instances of 3000 vertices: 2 million triangles as a list (allowed), 2998 each as a
+    # strip or a fan, 5996000 in all: over the limit, whatever the mode is called.
+    nodes, roots = [{"mesh": 0}] * 2000, list(range(2000))
+    listed = document(nodes, roots, accessor_count=3000)
+    with pytest.raises(mh.MeshError) as info:  # past the limits: it fails reading the buffer
+        mh.load_mesh_file(write(tmp_path, "list.gltf", listed))
+    assert "triangles; at most" not in str(info.value)
+    doc = document(nodes, roots, accessor_count=3000)
+    doc["meshes"] = [{"primitives": [{"attributes": {"POSITION": 0}, "mode": mode}]}]
+    path = write(tmp_path, f"{name}.gltf", doc)
+    with pytest.raises(mh.MeshError) as info:
+        mh.load_mesh_file(path)
+    assert one_line(str(info.value)) == (f"{path}: 5996000 triangles; at most "
+                                         f"{mh.MESH_TRIANGLE_LIMIT} (simplify the mesh first)")
+
+
 #: What must stay quiet: files that load, each once a source of lines on stderr.
 QUIET = {
     # trimesh: "failed to process extension KHR_draco_mesh_compression: No module named ..."

@@ -844,3 +844,13 @@ def test_prism_analytic_normals_are_its_face_normals():
     fn, valid = face_normals(m.vertices, m.faces)
     assert valid.all()
     assert m.normals == pytest.approx(np.repeat(fn, 3, axis=0))
+
+
+def test_weld_keeps_positions_1e_5_apart_and_merges_float_noise():
+    # A fine scan or a finely tessellated shape has distinct vertices 1e-5 apart in the unit
+    # extent: two vertices, their normals not averaged. A difference of 1e-12 is float noise.
+    v = np.array([[0.5, 0.5, 0.5], [0.5 + 1e-5, 0.5, 0.5], [0.5, 0.5 + 1e-12, 0.5],
+                  [-0.5, 0.25, 1.0]])
+    u, inv = mh.weld(v)
+    assert len(u) == 3
+    assert inv[0] == inv[2] and inv[0] != inv[1]

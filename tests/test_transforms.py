@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 from pyglm import glm
 
@@ -19,6 +19,7 @@ from pv112demo.transforms import (
     perspective,
     quaternion_matrix,
     quaternion_multiply,
+    rotation_angle_axis,
     to_numpy,
     world_view_matrix,
 )
@@ -114,3 +115,16 @@ def test_model_scale_acts_along_the_models_own_axes():
                   translation=(0.0, 0.0, 5.0))
     p = model_matrix(model) @ np.array([1.0, 0.0, 0.0, 1.0])
     assert p == pytest.approx([0.0, 2.0, 5.0, 1.0])
+
+
+@given(quat)
+@example((7.2421875, 0.0, 0.0, 0.0))  # glm.axis gave (0, 0, 0): w normalized to 1 - 2^-53
+def test_glrotatefs_angle_is_0_to_180_and_the_same_rotation(q):
+    # q and -q are one rotation; the command window prints glRotatef(a, axis) with a in
+    # 0..180, never (360 - a, -axis) for a quaternion with w < 0
+    for sign in (1.0, -1.0):
+        angle, axis = rotation_angle_axis([sign * c for c in q])
+        assert 0.0 <= angle <= 180.0 + 1e-9
+        assert math.isclose(math.hypot(*axis), 1.0)
+        np.testing.assert_allclose(quaternion_matrix(axis_angle_quaternion(axis, angle)),
+                                   quaternion_matrix(q), atol=1e-9)
