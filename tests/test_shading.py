@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -300,6 +301,23 @@ def test_toon_bands_from_the_lecture():
     expected = [(1.0, 0.5, 0.5), (0.6, 0.3, 0.3), (0.4, 0.2, 0.2), (0.2, 0.1, 0.1),
                 (0.2, 0.1, 0.1)]
     assert r.color[:, :3] == pytest.approx(np.array(expected))
+
+
+def test_an_intensity_exactly_on_a_toon_threshold_takes_the_band_below():
+    # "the first threshold it exceeds": strictly, as lighting.glsl's toon() reads
+    # (intensity > toon_thresholds.x ? ...). The thresholds are the core's own n.L at three
+    # normals, so the intensity is exactly on each.
+    light = Light(position=(0.0, 0.0, 1.0, 0.0))
+    normals = np.array([[0.0, 0.0, 1.0], [0.6, 0.0, 0.8], [1.0, 0.0, 0.0]])
+    on = shade(lit([light], mode="toon"), np.zeros((3, 3)), normals).n_dot_l[0]
+    assert list(on) == [1.0, pytest.approx(0.8), 0.0] and on[0] > on[1] > on[2]
+    scene = lit([light], mode="toon", toon_thresholds=tuple(map(float, on)))
+    r = shade(scene, np.zeros((3, 3)), normals)
+    assert list(r.toon_intensity) == list(on)
+    assert list(r.toon_band) == [1, 2, 3]
+    glsl = (Path(__file__).resolve().parents[1] / "shaders" / "lighting.glsl").read_text()
+    for k, axis in enumerate("xyz"):
+        assert f"intensity > toon_thresholds.{axis} ? toon_colors[{k}]" in " ".join(glsl.split())
 
 
 def test_color_material_replaces_ambient_and_diffuse():
