@@ -77,7 +77,7 @@ EDGES = ("tests/test_edges.py",)
 LOGS = ("tests/test_compile_log.py", "tests/test_glsl_check.py", "tests/test_lab_grader.py")
 #: The lab: the grader, its exercises and mistakes, uniforms, the GPU comparison's rules.
 LAB = ("tests/test_lab_grader.py", "tests/test_lab_exercises.py", "tests/test_mistakes.py",
-       "tests/test_lab_cli.py", "tests/test_gpu_check.py")
+       "tests/test_lab_cli.py", "tests/test_gpu_check.py", "tests/test_lab_coverage.py")
 #: Mesh files and their limits (glTF included), welding, hostile files.
 MESHES = ("tests/test_meshes.py", "tests/test_mesh_limits.py", "tests/test_hostile.py")
 #: Writing a user's files (atomic saves, temporaries, sets of files) and what is written.
