@@ -531,3 +531,22 @@ def test_the_dialog_lists_the_folder_only_when_it_changes(tmp_path):
     assert d.files(str(other) + "/", (".toml",), now=2.1) == [] and d.listings == 3
     assert d.files(str(other) + "/", (".toml",), now=2.2 + dialog_module.LISTING_SECONDS) == []
     assert d.listings == 4  # the timer: a change the folder's mtime did not show
+
+
+@pytest.mark.parametrize("size_said", [0, 100], ids=["size-0-like-proc", "grew-after-fstat"])
+def test_a_file_holding_more_than_its_size_said_is_refused_not_cut(tmp_path, monkeypatch,
+                                                                    size_said):
+    # A /proc-like file says 0 bytes and holds more; a file may grow between fstat and read.
+    # Past the limit it is refused: never silently cut at the limit and loaded as if whole.
+    path = tmp_path / "s.toml"
+    path.write_bytes(b"#" * 1000)
+    real_fstat = os.fstat
+
+    def fstat_saying(fd):
+        st = real_fstat(fd)
+        return os.stat_result((*st[:6], size_said, *st[7:]))
+
+    monkeypatch.setattr(userfiles.os, "fstat", fstat_saying)
+    assert userfiles.read_user_file(path, "scene file", 1000) == b"#" * 1000
+    with pytest.raises(UserFileError, match="s.toml: is .*; a scene file may be at most"):
+        userfiles.read_user_file(path, "scene file", 999)
