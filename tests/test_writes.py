@@ -369,9 +369,16 @@ def test_stale_temporaries_of_the_file_are_removed_by_its_next_save(tmp_path):
 
 
 _SLOW_SAVE = """
-import os, sys, time
+import os, signal, sys, time
 from pathlib import Path
 from pv112demo import userfiles
+# SIGINT's disposition is inherited: a test run started where SIGINT is ignored (a
+# background job of a shell without job control, nohup-like runners) gives this child
+# SIG_IGN, and Python then installs no KeyboardInterrupt handler. Say which one is meant.
+if sys.argv[2] == "ignored":
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+else:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 real_fsync = os.fsync
 def slow_fsync(fd):
     print("saving", flush=True)
@@ -386,17 +393,22 @@ print("saved", flush=True)
 """
 
 
-@pytest.mark.parametrize(("sig", "status"), [("SIGTERM", -15), ("SIGINT", 130)])
+@pytest.mark.parametrize(("sig", "status", "sigint"), [
+    ("SIGTERM", -15, "default"), ("SIGINT", 130, "default"), ("SIGINT", 0, "ignored")])
 @pytest.mark.needs("posix", "SIGTERM and SIGINT sent to a process")
-def test_a_signal_during_a_save_leaves_no_temporary(tmp_path, sig, status):
+def test_a_signal_during_a_save_leaves_no_temporary(tmp_path, sig, status, sigint):
     # Before: .out.png.*.tmp stayed in 50 of 50 SIGTERM runs. Now the signal waits until the
-    # save is done (or undone), then stops the process as it asked.
+    # save is done (or undone), then stops the process as it asked; a SIGINT the process
+    # ignores (nohup, a background job) stays ignored: the save finishes, exit 0.
+    # The child's SIGINT disposition is set by the child, not inherited from whatever ran
+    # pytest: under a pytest started with SIGINT ignored the SIGINT case exited 0, not 130
+    # (as in the mutation run's WRITES subsets, 2026-12-21).
     import signal
     import sys
 
     target = tmp_path / "out.png"
     target.write_bytes(b"old")
-    child = subprocess.Popen([sys.executable, "-c", _SLOW_SAVE, str(target)],
+    child = subprocess.Popen([sys.executable, "-c", _SLOW_SAVE, str(target), sigint],
                              stdout=subprocess.PIPE, text=True)
     try:
         assert child.stdout.readline() == "saving\n"  # inside the save, temporary written
@@ -519,3 +531,22 @@ def test_the_dialog_lists_the_folder_only_when_it_changes(tmp_path):
     assert d.files(str(other) + "/", (".toml",), now=2.1) == [] and d.listings == 3
     assert d.files(str(other) + "/", (".toml",), now=2.2 + dialog_module.LISTING_SECONDS) == []
     assert d.listings == 4  # the timer: a change the folder's mtime did not show
+
+
+@pytest.mark.parametrize("size_said", [0, 100], ids=["size-0-like-proc", "grew-after-fstat"])
+def test_a_file_holding_more_than_its_size_said_is_refused_not_cut(tmp_path, monkeypatch,
+                                                                    size_said):
+    # A /proc-like file says 0 bytes and holds more; a file may grow between fstat and read.
+    # Past the limit it is refused: never silently cut at the limit and loaded as if whole.
+    path = tmp_path / "s.toml"
+    path.write_bytes(b"#" * 1000)
+    real_fstat = os.fstat
+
+    def fstat_saying(fd):
+        st = real_fstat(fd)
+        return os.stat_result((*st[:6], size_said, *st[7:]))
+
+    monkeypatch.setattr(userfiles.os, "fstat", fstat_saying)
+    assert userfiles.read_user_file(path, "scene file", 1000) == b"#" * 1000
+    with pytest.raises(UserFileError, match="s.toml: is .*; a scene file may be at most"):
+        userfiles.read_user_file(path, "scene file", 999)
