@@ -779,6 +779,18 @@ def _verdict(ratio: float | None, target: float | None) -> str:
     return "met" if ratio <= target else f"**missed** ({ratio / target:.2f}x the target)"
 
 
+def row_verdict(row: dict, target: float | None) -> str:
+    """A tutor row's verdict on its CPU ratio; none where its gesture missed frames.
+
+    A row whose gesture did not change the scene on every timed frame timed something else
+    (an unchanged frame is cheap, and its ratio would look good): it is marked invalid.
+    """
+    if row["scene_changes"] != row["frames"]:
+        return (f"**invalid** (the scene changed in {row['scene_changes']} of {row['frames']} "
+                "frames)")
+    return _verdict(row["ratio_cpu_ms"], target)
+
+
 def tutors_report(t: dict) -> list[str]:
     """The real window against the 1997 tutors, and the start to the first frame."""
     lines = ["", "## The real window against the 1997 tutors", ""]
@@ -808,7 +820,7 @@ def tutors_report(t: dict) -> list[str]:
                       "not measured", f"{r['app_wall_ms']:.2f}", "not measured",
                       f"- / {r['app_x_ms']:.2f}"]
         cells += [f"{r['scene_changes']} of {r['frames']}", f"<= {target:g}x" if target else "-",
-                  _verdict(r["ratio_cpu_ms"], target) if measured else "not measured"]
+                  row_verdict(r, target) if measured else "not measured"]
         lines.append("| " + " | ".join(cells) + " |")
     lines += ["", "Where an app frame went (medians over the timed frames, wall ms, this run; "
               "*views*: drawing the 3D views, *build*: the ImGui frame on the CPU, *draw*: the "

@@ -158,6 +158,16 @@ def test_a_ratio_is_the_median_of_the_rounds_ratios():
     assert ratio_spread([1.0, 1.2]) == pytest.approx(0.1 / 1.1)
 
 
+def test_a_tutor_row_whose_gesture_missed_frames_gets_no_verdict():
+    # A drag that changed nothing (its target off the window) costs an idle frame: its ratio
+    # would read as met.
+    row = {"scene_changes": 0, "frames": 60, "ratio_cpu_ms": 0.1}
+    assert bench.row_verdict(row, 1.5).startswith("**invalid** (the scene changed in 0 of 60")
+    assert bench.row_verdict({**row, "scene_changes": 60}, 1.5) == "met"
+    assert bench.row_verdict({**row, "scene_changes": 60, "ratio_cpu_ms": 3.0}, 1.5) \
+        == "**missed** (2.00x the target)"
+
+
 def test_the_tutors_are_built_only_from_a_folder_that_has_them(tmp_path, capsys):
     from pv112demo.bench_real import HARNESS, build_tutors
 

@@ -276,6 +276,9 @@ class LabSession:
         self._battery_for: tuple | None = None
         self._battery_due: float | None = None
         self._pictures: dict[str, _Picture] = {}
+        #: Pictures remade at a new size this frame: this frame's ImGui draw list still shows
+        #: them (it was built before the views were drawn), so they go at the next request.
+        self._retired: list[_Picture] = []
         self._previewed: tuple | None = None
         self._renderer = None
         self._difference: _DifferenceProgram | None = None
@@ -423,7 +426,14 @@ class LabSession:
 
     def request(self, pixels: tuple[int, int]) -> None:
         """The views' size in pixels this frame (drawn at the end of the frame)."""
+        self._drop_retired()
         self.size = (max(8, int(pixels[0])), max(8, int(pixels[1])))
+
+    def _drop_retired(self) -> None:
+        for picture in self._retired:
+            self.gui.remove_texture(picture.texture_id)
+            picture.release()
+        self._retired.clear()
 
     def texture_id(self, kind: str) -> int | None:
         """The ImGui id of a view's picture (None before it was first drawn)."""
@@ -434,9 +444,8 @@ class LabSession:
         """A view's picture at the views' size (remade, and registered again, when it moves)."""
         found = self._pictures.get(kind)
         if found is None or found.size != self.size:
-            if found is not None:
-                self.gui.remove_texture(found.texture_id)
-                found.release()
+            if found is not None:  # kept until the frame that still shows it is drawn
+                self._retired.append(found)
             fmt = "f4" if kind == "reference" else "f1"  # the reference unrounded (see preview)
             found = self._pictures[kind] = _Picture(self.ctx, self.size, fmt,
                                                     depth=kind != "difference")
@@ -628,6 +637,7 @@ class LabSession:
 
     def release(self) -> None:
         """Free the programs, targets and pictures."""
+        self._drop_retired()
         for picture in self._pictures.values():
             self.gui.remove_texture(picture.texture_id)
             picture.release()
