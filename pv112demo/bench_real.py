@@ -342,7 +342,7 @@ class WindowDriver:
         import moderngl_window as mglw
 
         from pv112demo import cli
-        from pv112demo.ui.app import create_app
+        from pv112demo.ui.launch import create_app
 
         args = cli.parse(["--demo", demo, "--ui-scale", f"{ui_scale:g}", "--lang", "en"])
         state = cli.state_from_args(args, cli.scene_from_args(args))

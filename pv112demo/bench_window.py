@@ -28,8 +28,9 @@ from imgui_bundle import imgui
 
 from pv112demo.gpu.views import render_screen_view
 from pv112demo.timing import Timing, interleaved, paired_ratio
-from pv112demo.ui.app import SETTLE_FRAMES, FramePhases, TutorApp
+from pv112demo.ui.app import SETTLE_FRAMES, TutorApp
 from pv112demo.ui.backend.canvas import CLEAR_COLOR
+from pv112demo.ui.frame import FramePhases
 
 #: The window sizes and UI scales measured: the laptop and the projector case.
 CASES = (((1280, 720), 1.0), ((1920, 1080), 2.0))

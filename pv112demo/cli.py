@@ -386,7 +386,7 @@ def _export(args: argparse.Namespace, scene: Scene, lesson: Lesson) -> int:
     of the set: every image is rendered and written to a temporary before any is published.
     """
     from pv112demo.gpu.headless import png_bytes
-    from pv112demo.ui.app import window_shots
+    from pv112demo.ui.launch import window_shots
 
     name = display_path(args.export)
     folder = _export_folder(args.export)
@@ -439,7 +439,7 @@ def _screenshot(args: argparse.Namespace, scene: Scene, lesson: Lesson | None = 
         raise UsageError(f"{PROG}: --view compare needs --compare PATH=V1,V2,... "
                          "(e.g. --compare material.shininess=8,64,128)")
     if args.view == "window":
-        from pv112demo.ui.app import screenshot_window
+        from pv112demo.ui.launch import screenshot_window
 
         image = screenshot_window(state_from_args(args, scene, lesson),
                                   size=args.size or WINDOW_SIZE)
@@ -555,7 +555,7 @@ def parse(argv: Sequence[str]) -> argparse.Namespace:
 
 def headless_app(argv: Sequence[str], size: tuple[int, int] = WINDOW_SIZE) -> TutorApp:
     """The app in an offscreen window from command-line flags (tests, the benchmark)."""
-    from pv112demo.ui.app import create_app
+    from pv112demo.ui.launch import create_app
 
     args = parse(argv)
     lesson = lesson_from_args(args)
@@ -624,7 +624,7 @@ def _run(argv: Sequence[str] | None) -> int:
             raise UsageError(f"{PROG}: no display to open a window on (DISPLAY is not set); "
                              "render headless instead: python app.py --screenshot out.png "
                              "[--view screen|world|window]")
-        from pv112demo.ui.app import create_app, run_loop
+        from pv112demo.ui.launch import create_app, run_loop
 
         run_loop(create_app(state_from_args(args, scene, lesson), "glfw",
                             args.size or WINDOW_SIZE, fullscreen=args.fullscreen,

@@ -13,7 +13,7 @@ next).
 The events reach the app as glfw's do: the window's own glfw callbacks (moderngl-window's, then
 the app's handlers), the cursor moved with glfw (so a button press reads it back), the window
 resized with glfw (its resize events come through glfw's event queue). Frames are drawn as
-``ui.app.run_loop`` draws them.
+``ui.launch.run_loop`` draws them.
 
 It fails (exit status 1) on any exception (a traceback on stderr) and on a frame that does not
 come within FRAME_GUARD seconds of the event before it (faulthandler prints every thread's stack
@@ -102,7 +102,7 @@ class Monkey:
 
     def start(self) -> None:
         from pv112demo.cli import lesson_from_args, parse, scene_from_args, state_from_args
-        from pv112demo.ui.app import create_app
+        from pv112demo.ui.launch import create_app
 
         argv = SESSIONS[(self.seed + self.sessions) % len(SESSIONS)]  # each kind in turn
         faulthandler.dump_traceback_later(START_GUARD, exit=True)

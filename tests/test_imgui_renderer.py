@@ -422,7 +422,7 @@ def test_destroy_context_then_release(ctx) -> None:
 # ---------------------------------------------------------------------- input
 @pytest.fixture
 def headless_window():
-    from pv112demo.ui.app import _headless_window_cls
+    from pv112demo.ui.launch import _headless_window_cls
 
     try:
         wnd = _headless_window_cls()(size=(W, H), gl_version=(3, 3))

@@ -42,7 +42,7 @@ def main(dpi: str) -> None:
     import glfw
 
     from pv112demo.cli import parse, scene_from_args, state_from_args
-    from pv112demo.ui.app import create_app
+    from pv112demo.ui.launch import create_app
 
     args = parse([])
     app = create_app(state_from_args(args, scene_from_args(args)), "glfw", (1280, 720),

@@ -14,7 +14,8 @@ mouse motion (it does not stop at the screen's edge), Ctrl Z / Ctrl Shift Z undo
 and every word is in the language of ``AppState.lang`` (:mod:`pv112demo.i18n`).
 
 The command line (:mod:`pv112demo.cli`) parses the flags and loads the scene; it hands the
-window an :class:`~pv112demo.ui.state.AppState` through :func:`create_app`. The window class
+window an :class:`~pv112demo.ui.state.AppState` through
+:func:`pv112demo.ui.launch.create_app`. The window class
 keeps the set-up, the frame and the events; what it draws is in the modules above, its GL
 plumbing in :mod:`pv112demo.ui.backend`.
 """
@@ -22,12 +23,8 @@ plumbing in :mod:`pv112demo.ui.backend`.
 from __future__ import annotations
 
 import logging
-import os
 import time
-import warnings
-import weakref
-from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass
+from collections.abc import Callable
 from pathlib import Path
 
 import moderngl_window as mglw
@@ -37,10 +34,9 @@ from imgui_bundle import imgui
 from pv112demo import i18n
 from pv112demo.commands import command_text
 from pv112demo.gouraud import GouraudCheck
-from pv112demo.gpu.headless import ContextError, create_context, remedy
 from pv112demo.i18n import _
-from pv112demo.scene import TERMS
 from pv112demo.ui import gestures, keys, tooltips
+from pv112demo.ui.actions import KEYPAD_ENTER, key_pressed, window_actions
 from pv112demo.ui.backend.canvas import Canvas, Fill
 from pv112demo.ui.backend.context import ImguiContexts
 from pv112demo.ui.backend.imgui_input import ImguiInput
@@ -48,27 +44,19 @@ from pv112demo.ui.backend.imgui_renderer import ImguiRenderer
 from pv112demo.ui.backend.present import find_presenter
 from pv112demo.ui.explain_panel import ProbeSession
 from pv112demo.ui.files import FileActions
+from pv112demo.ui.frame import FramePhases
 from pv112demo.ui.layout import layout
 from pv112demo.ui.rooms import Rooms
 from pv112demo.ui.state import AppState
 from pv112demo.ui.style import StyleScale
 from pv112demo.ui.view_cache import ViewCache
-from pv112demo.ui.views import per_fragment
 from pv112demo.ui.windows import draw_windows
 
 TITLES = {"material": "Light & Material", "position": "Light Positioning"}
 #: Frames drawn after an event, so ImGui's hover and active states settle before idling.
 SETTLE_FRAMES = 3
 FONT_SIZE = 16.0
-#: What a key does in a text being typed, not in the window (the lab's editor: its own undo).
-TEXT_KEYS = ("undo", "redo", "escape")
 WINDOW_SIZE = (1280, 720)
-
-
-#: glfw's codes of the keys only held with another (Shift, Ctrl, Alt, Super: left and right):
-#: they do not answer the quit question. And the keypad's Enter (moderngl-window names none).
-_MODIFIER_KEYS = range(340, 348)
-_KEYPAD_ENTER = 335
 
 
 def _glfw_keys():
@@ -156,44 +144,7 @@ class TutorApp(mglw.WindowConfig):
         self.gouraud = GouraudCheck()
         self.files = FileActions(state, lambda what: self.views.targets[what].read(),
                                  self.shoot_window)
-        self.actions: dict[str, Callable[[], None]] = {
-            "reset": state.reset,
-            "swap": state.swap,
-            "page_material": lambda: state.set_page("material"),
-            "page_spot": lambda: state.set_page("spot"),
-            "page_lmodel": lambda: state.set_page("lmodel"),
-            "toggle_panel": state.toggle_panel,
-            "flat_smooth": state.toggle_flat_smooth,
-            "cycle_normals": state.cycle_show_normals,
-            "cycle_weighting": state.cycle_weighting,
-            "copy_code": self.copy_code,
-            "quit": self.wnd.close,
-            "probe": state.toggle_probe_mode,
-            "escape": self.escape,
-            "present_start": lambda: self.present(True),
-            "present_here": lambda: self.present(False),
-            "blackout": state.blackout,
-            "jump_digit": state.jump_digit,
-            "jump_go": state.jump,
-            "notes": state.toggle_notes,
-            "step_next": lambda: state.step_by(1),
-            "step_previous": lambda: state.step_by(-1),
-            "step_first": lambda: state.show_step(0),
-            "step_last": lambda: state.show_step(-1),
-            "undo": state.undo,
-            "redo": state.redo,
-            "zoom_in": lambda: state.zoom_ui(1),
-            "zoom_out": lambda: state.zoom_ui(-1),
-            "zoom_reset": lambda: state.set_ui_scale(1.0),
-            "fullscreen": self.toggle_fullscreen,
-            "key_help": state.toggle_key_help,
-            "frame_world": self.frame_world,
-            "per_fragment": lambda: per_fragment(state),
-            "code_form": lambda: state.lab.toggle_code(state),
-            "lab": lambda: self.rooms.toggle_lab(state),
-            "save": lambda: self.rooms.save(self),
-            **{f"term_{t}": (lambda t=t: state.toggle_term(t)) for t in TERMS},
-        }
+        self.actions: dict[str, Callable[..., None]] = window_actions(self)
         self.canvas = Canvas(self.ctx, self.gui, target=self.wnd.fbo if direct else None)
         self.fills: list[Fill] = []
         self.sync_phases = False
@@ -225,59 +176,11 @@ class TutorApp(mglw.WindowConfig):
         else:
             self.actions[action]()
 
-    def escape(self) -> None:
-        """Esc: close what is open; never quit in a lesson; else ask once, then quit.
-
-        In order: the quit question (a second Esc quits), the key help, the notes, a typed
-        step number, the black screen, probe mode, the shader lab (outside a lesson); then,
-        without a lesson, presentation mode; then, without a lesson, the question. A clicker's
-        start/stop button sends Esc: in a lesson it never ends the window (Ctrl Q does).
-        """
-        st, p = self.state, self.state.presentation
-        if p.confirm_quit:
-            self.wnd.close()
-        elif st.show_key_help:
-            st.show_key_help = False
-        elif p.notes:
-            p.notes = False
-        elif p.jump:
-            p.jump = ""
-        elif p.black:
-            p.black = False
-        elif st.probe.on:
-            st.leave_probe_mode()
-        elif st.lab.is_open and st.lesson is None:
-            self.rooms.toggle_lab(st)
-        elif st.lesson is not None:
-            st.message = _("{esc} does not end a lesson: {quit} quits").format(
-                esc=keys.label("escape", st.demo), quit=keys.label("quit", st.demo))
-        elif p.on:
-            self.stop_presenting()
-        else:
-            p.confirm_quit = True
-
     def answer_quit(self, yes: bool) -> None:
         """The quit question's answer (Enter, Esc or a click: yes; any other key: no)."""
         self.state.presentation.confirm_quit = False
         if yes:
             self.wnd.close()
-
-    def present(self, from_start: bool) -> None:
-        """F5 / Shift F5: presentation mode, fullscreen (if it is not yet)."""
-        p = self.state.presentation
-        self.state.present(from_start)
-        if not self.fullscreen:
-            self.toggle_fullscreen()
-            p.fullscreen_by_us = self.fullscreen
-        self.wake()
-
-    def stop_presenting(self) -> None:
-        """Esc while presenting without a lesson: the window as it was before F5."""
-        p = self.state.presentation
-        if p.fullscreen_by_us and self.fullscreen:
-            self.toggle_fullscreen()
-        p.fullscreen_by_us = False
-        self.state.stop_presenting()
 
     def toggle_fullscreen(self) -> None:
         """F11: fullscreen on the primary monitor, or back to the window."""
@@ -566,46 +469,13 @@ class TutorApp(mglw.WindowConfig):
     def on_key_event(self, key, action, modifiers) -> None:  # noqa: D102
         # The key whose character is on it (a Czech Z is where US has Y), for ImGui too.
         key = keys.translate(key, self.keys, self.key_name)
-        if key == _KEYPAD_ENTER:
+        if key == KEYPAD_ENTER:
             key = self.keys.ENTER  # what the keypad's Enter does, its row's does
         wanted = self.input.on_key_event(key, action, modifiers)
         self.wake()
         if action != self.keys.ACTION_PRESS:
             return
-        if key == self.keys.ESCAPE and self._menu_open():
-            # Esc closes the menu, and only that (it used to quit the app as well). ImGui
-            # closes it on Esc only with keyboard navigation, which the tutor leaves off.
-            imgui.internal.close_popups_except_modals()
-            return
-        ctrl, shift = bool(modifiers.ctrl), bool(modifiers.shift)
-        if keys.command_is_ctrl() and getattr(modifiers, "super", False):
-            ctrl = True  # Cmd on macOS
-        shortcut = keys.find(key, self.keys, self.state.demo, ctrl, shift,
-                             self.state.lesson is not None)
-        if self.state.presentation.confirm_quit:
-            # The question takes the next key: Esc or Enter quits, any other stays.
-            if key in (self.keys.ESCAPE, self.keys.ENTER, _KEYPAD_ENTER) or (
-                    shortcut is not None and shortcut.action == "quit"):
-                self.answer_quit(True)
-            elif key not in _MODIFIER_KEYS:
-                self.answer_quit(False)
-            return
-        if shortcut is None:
-            return
-        # Typing in a field keeps its keys, except Ctrl ones (undo, zoom) and Esc, F1, F11;
-        # in a text editor (the lab's) also its undo and redo, and Esc.
-        if (wanted or self.files.dialog.is_open) and not (
-                ctrl or shortcut.action in ("fullscreen", "key_help")):
-            return
-        if imgui.get_io().want_text_input and shortcut.action in TEXT_KEYS:
-            return
-        self.run(shortcut.action)
-
-    def _menu_open(self) -> bool:
-        """Whether a right-click menu or a picker is open (not the file dialog: a modal)."""
-        self.contexts.use()
-        return (imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id)
-                and imgui.internal.get_top_most_popup_modal() is None)
+        key_pressed(self, key, modifiers, wanted)
 
     def close(self) -> None:
         """Free GL objects and the ImGui context."""
@@ -625,179 +495,4 @@ class TutorApp(mglw.WindowConfig):
         self.contexts.destroy()
 
 
-@dataclass(frozen=True)
-class FramePhases:
-    """Where one frame's time went, in seconds (the benchmark's frame breakdown).
-
-    Attributes:
-        views: Re-rendering the views that changed (none in a UI-only frame).
-        build: ImGui's frame on the CPU: input, the windows' widgets, the vertex build.
-        draw: The canvas repainting what changed.
-        present: Copying the canvas to the window (and, synchronized, the GPU finishing).
-    """
-
-    views: float
-    build: float
-    draw: float
-    present: float
-
-    @property
-    def total(self) -> float:
-        """The whole frame."""
-        return self.views + self.build + self.draw + self.present
-
-
-# --- running ------------------------------------------------------------------------------------
-
-
-def _headless_window_cls() -> type:
-    from moderngl_window.context.headless import Window
-
-    class HeadlessWindow(Window):
-        """moderngl-window's offscreen window on :func:`create_context`'s context.
-
-        Its own would ask glcontext for a named backend ("egl" exists only in glcontext's
-        Linux wheels); ours is EGL, forward-compatible, on Linux and WGL / CGL elsewhere.
-        """
-
-        def init_mgl_context(self) -> None:
-            self._ctx = create_context(self.gl_version_code)
-            self._create_fbo()
-            self.use()
-
-    return HeadlessWindow
-
-
-def create_app(state: AppState, window: str = "glfw", size: tuple[int, int] = WINDOW_SIZE,
-               fullscreen: bool = False, system_scale: bool = False) -> TutorApp:
-    """Open a window ("glfw", or "headless": offscreen) showing ``state``.
-
-    This is moderngl-window's ``create_window_config_instance`` without its command line:
-    our own flags are parsed once, by :mod:`pv112demo.cli`.
-
-    Raises:
-        ContextError: the window or its OpenGL context cannot be made, in one line.
-    """
-    mglw.setup_basic_logging(TutorApp.log_level)
-    window_cls = (_headless_window_cls() if window == "headless"
-                  else mglw.get_local_window_cls(window))
-    # glfw says why it failed in warnings (lines of their own on stderr): kept until it is
-    # known whether the window opened, then put into the one line or passed on.
-    with warnings.catch_warnings(record=True) as said:
-        warnings.simplefilter("always")
-        try:
-            wnd = window_cls(
-                title=TutorApp.title, size=size, fullscreen=fullscreen,
-                resizable=TutorApp.resizable, visible=True, gl_version=TutorApp.gl_version,
-                aspect_ratio=TutorApp.aspect_ratio, vsync=TutorApp.vsync,
-                samples=TutorApp.samples, cursor=True,
-                context_creation_func=TutorApp.init_mgl_context,
-            )
-        except ContextError:  # the headless context's own line, with the remedy
-            raise
-        except Exception as e:  # glfw, EGL and glcontext raise whatever they raise
-            reasons = [str(w.message) for w in said] + [str(e) or type(e).__name__]
-            reason = " ".join(" ".join(reasons).split())
-            hint = f" {remedy()}" if window == "headless" else ""
-            raise ContextError(f"cannot open a {window} window with OpenGL "
-                               f"{'.'.join(map(str, TutorApp.gl_version))}: {reason}{hint}"
-                               ) from None
-    for w in said:  # the window opened: its warnings are not ours to swallow
-        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-    monitor = None
-    if window == "glfw":
-        from pv112demo.ui import hidpi
-
-        hidpi.sync_sizes(wnd)
-        monitor = hidpi.primary_monitor()
-        if monitor is not None and not fullscreen:
-            hidpi.fit_window(wnd, monitor)  # 1280x720 at 150 % is taller than a 1080p screen
-    mglw.activate_context(window=wnd)
-    app = TutorApp(state, ctx=wnd.ctx, wnd=wnd, timer=mglw.timers.clock.Timer())
-    wnd._config = weakref.ref(app)  # noqa: SLF001 - as moderngl-window does
-    if window == "glfw":
-        hidpi.install(wnd, app.on_framebuffer_size, app.on_content_scale)
-        app.system_scale = system_scale
-        if system_scale and monitor is not None:
-            scale = hidpi.system_ui_scale(monitor.content_scale, wnd.size, wnd.buffer_size)
-            if scale != state.ui_scale:
-                state.set_ui_scale(scale)
-    wnd.swap_buffers()
-    wnd.set_default_viewport()
-    return app
-
-
-def window_shots(state: AppState, size: tuple[int, int] = WINDOW_SIZE,
-                 steps: Sequence[int] | None = None) -> Iterator[np.ndarray]:
-    """The whole window rendered offscreen, (H, W, 4) uint8: once, or once per lesson step.
-
-    Args:
-        state: What the window shows.
-        size: The window's size.
-        steps: The lesson's steps to show one after another in the one window (None: the
-            window as it is).
-    """
-    app = create_app(state, "headless", size)
-    try:
-        for k in (steps if steps is not None else [None]):
-            if k is not None:
-                app.state.show_step(k)
-            for _frame in range(SETTLE_FRAMES):
-                app.idle()  # what waits between frames (the lab's battery) is in the picture
-                app.render_frame()
-            yield app.read_window()
-    finally:
-        app.close()
-        app.wnd.destroy()
-
-
-def screenshot_window(state: AppState, size: tuple[int, int] = WINDOW_SIZE) -> np.ndarray:
-    """The whole window rendered offscreen, (H, W, 4) uint8."""
-    (image,) = window_shots(state, size)
-    return image
-
-
-def run_loop(app: TutorApp) -> None:
-    """The main loop: draw when something changed, otherwise wait for events."""
-    wnd = app.wnd
-    wait = None
-    if wnd.name == "glfw":
-        import glfw
-
-        wait = glfw.wait_events_timeout
-        glfw.set_window_refresh_callback(wnd._window, lambda _w: app.on_refresh())  # noqa: SLF001
-    timer = mglw.timers.clock.Timer()
-    timer.start()
-    # For the real-window test: how many frames have been drawn so far, rewritten after each
-    # one, so that it can tell that an idle window draws none.
-    log = os.environ.get("PV112DEMO_FRAME_LOG")
-    # For the benchmark's start-up time: when the first frame was on screen, then quit.
-    first = os.environ.get("PV112DEMO_FIRST_FRAME")
-    while not wnd.is_closing:
-        if not app.wants_frame():
-            app.idle()
-        if app.wants_frame() or wait is None:
-            t, dt = timer.next_frame()
-            wnd.use()
-            wnd.render(t, dt)
-            if not wnd.is_closing:
-                app.swap()  # also polls events
-            if log:
-                Path(log).write_text(f"{app.frames}\n")
-            if first:
-                Path(first).write_text(f"{time.time():.6f} {time.process_time():.6f}\n")
-                wnd.close()
-        else:
-            wait(app.wait_seconds())
-    if log:
-        Path(log).write_text(f"{app.frames}\n")
-    scene_log = os.environ.get("PV112DEMO_SCENE_LOG")
-    if scene_log:  # for the real-window tests: the scene as the session left it
-        from pv112demo.scene import save_scene
-
-        save_scene(app.state.scene, scene_log, overwrite=True)
-    app.close()
-    wnd.destroy()
-
-
-__all__ = ["TutorApp", "create_app", "run_loop", "screenshot_window", "window_shots"]
+__all__ = ["FramePhases", "TutorApp"]

@@ -43,3 +43,25 @@ class Frame:
     def describe(self, text: str | None) -> str:
         """The description line: the held cell's meaning, the hovered view's, or the hint."""
         return text or self.hint or _(DEFAULT_DESCRIPTION)
+
+
+@dataclass(frozen=True)
+class FramePhases:
+    """Where one frame's time went, in seconds (the benchmark's frame breakdown).
+
+    Attributes:
+        views: Re-rendering the views that changed (none in a UI-only frame).
+        build: ImGui's frame on the CPU: input, the windows' widgets, the vertex build.
+        draw: The canvas repainting what changed.
+        present: Copying the canvas to the window (and, synchronized, the GPU finishing).
+    """
+
+    views: float
+    build: float
+    draw: float
+    present: float
+
+    @property
+    def total(self) -> float:
+        """The whole frame."""
+        return self.views + self.build + self.draw + self.present
