@@ -69,19 +69,26 @@ def check_layout(app, size: tuple[int, int]) -> None:
     from imgui_bundle import imgui
 
     from pv112demo import i18n
+    from pv112demo.ui.presenter import push_size
 
     st = app.state
     image = app.read_window()
     w, h = size
     views = st.frame.rects["view.screen"].area + st.frame.rects["view.world"].area
-    assert views >= 0.5 * w * h, f"views take {views / (w * h):.1%} of the window"
+    # At a larger UI scale the views give the code the room of its size at UI scale 1 (a
+    # larger UI never makes it smaller: test_presentation), even below half the window: at
+    # 1280x720, UI scale 2, 48%.
+    share = 0.5 if st.ui_scale <= 1.0 else 0.45
+    assert views >= share * w * h, f"views take {views / (w * h):.1%} of the window"
     panel = st.frame.rects["window.panel"]
     widths: dict[str, float] = {}
     real = app.draw_ui
 
     def draw_ui():
         real()
+        push_size(st.frame.sizes.controls)  # at the panel's text size, as its buttons
         widths.update({k: imgui.calc_text_size(i18n._(t)).x for k, t, _w in PANEL_PAGES})
+        imgui.pop_font()
 
     app.draw_ui = draw_ui
     app.render_frame()

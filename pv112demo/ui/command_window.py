@@ -253,15 +253,17 @@ def fitted_size(state: AppState, font: imgui.ImFont | None, width: float,
                 max(1.0, height - style.window_padding.y - 4.0)).large
 
 
-def window_height(state: AppState, font: imgui.ImFont | None, width: float) -> float:
+def window_height(state: AppState, font: imgui.ImFont | None, width: float,
+                  size: float | None = None) -> float:
     """The command window's least height for its text at the code's least size.
 
-    The least size is ``state.frame.sizes.code``; the layout gives the window this height.
+    The least size is ``size``, else ``state.frame.sizes.code``; the layout gives the window
+    this height.
     """
     text = state.command_window_text()
     style = imgui.get_style()
     inner = max(1.0, width - 2 * style.window_padding.x)
-    size = state.frame.sizes.code
+    size = state.frame.sizes.code if size is None else size
     key = ("least", inner, size, state.ui_scale, id(font))
     if key not in text.memo:
         text.memo[key] = least_height(text.lines, _widths(state, text, font, size), inner,

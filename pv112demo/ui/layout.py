@@ -22,6 +22,10 @@ caption's height) grows.
 ``panel_text`` is the panel's text size against the interface's (its width grows with it);
 ``commands_width`` the width the command window's text needs at its least size: the panel
 gives it that, down to :data:`PANEL_FLOOR` of the window's width.
+``commands_floor`` is the height the code needs at the size it has at UI scale 1 (a larger
+UI never makes it smaller): the views give that even below their share of the area, down to
+:data:`VIEW_FLOOR` of the height (at 1280x720, UI scale 2, in a lesson, the code's digits
+were 4 pixels tall: the caption, the panel and the views' half left it 115 pixels).
 """
 
 from __future__ import annotations
@@ -33,7 +37,7 @@ PANEL_WIDTH = 340.0
 #: The panel's largest share of the window's width (at a large UI scale).
 PANEL_SHARE = 0.27
 #: ... and the least share it keeps when the command window needs the width.
-PANEL_FLOOR = 0.18
+PANEL_FLOOR = 0.15
 #: The screen view's share of the views' row (what the room looks at; wide enough that the
 #: tutor's scenes are whole in it at every size).
 SCREEN_SHARE = 0.55
@@ -46,6 +50,9 @@ VIEW_SHARE = 0.505
 VIEW_HEIGHT_SHARE = 0.66
 #: The views' least share of the height left by a caption bar, whatever the code needs.
 VIEW_FLOOR = 0.4
+#: The lesson bar's largest share of the window's height when a larger UI scale enlarges
+#: its text (its text shrinks back toward its size at UI scale 1 to keep it so).
+BAR_SHARE = 0.2
 #: In probe mode, the view below the screen view keeps at least this share of the height.
 BELOW_SHARE = 0.36
 
@@ -97,16 +104,20 @@ def _frame(width: float, height: float, scale: float, panel: bool,
 
 
 def _views_height(count: int, view_w: float, width: float, height: float, usable_h: float,
-                  g: float, square: float, commands_min: float = 0.0) -> float:
+                  g: float, square: float, commands_min: float = 0.0,
+                  commands_floor: float = 0.0) -> float:
     """Views ``view_w`` wide: ``square`` times as tall, or taller to reach VIEW_SHARE.
 
     Never so tall that the command window gets less than ``commands_min``, unless the views
-    would get less than VIEW_FLOOR of the height.
+    would lose their share of the area, nor less than ``commands_floor``, unless they would
+    get less than VIEW_FLOOR of the height.
     """
     needed = VIEW_SHARE * width * height / max(count * view_w, 1.0)
     top = max(1.0, usable_h - 3 * g - 1.0)
     if commands_min > 0.0:  # the code's room, unless the views would lose their share
         top = min(top, max(needed, VIEW_FLOOR * usable_h, usable_h - 3 * g - commands_min))
+    if commands_floor > 0.0:  # the code as large as at UI scale 1: the views give
+        top = min(top, max(VIEW_FLOOR * usable_h, usable_h - 3 * g - commands_floor))
     ideal = min(view_w * square, usable_h * VIEW_HEIGHT_SHARE)
     return max(1.0, min(max(ideal, needed), top))
 
@@ -114,13 +125,14 @@ def _views_height(count: int, view_w: float, width: float, height: float, usable
 def layout(demo: str, width: float, height: float, scale: float = 1.0,
            panel: bool = True, explain: bool = False, bottom: float = 0.0,
            commands_min: float = 0.0, panel_text: float = 1.0,
-           commands_width: float = 0.0) -> dict[str, Rect]:
+           commands_width: float = 0.0, commands_floor: float = 0.0) -> dict[str, Rect]:
     """The rectangles of "screen", "world", "commands" (or "explain") and (if shown) "panel"."""
     rects, g, left_w, usable_h = _frame(width, height, scale, panel, bottom, panel_text,
                                         0.0 if explain else commands_width)
     row = max(2.0, left_w - 3 * g)
     view_h = _views_height(2, row / 2, width, height, usable_h, g, 1.0,
-                           0.0 if explain else commands_min)
+                           0.0 if explain else commands_min,
+                           0.0 if explain else commands_floor)
     # the screen view not much narrower than it is tall: a portrait view would cut the model
     # at its sides (gluPerspective's fovy is vertical)
     screen_w = max(row * SCREEN_SHARE, min(SCREEN_MIN_ASPECT * view_h, row * 0.65))
@@ -148,12 +160,14 @@ def layout(demo: str, width: float, height: float, scale: float = 1.0,
 
 def compare_layout(count: int, width: float, height: float, scale: float = 1.0,
                    panel: bool = True, bottom: float = 0.0, commands_min: float = 0.0,
-                   panel_text: float = 1.0, commands_width: float = 0.0) -> dict[str, Rect]:
+                   panel_text: float = 1.0, commands_width: float = 0.0,
+                   commands_floor: float = 0.0) -> dict[str, Rect]:
     """The rectangles of "view0".."view{count-1}", "commands" and (if shown) "panel"."""
     rects, g, left_w, usable_h = _frame(width, height, scale, panel, bottom, panel_text,
                                         commands_width)
     view_w = max(1.0, (left_w - (count + 1) * g) / count)
-    view_h = _views_height(count, view_w, width, height, usable_h, g, 1.1, commands_min)
+    view_h = _views_height(count, view_w, width, height, usable_h, g, 1.1, commands_min,
+                           commands_floor)
     for k in range(count):
         rects[f"view{k}"] = Rect(g + k * (view_w + g), g, view_w, view_h)
     rects["commands"] = Rect(g, 2 * g + view_h, left_w - 2 * g,
@@ -167,7 +181,8 @@ ROW_MAX = 4
 
 def grid_layout(count: int, width: float, height: float, scale: float = 1.0,
                 panel: bool = True, bottom: float = 0.0, commands_min: float = 0.0,
-                panel_text: float = 1.0, commands_width: float = 0.0) -> dict[str, Rect]:
+                panel_text: float = 1.0, commands_width: float = 0.0,
+                commands_floor: float = 0.0) -> dict[str, Rect]:
     """The rectangles of "view0".."view{count-1}" in a grid and (if shown) "panel".
 
     The grid's columns are chosen so that the cells are as large as they can be; there is

@@ -36,6 +36,7 @@ from pv112demo.ui.explain_panel import draw_explain
 from pv112demo.ui.host import Host
 from pv112demo.ui.key_help import draw_key_help
 from pv112demo.ui.layout import (
+    BAR_SHARE,
     GAP,
     ROW_MAX,
     VIEW_SHARE,
@@ -46,7 +47,7 @@ from pv112demo.ui.layout import (
 )
 from pv112demo.ui.lesson_bar import bar_height, draw_bar
 from pv112demo.ui.panels import PANEL_PAGES, draw_panel
-from pv112demo.ui.presentation import UI_SIZE
+from pv112demo.ui.presentation import UI_SIZE, Sizes
 from pv112demo.ui.presenter import draw_presentation, push_size
 from pv112demo.ui.state import AppState
 from pv112demo.ui.views import VIEW_TITLES, compare_view, tutor_view
@@ -60,27 +61,29 @@ def _panel_text(state: AppState) -> float:
 
 
 def tutor_rects(state: AppState, width: float, height: float, commands_min: float = 0.0,
-                commands_width: float = 0.0) -> dict[str, Rect]:
+                commands_width: float = 0.0, commands_floor: float = 0.0) -> dict[str, Rect]:
     """The tutors' layout: the two views, the command window (or Explain), the panel."""
     return layout(state.demo, width, height, state.ui_scale, state.show_panel,
                   explain=state.probe.on, commands_min=commands_min,
-                  panel_text=_panel_text(state), commands_width=commands_width)
+                  panel_text=_panel_text(state), commands_width=commands_width,
+                  commands_floor=commands_floor)
 
 
 def compare_rects(state: AppState, width: float, height: float, commands_min: float = 0.0,
-                  commands_width: float = 0.0) -> dict[str, Rect]:
+                  commands_width: float = 0.0, commands_floor: float = 0.0) -> dict[str, Rect]:
     """One screen view per variant ("view0", ...) in a row or a grid; else the tutors'."""
     count = len(state.variants())
     if not count:  # nothing to compare (a value the scene cannot take): the tutor's views
-        return tutor_rects(state, width, height, commands_min, commands_width)
+        return tutor_rects(state, width, height, commands_min, commands_width, commands_floor)
     arrange = grid_layout if count > ROW_MAX else compare_layout
     return arrange(count, width, height, state.ui_scale, state.show_panel,
                    commands_min=commands_min, panel_text=_panel_text(state),
-                   commands_width=commands_width)
+                   commands_width=commands_width, commands_floor=commands_floor)
 
 
 #: The rectangles of each ``state.layout`` (``commands_min`` and ``commands_width``: the
-#: room the command window's text needs at the code's least size).
+#: room the command window's text needs at the code's least size; ``commands_floor``: the
+#: height it needs at its size at UI scale 1, given even below the views' share).
 LAYOUTS: dict[str, Callable[..., dict[str, Rect]]] = {
     "tutor": tutor_rects,
     "compare": compare_rects,
@@ -227,11 +230,12 @@ def _window(host: Host, pane: Pane, name: str, rect: Rect, fills: list[Fill]) ->
     imgui.pop_style_var(2 if pane.view else int(pane.padding_y != 1.0))
 
 
-def arrange(host: Host, width: float, height: float) -> dict[str, Rect]:
+def arrange(host: Host, width: float, height: float, floor: float = 0.0) -> dict[str, Rect]:
     """The layout's rectangles, the command window given the room its code needs.
 
     The room for the text at the code's least size (``state.frame.sizes.code``) is taken
-    from the views and the panel.
+    from the views and the panel, down to the views' share of the area; the room for it at
+    ``floor`` (its size at UI scale 1, :func:`code_floor`) even below that share.
     """
     st = host.state
     make = LAYOUTS[st.layout]
@@ -241,7 +245,8 @@ def arrange(host: Host, width: float, height: float) -> dict[str, Rect]:
     size = st.frame.sizes.code
     room = window_width(st, host.code_font, size)
     if "panel" in rects:  # the panel keeps the width of its widest page name
-        room = min(room, width - panel_least() - 3 * GAP * min(st.ui_scale, 2.0))
+        g = GAP * min(st.ui_scale, 2.0)
+        room = min(room, width - panel_least(_panel_text(st)) - 3 * g)
     if room > rects["commands"].w + 0.5:
         rects = make(st, width, height, commands_width=room)
     # its height at the width it got (the panel keeps PANEL_FLOOR: maybe less than room)
@@ -254,20 +259,74 @@ def arrange(host: Host, width: float, height: float) -> dict[str, Rect]:
         g = GAP * min(st.ui_scale, 2.0)
         low = max(1.0, height - need - 3 * g)
         row = VIEW_SHARE * width * height / low + 2 * g
-        row = min(row, width - panel_least() - 3 * g) if "panel" in rects else row
+        row = min(row, width - panel_least(_panel_text(st)) - 3 * g) if "panel" in rects else row
         if row > room:
-            rects = make(st, width, height, commands_min=need, commands_width=row)
+            room = row
+            rects = make(st, width, height, commands_min=need, commands_width=room)
+    # Never smaller than at UI scale 1: the panel's text gives the width that size needs,
+    # then the views the height (a few rounds: the fit's widths are whole pixels, a column
+    # split may read a little smaller).
+    if floor <= 0.0 or _drawn_fit(host, rects["commands"]) >= floor - 0.01:
+        return rects
+    if "panel" in rects:
+        room = _narrow_panel(host, width, floor, room)
+        rects = make(st, width, height, commands_min=need, commands_width=room)
+    spare = 0.0
+    for _round in range(4):
+        r = rects["commands"]
+        if _drawn_fit(host, r) >= floor - 0.01:
+            break
+        spare += 0.03 * floor
+        least = window_height(st, host.code_font, r.w, floor + spare)
+        rects = make(st, width, height, commands_min=need, commands_width=room,
+                     commands_floor=least)
     return rects
 
 
-def panel_least() -> float:
+def _drawn_fit(host: Host, r: Rect) -> float:
+    """The code's size in the command window at ``r`` as drawn (ImGui rounds its size)."""
+    return fitted_size(host.state, host.code_font, int(r.w) - 1.0, int(r.h) - 1.0)
+
+
+def _narrow_panel(host: Host, width: float, floor: float, room: float) -> float:
+    """The code too narrow for its size at UI scale 1: the panel's text gives the width.
+
+    The panel's text goes back toward its size at UI scale 1 (never below it) until the
+    panel, at the width of its widest page name, leaves the code the width that size needs
+    (at 1280x720, UI scale 2, in a lesson: the code's digits 4 pixels tall, 9 at UI scale 1).
+
+    Returns:
+        The command window's width (``state.frame.sizes.controls`` is set to the panel's
+        text size that leaves it).
+    """
+    st = host.state
+    g = GAP * min(st.ui_scale, 2.0)
+    base = _panel_text(st)
+    lowest = st.presentation.panel_scale / max(st.ui_scale, 1e-6)  # its size at UI scale 1
+    widest, pad = panel_least(1.0) - panel_least(0.0), panel_least(0.0)
+    across = max(room, window_width(st, host.code_font, floor))
+    for _round in range(4):  # the width estimate is a little short: whole-pixel advances
+        text = min(base, max(lowest, (width - across - 3 * g - pad) / max(widest, 1e-6)))
+        room = max(room, min(across, width - panel_least(text) - 3 * g))
+        # in the height that size needs at this width: a width too narrow shows
+        tall = window_height(st, host.code_font, room, 1.03 * floor)
+        fit = _drawn_fit(host, Rect(0.0, 0.0, room, tall))
+        if fit >= 1.01 * floor or text <= lowest:  # a hundredth spare: as drawn, a little less
+            break
+        across *= 1.0 + max(0.005, 1.01 * floor / max(fit, 1e-6) - 1.0)
+    st.frame.sizes = dataclasses.replace(st.frame.sizes, controls=text * UI_SIZE * st.ui_scale)
+    return room
+
+
+def panel_least(text: float = 1.0) -> float:
     """The panel's least width: its widest page name's button, the padding, the scrollbar.
 
     Narrower, the code's room took it and the page names were cut at the panel's edge.
+    ``text``: the panel's text against the interface's.
     """
     style = imgui.get_style()
     widest = max(imgui.calc_text_size(_(title)).x for _key, title, _what in PANEL_PAGES)
-    return widest + 2 * (style.frame_padding.x + style.window_padding.x) \
+    return widest * text + 2 * (style.frame_padding.x + style.window_padding.x) \
         + style.scrollbar_size + 2.0
 
 
@@ -275,21 +334,32 @@ def code_floor(host: Host, width: float, height: float) -> float:
     """The code's size at UI scale 1 in this window: a larger UI never makes it smaller.
 
     The command window's text fills its room, and a larger UI gives the panel and the
-    caption more of the window: without this floor Ctrl + made the code smaller.
+    caption more of the window: without this floor Ctrl + made the code smaller. The
+    caption's and the panel's own scales are left out (an enlarged caption does not shrink
+    the code); the code's own scale is in.
     """
     st = host.state
-    if st.ui_scale <= 1.0:
+    # the code's own scale counts; the caption's and the panel's do not take from it
+    plain = dataclasses.replace(st.presentation, caption_scale=1.0, panel_scale=1.0)
+    if st.ui_scale <= 1.0 and plain == st.presentation:
         return 0.0
     text = st.command_window_text()
     key = ("floor", width, height, st.layout, st.probe.on, st.show_panel, st.step,
-           st.presentation.sizes(1.0, height))
+           plain.sizes(1.0, height))
     if key in text.memo:
         return text.memo[key]
     scale, sizes, style = st.ui_scale, st.frame.sizes, imgui.get_style()
-    pad = imgui.ImVec2(style.window_padding.x, style.window_padding.y)
+    # the sizes the layout reads, as at UI scale 1 (the panel's least width among them: its
+    # page names at the interface's font, UI_SIZE)
+    kept = {name: imgui.ImVec2(getattr(style, name).x, getattr(style, name).y)
+            for name in ("window_padding", "frame_padding", "item_spacing")}
+    bar = style.scrollbar_size
+    push_size(UI_SIZE)
     try:
-        st.ui_scale, st.frame.sizes = 1.0, st.presentation.sizes(1.0, height)
-        style.window_padding = imgui.ImVec2(pad.x / scale, pad.y / scale)
+        st.ui_scale, st.frame.sizes = 1.0, plain.sizes(1.0, height)
+        for name, v in kept.items():
+            setattr(style, name, imgui.ImVec2(v.x / scale, v.y / scale))
+        style.scrollbar_size = bar / scale
         rects = arrange(host, width, max(1.0, height - bar_height(st, width)))
         floor = 0.0
         if "commands" in rects:
@@ -297,9 +367,41 @@ def code_floor(host: Host, width: float, height: float) -> float:
             floor = fitted_size(st, host.code_font, r.w, r.h)
     finally:
         st.ui_scale, st.frame.sizes = scale, sizes
-        style.window_padding = pad
+        for name, v in kept.items():
+            setattr(style, name, v)
+        style.scrollbar_size = bar
+        imgui.pop_font()
     text.memo[key] = floor
     return floor
+
+
+def fit_caption(st: AppState, width: float, height: float) -> None:
+    """A larger UI enlarges the lesson bar's text only while the bar keeps BAR_SHARE.
+
+    Past that, the caption and the step line go back toward their sizes at UI scale 1 (never
+    below them, the caption's own scale kept): at 1280x720, UI scale 2, the bar took 217 of
+    the 720 rows and the code got 115.
+    """
+    if st.lesson is None or st.ui_scale <= 1.0:
+        return
+    sizes = st.frame.sizes
+    least = st.presentation.sizes(1.0, height)
+    if bar_height(st, width) <= BAR_SHARE * height:
+        return
+    lo, hi = 0.0, 1.0  # the share of the way from the least sizes to the UI scale's
+
+    def at(t: float) -> Sizes:
+        return dataclasses.replace(
+            sizes, caption=min(sizes.caption, least.caption + t * (sizes.caption - least.caption)),
+            step=min(sizes.step, least.step + t * (sizes.step - least.step)))
+
+    for _round in range(7):
+        st.frame.sizes = at((lo + hi) / 2)
+        if bar_height(st, width) <= BAR_SHARE * height:
+            lo = (lo + hi) / 2
+        else:
+            hi = (lo + hi) / 2
+    st.frame.sizes = at(lo)
 
 
 def draw_windows(host: Host, width: float, height: float) -> list[Fill]:
@@ -313,11 +415,12 @@ def draw_windows(host: Host, width: float, height: float) -> list[Fill]:
     floor = code_floor(host, width, height)
     if floor > sizes.code:
         st.frame.sizes = dataclasses.replace(sizes, code=floor)
+    fit_caption(st, width, height)
     bar = bar_height(st, width)
     if bar:
         draw_bar(st, Rect(0.0, height - bar, width, bar))
         height = max(1.0, height - bar)
-    rects = arrange(host, width, height)
+    rects = arrange(host, width, height, floor)
     fills: list[Fill] = []
     shown: list[str] = []
     for pane in WINDOWS:
