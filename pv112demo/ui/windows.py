@@ -263,24 +263,11 @@ def arrange(host: Host, width: float, height: float, floor: float = 0.0) -> dict
         if row > room:
             room = row
             rects = make(st, width, height, commands_min=need, commands_width=room)
-    # Never smaller than at UI scale 1: the panel's text gives the width that size needs,
-    # then the views the height (a few rounds: the fit's widths are whole pixels, a column
-    # split may read a little smaller).
+    # Never smaller than at UI scale 1: the views give the height that size needs, the
+    # panel's text the width.
     if floor <= 0.0 or _drawn_fit(host, rects["commands"]) >= floor - 0.01:
         return rects
-    if "panel" in rects:
-        room = _narrow_panel(host, width, floor, room)
-        rects = make(st, width, height, commands_min=need, commands_width=room)
-    spare = 0.0
-    for _round in range(4):
-        r = rects["commands"]
-        if _drawn_fit(host, r) >= floor - 0.01:
-            break
-        spare += 0.03 * floor
-        least = window_height(st, host.code_font, r.w, floor + spare)
-        rects = make(st, width, height, commands_min=need, commands_width=room,
-                     commands_floor=least)
-    return rects
+    return _code_floor_room(host, width, height, floor, need, room, "panel" in rects)
 
 
 def _drawn_fit(host: Host, r: Rect) -> float:
@@ -288,34 +275,50 @@ def _drawn_fit(host: Host, r: Rect) -> float:
     return fitted_size(host.state, host.code_font, int(r.w) - 1.0, int(r.h) - 1.0)
 
 
-def _narrow_panel(host: Host, width: float, floor: float, room: float) -> float:
-    """The code too narrow for its size at UI scale 1: the panel's text gives the width.
+def _code_floor_room(host: Host, width: float, height: float, floor: float, need: float,
+                     room: float, panel: bool) -> dict[str, Rect]:
+    """The rectangles that give the code its size at UI scale 1, ``floor``.
 
-    The panel's text goes back toward its size at UI scale 1 (never below it) until the
-    panel, at the width of its widest page name, leaves the code the width that size needs
-    (at 1280x720, UI scale 2, in a lesson: the code's digits 4 pixels tall, 9 at UI scale 1).
-
-    Returns:
-        The command window's width (``state.frame.sizes.controls`` is set to the panel's
-        text size that leaves it).
+    The views give the height that size needs, down to VIEW_FLOOR of it, even below their
+    share of the area (a few rounds: the fit's widths are whole pixels); where the width is
+    short, the panel's text goes back toward its size at UI scale 1 (never below it) until
+    the panel, at the width of its widest page name, leaves the code the width it needs
+    (at 1280x720, UI scale 2, in a lesson: the code's digits were 4 pixels tall, 9 at UI
+    scale 1). ``state.frame.sizes.controls`` is set to the panel's text size.
     """
     st = host.state
+    make = LAYOUTS[st.layout]
     g = GAP * min(st.ui_scale, 2.0)
-    base = _panel_text(st)
+    base = text = _panel_text(st)
     lowest = st.presentation.panel_scale / max(st.ui_scale, 1e-6)  # its size at UI scale 1
     widest, pad = panel_least(1.0) - panel_least(0.0), panel_least(0.0)
-    across = max(room, window_width(st, host.code_font, floor))
-    for _round in range(4):  # the width estimate is a little short: whole-pixel advances
-        text = min(base, max(lowest, (width - across - 3 * g - pad) / max(widest, 1e-6)))
-        room = max(room, min(across, width - panel_least(text) - 3 * g))
-        # in the height that size needs at this width: a width too narrow shows
-        tall = window_height(st, host.code_font, room, 1.03 * floor)
-        fit = _drawn_fit(host, Rect(0.0, 0.0, room, tall))
-        if fit >= 1.01 * floor or text <= lowest:  # a hundredth spare: as drawn, a little less
+    across = room
+    rects: dict[str, Rect] = {}
+    for _round in range(5):
+        if panel:
+            text = min(base, max(lowest, (width - across - 3 * g - pad) / max(widest, 1e-6)))
+            room = max(room, min(across, width - panel_least(text) - 3 * g))
+        rects = make(st, width, height, commands_min=need, commands_width=room)
+        spare = 0.0
+        for _again in range(3):
+            fit = _drawn_fit(host, rects["commands"])
+            if fit >= floor - 0.01:
+                break
+            # the least height at that size (two columns at a little less), or as much more
+            # as the size is short: the text's height grows with it
+            spare += 0.03
+            r = rects["commands"]
+            least = max(window_height(st, host.code_font, r.w, floor * (1.0 + spare)),
+                        r.h * floor / max(fit, 1e-6) * (1.0 + spare))
+            rects = make(st, width, height, commands_min=need, commands_width=room,
+                         commands_floor=least)
+        if fit >= floor - 0.01 or not panel or text <= lowest:
             break
-        across *= 1.0 + max(0.005, 1.01 * floor / max(fit, 1e-6) - 1.0)
-    st.frame.sizes = dataclasses.replace(st.frame.sizes, controls=text * UI_SIZE * st.ui_scale)
-    return room
+        across = max(across, rects["commands"].w) * (1.0 + max(0.005, floor / fit - 1.0))
+    if panel:
+        st.frame.sizes = dataclasses.replace(st.frame.sizes,
+                                             controls=text * UI_SIZE * st.ui_scale)
+    return rects
 
 
 def panel_least(text: float = 1.0) -> float:
