@@ -16,7 +16,7 @@ from pv112demo.lessons import load_lesson
 from pv112demo.resources import LESSONS_DIR
 from pv112demo.scene import TERMS
 from pv112demo.ui import keys
-from pv112demo.ui.layout import BAR_SHARE, BELOW_SHARE
+from pv112demo.ui.layout import BAR_MOST, BAR_SHARE, BELOW_SHARE
 from pv112demo.ui.presentation import (
     CAPTION_CAP,
     CODE_DIGIT_RATIO,
@@ -372,3 +372,26 @@ def test_esc_closing_a_context_menu_only_closes_it(app_factory, argv, where):
     press(app, "ESCAPE")  # the next Esc is Esc again
     assert not app.wnd.is_closing
     assert app.state.presentation.confirm_quit == (app.state.lesson is None)
+
+
+def test_the_lecturer_sets_each_size_in_the_panel(app_factory):
+    app = app_factory("--lesson", "pv112-05", size=HALL)
+    st = app.state
+    assert "panel.size.caption" not in st.frame.rects  # the interface page is not shown yet
+    st.panel_page = "interface"
+    settle(app)
+    app.render_frame()
+    before = measured(app)
+    r = st.frame.rects["panel.size.caption"]
+    from test_app import drag
+
+    drag(app, r.x + 2, r.y + r.h / 2, r.x + r.w + 300, r.y + r.h / 2)  # past the right end
+    assert st.presentation.caption_scale == 2.5 and st.presentation.code_scale == 1.0
+    settle(app)
+    app.render_frame()
+    after = measured(app)
+    # as large as the bar's largest share (BAR_MOST) lets it: the code and the views stay
+    assert after["caption_cap"] >= 1.4 * before["caption_cap"], (before, after)
+    assert st.frame.rects["lesson.bar"].h <= BAR_MOST * HALL[1] + 1
+    assert after["code_digits"] >= before["code_digits"] - 1, (before, after)
+    assert st.frame.rects["view.screen"].h >= 0.3 * st.frame.rects["lesson.bar"].y

@@ -53,6 +53,8 @@ VIEW_FLOOR = 0.4
 #: The lesson bar's largest share of the window's height when a larger UI scale enlarges
 #: its text (its text shrinks back toward its size at UI scale 1 to keep it so).
 BAR_SHARE = 0.2
+#: ... and its largest share whatever the caption's own scale asks.
+BAR_MOST = 0.4
 #: In probe mode, the view below the screen view keeps at least this share of the height.
 BELOW_SHARE = 0.36
 

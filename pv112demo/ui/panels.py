@@ -47,6 +47,7 @@ from pv112demo.ui.files import FileActions
 from pv112demo.ui.flow import next_on_line, wrapped
 from pv112demo.ui.layout import Rect
 from pv112demo.ui.menus import models_menu_items, shape_label, shape_model
+from pv112demo.ui.presentation import SCALE_RANGE
 from pv112demo.ui.state import UI_SCALE_RANGE, WEIGHTING_NAMES, AppState
 from pv112demo.ui.tooltips import tip
 
@@ -661,6 +662,18 @@ def interface_page(state: AppState, files: FileActions, run: Callable[[str], Non
     tip(_("Make everything bigger for a projector (Ctrl +, Ctrl -, Ctrl 0)"))
     if changed:
         state.set_ui_scale(scale)
+    if state.presentation.on:  # each size its own scale, for the back of a hall
+        low, high = SCALE_RANGE
+        for which, label in (("caption", _("caption size")), ("code", _("code size")),
+                             ("panel", _("panel size"))):
+            value = getattr(state.presentation, f"{which}_scale")
+            shown = fit(label)
+            changed, value = imgui.slider_float(f"{shown}###size.{which}", value, low, high,
+                                                "%.2f")
+            remember(state, f"panel.size.{which}", shown)
+            tip(_("Presenting: this text's own scale, the others' sizes kept"))
+            if changed:
+                state.presentation.set_scale(which, value)
     for action, text in (("fullscreen", _("fullscreen")), ("key_help", _("keys")),
                          ("copy_code", _("copy the command window's code")),
                          ("reset", _("reset"))):

@@ -36,6 +36,7 @@ from pv112demo.ui.explain_panel import draw_explain
 from pv112demo.ui.host import Host
 from pv112demo.ui.key_help import draw_key_help
 from pv112demo.ui.layout import (
+    BAR_MOST,
     BAR_SHARE,
     GAP,
     ROW_MAX,
@@ -379,19 +380,28 @@ def code_floor(host: Host, width: float, height: float) -> float:
 
 
 def fit_caption(st: AppState, width: float, height: float) -> None:
-    """A larger UI enlarges the lesson bar's text only while the bar keeps BAR_SHARE.
+    """The lesson bar's text as large as asked, while the bar leaves the window its room.
 
-    Past that, the caption and the step line go back toward their sizes at UI scale 1 (never
-    below them, the caption's own scale kept): at 1280x720, UI scale 2, the bar took 217 of
-    the 720 rows and the code got 115.
+    A larger UI enlarges it only while the bar keeps BAR_SHARE of the height (past that, the
+    caption and the step line go back toward their sizes at UI scale 1, never below them):
+    at 1280x720, UI scale 2, the bar took 217 of the 720 rows and the code got 115. The
+    caption's own scale enlarges it up to BAR_MOST of the height (at 2.5 the bar took 1006
+    of 1080 rows, the views 32).
     """
-    if st.lesson is None or st.ui_scale <= 1.0:
+    if st.lesson is None:
         return
+    if st.ui_scale > 1.0:
+        _shrink_bar(st, width, st.presentation.sizes(1.0, height), BAR_SHARE * height)
+    plain = dataclasses.replace(st.presentation, caption_scale=1.0).sizes(1.0, height)
+    _shrink_bar(st, width, plain, BAR_MOST * height)
+
+
+def _shrink_bar(st: AppState, width: float, least: Sizes, limit: float) -> None:
+    """The bar's text back toward ``least`` until the bar is at most ``limit`` tall."""
     sizes = st.frame.sizes
-    least = st.presentation.sizes(1.0, height)
-    if bar_height(st, width) <= BAR_SHARE * height:
+    if bar_height(st, width) <= limit:
         return
-    lo, hi = 0.0, 1.0  # the share of the way from the least sizes to the UI scale's
+    lo, hi = 0.0, 1.0  # the share of the way from the least sizes to the asked ones
 
     def at(t: float) -> Sizes:
         return dataclasses.replace(
@@ -400,7 +410,7 @@ def fit_caption(st: AppState, width: float, height: float) -> None:
 
     for _round in range(7):
         st.frame.sizes = at((lo + hi) / 2)
-        if bar_height(st, width) <= BAR_SHARE * height:
+        if bar_height(st, width) <= limit:
             lo = (lo + hi) / 2
         else:
             hi = (lo + hi) / 2
