@@ -2,7 +2,9 @@
 
 The table is the one from the Light & Material tutor (19 rows, from the classic SGI/Devernay
 list) plus Devernay's plastic and rubber rows. Shininess is stored as OpenGL takes it
-(``GL_SHININESS``, 0..128), i.e. already multiplied by 128.
+(``GL_SHININESS``, 0..128), i.e. already multiplied by 128, as the slides' table writes it:
+76.8, not the 76.800003 that printing the tutor's float 0.6 * 128 with six decimals gave (the
+same float32, no float32 leftovers shown anywhere).
 """
 
 from __future__ import annotations
@@ -78,6 +80,20 @@ def presets() -> dict[str, Preset]:
             source=row["source"],
         )
     return table
+
+
+def table_numbers(ambient: RGBA, diffuse: RGBA, specular: RGBA, shininess: float) -> str:
+    """A material's numbers as the slides' table gives them, one line each: Ka, Kd, Ks, Se.
+
+    Every digit the table has (the shortest text that reads back to the same number: 0.24725,
+    51.2); the alpha only where it is not 1 (emerald's 0.55).
+    """
+    def line(name: str, rgba: RGBA) -> str:
+        shown = rgba[:3] if rgba[3] == 1.0 else rgba
+        return name + " " + " ".join(repr(float(v)) for v in shown)
+
+    return "\n".join((line("Ka", ambient), line("Kd", diffuse), line("Ks", specular),
+                      f"Se {float(shininess)!r}"))
 
 
 def preset(name: str) -> Preset:

@@ -89,3 +89,35 @@ def test_steps_12_to_15_eye_points_to_the_eye(steps, name):
     assert step.scene.light_model.local_viewer, step.name
     for variant in (step.compare.variants(step.scene) if step.compare else []):
         assert variant.scene.light_model.local_viewer, variant.label
+
+
+def test_the_material_tables_numbers_have_every_digit_and_no_float32_leftovers():
+    import re
+
+    from pv112demo.materials import presets, table_numbers
+
+    gold = presets()["gold"]
+    assert table_numbers(gold.ambient, gold.diffuse, gold.specular, gold.shininess) == (
+        "Ka 0.24725 0.1995 0.0745\nKd 0.75164 0.60648 0.22648\n"
+        "Ks 0.628281 0.555802 0.366065\nSe 51.2")
+    emerald = presets()["emerald"]
+    assert "Ka 0.0215 0.1745 0.0215 0.55" in table_numbers(
+        emerald.ambient, emerald.diffuse, emerald.specular, emerald.shininess)
+    for p in presets().values():  # 76.8, not 76.800003; 89.6, not 89.599998
+        text = table_numbers(p.ambient, p.diffuse, p.specular, p.shininess)
+        for number in re.findall(r"\d+\.\d+", text):
+            assert not re.search(r"0000\d$|9999\d$", number), (p.name, number)
+
+
+@pytest.mark.gl
+def test_step_26_shows_each_spheres_numbers_inside_its_cell(app_factory):
+    app = app_factory("--lesson", "pv112-05", "--step", "26")
+    rects = app.state.frame.rects
+    cells = sorted(n for n in rects if n.startswith("view.view"))
+    assert len(cells) == 19
+    heights = set()
+    for name in cells:
+        title, cell = rects[f"overlay.{name.removeprefix('view.')}.title"], rects[name]
+        assert title.inside(cell), (name, title, cell)  # never cut at the cell's edge
+        heights.add(round(title.h))
+    assert len(heights) == 1 and heights.pop() >= 5 * 8  # five lines, one size for all

@@ -17,6 +17,7 @@ import dataclasses
 from imgui_bundle import imgui
 
 from pv112demo.i18n import N_, _
+from pv112demo.materials import table_numbers
 from pv112demo.scene import Scene
 from pv112demo.ui import gestures, keys
 from pv112demo.ui.backend.imgui_renderer import image
@@ -25,6 +26,7 @@ from pv112demo.ui.host import Host
 from pv112demo.ui.layout import Rect
 from pv112demo.ui.lesson_bar import TEXT as LESSON_TEXT
 from pv112demo.ui.menus import compare_menu_items, models_menu_items
+from pv112demo.ui.presenter import push_size
 from pv112demo.ui.state import AppState
 
 #: The tutor views' names, in their top-left corners.
@@ -48,11 +50,28 @@ def compare_view(host: Host, name: str, title: str) -> None:
     variants = host.state.variants()
     if k < len(variants):
         variant = variants[k]
-        draw_view(host, name, variant.scene, "screen", _(variant.label))
+        compare = host.state.compare
+        if compare is not None and compare.path == "material.preset":  # the slides' table
+            titles = [_(v.label) + "\n" + table_numbers(v.scene.material.ambient,
+                                                        v.scene.material.diffuse,
+                                                        v.scene.material.specular,
+                                                        v.scene.material.shininess)
+                      for v in variants]
+            # every cell's numbers at one size: that of the widest
+            widest = max(imgui.calc_text_size(t).x for t in titles)
+            draw_view(host, name, variant.scene, "screen", titles[k], widest)
+        else:
+            draw_view(host, name, variant.scene, "screen", _(variant.label))
 
 
-def view_title(rect: Rect, title: str, scale: float) -> Rect:
+#: The least a view's title is shrunk to fit its view (its font's share).
+TITLE_LEAST = 0.6
+
+
+def view_title(rect: Rect, title: str, scale: float, widest: float | None = None) -> Rect:
     """A view's name in its top-left corner, on a dark strip (the tutors' labels).
+
+    ``widest``: the width of the widest of the titles drawn at one size (a table's).
 
     Returns:
         Where the strip is (drawn by the window over the view's picture).
@@ -60,20 +79,29 @@ def view_title(rect: Rect, title: str, scale: float) -> Rect:
     dl = imgui.get_window_draw_list()
     pad = 4.0 * scale
     size = imgui.calc_text_size(title)
+    # A title wider than its view (the material table's numbers in a small cell) is drawn
+    # smaller, down to TITLE_LEAST of the font, rather than cut at the view's edge.
+    shrink = min(1.0, max(TITLE_LEAST, (rect.w - 2 * pad) / max(widest or size.x, 1.0)))
+    pushed = shrink < 1.0
+    if pushed:
+        push_size(imgui.get_font_size() * shrink)
+        size = imgui.calc_text_size(title)
     dl.add_rect_filled(imgui.ImVec2(rect.x, rect.y),
                        imgui.ImVec2(rect.x + size.x + 2 * pad, rect.y + size.y + 2 * pad),
                        imgui.get_color_u32(imgui.ImVec4(0.0, 0.0, 0.0, 0.55)))
     dl.add_text(imgui.ImVec2(rect.x + pad, rect.y + pad),
                 imgui.get_color_u32(imgui.ImVec4(0.9, 0.9, 0.9, 1.0)), title)
+    if pushed:
+        imgui.pop_font()
     return Rect(rect.x, rect.y, size.x + 2 * pad, size.y + 2 * pad)
 
 
 def draw_view(host: Host, name: str, scene: Scene | None = None, kind: str | None = None,
-              title: str | None = None) -> None:
+              title: str | None = None, title_width: float | None = None) -> None:
     """One 3D view: render it at its on-screen size if needed, show it, take the mouse.
 
     ``scene`` and ``kind`` draw a compare panel (a variant of the scene, a screen view)
-    called ``title``.
+    called ``title`` (``title_width``: the widest of its table's titles, drawn at one size).
     """
     st = host.state
     views = host.views
@@ -99,7 +127,8 @@ def draw_view(host: Host, name: str, scene: Scene | None = None, kind: str | Non
     rect = rects[f"view.{name}"] = Rect(pos.x, pos.y, size[0], size[1])
     if tutor:
         draw_vectors(host.probe.explanation, st.scene, kind, rect, pixels)
-    rects[f"overlay.{name}.title"] = view_title(rect, title or _(VIEW_TITLES[name]), st.ui_scale)
+    rects[f"overlay.{name}.title"] = view_title(rect, title or _(VIEW_TITLES[name]), st.ui_scale,
+                                                  title_width)
     imgui.set_cursor_screen_pos(pos)
     imgui.set_next_item_allow_overlap()  # the probe button sits on top of the view
     imgui.invisible_button(f"##mouse_{name}", imgui.ImVec2(*size),
