@@ -6,6 +6,7 @@ brightens in step 17, a matte floor in step 21, the local viewer where Eye point
 from __future__ import annotations
 
 import dataclasses
+import re
 
 import numpy as np
 import pytest
@@ -92,8 +93,6 @@ def test_steps_12_to_15_eye_points_to_the_eye(steps, name):
 
 
 def test_the_material_tables_numbers_have_every_digit_and_no_float32_leftovers():
-    import re
-
     from pv112demo.materials import presets, table_numbers
 
     gold = presets()["gold"]
@@ -121,3 +120,16 @@ def test_step_26_shows_each_spheres_numbers_inside_its_cell(app_factory):
         assert title.inside(cell), (name, title, cell)  # never cut at the cell's edge
         heights.add(round(title.h))
     assert len(heights) == 1 and heights.pop() >= 5 * 8  # five lines, one size for all
+
+
+def test_every_comparison_of_the_lesson_is_labelled_in_words(steps):
+    # "lesklost = 8", not "material.shininess = 8" (issue 24, item 3)
+    for step in steps.values():
+        if step.compare is None or step.compare.is_preset:
+            continue
+        for lang in ("cs", "en"):
+            compare = step.compare_in(lang)
+            for k in range(len(compare.values)):
+                label = compare.label(k)
+                # no field path: "material.shininess", "lights[0]"
+                assert not re.search(r"[A-Za-z_]\.[A-Za-z_]|\[\d+\]", label), (step.name, label)
