@@ -44,6 +44,7 @@ from pv112demo.ui.layout import (
     Rect,
     compare_layout,
     grid_layout,
+    lab_layout,
     layout,
 )
 from pv112demo.ui.lesson_bar import bar_height, draw_bar
@@ -67,7 +68,7 @@ def tutor_rects(state: AppState, width: float, height: float, commands_min: floa
     return layout(state.demo, width, height, state.ui_scale, state.show_panel,
                   explain=state.probe.on, commands_min=commands_min,
                   panel_text=_panel_text(state), commands_width=commands_width,
-                  commands_floor=commands_floor)
+                  commands_floor=commands_floor, code_below=state.lab.code == "modern")
 
 
 def compare_rects(state: AppState, width: float, height: float, commands_min: float = 0.0,
@@ -82,12 +83,23 @@ def compare_rects(state: AppState, width: float, height: float, commands_min: fl
                    commands_width=commands_width, commands_floor=commands_floor)
 
 
+def lab_rects(state: AppState, width: float, height: float, commands_min: float = 0.0,
+              commands_width: float = 0.0, commands_floor: float = 0.0) -> dict[str, Rect]:
+    """The shader lab: the editor, the three views, the task (or the probe), the panel.
+
+    The command window's room (``commands_min``, ``commands_width``, ``commands_floor``) does
+    not apply: the lab's editor takes that place and scrolls.
+    """
+    return lab_layout(width, height, state.ui_scale, state.show_panel, explain=state.probe.on)
+
+
 #: The rectangles of each ``state.layout`` (``commands_min`` and ``commands_width``: the
 #: room the command window's text needs at the code's least size; ``commands_floor``: the
 #: height it needs at its size at UI scale 1, given even below the views' share).
 LAYOUTS: dict[str, Callable[..., dict[str, Rect]]] = {
     "tutor": tutor_rects,
     "compare": compare_rects,
+    "lab": lab_rects,
 }
 
 
@@ -134,6 +146,9 @@ class Pane:
 def commands_title(state: AppState) -> str:
     """The command window's name; Light & Material's adds its page and the pages' keys."""
     title = _("Command manipulation window")
+    if state.lab.code == "modern":
+        title += " - " + _("modern OpenGL ({key}: 1997)").format(
+            key=keys.label("code_form", state.demo))
     if state.demo == "material":
         pages = "/".join(keys.label(f"page_{p}", state.demo) for p in PAGE_TITLES)
         title += f" - {_(PAGE_TITLES[state.page])} ({pages})"
@@ -141,9 +156,14 @@ def commands_title(state: AppState) -> str:
 
 
 def commands_window(host: Host, name: str, title: str) -> None:
-    """The command manipulation window and its menu."""
+    """The command manipulation window (the 1997 calls or modern OpenGL) and its menu."""
     st = host.state
-    host.command_fit = draw_command_window(st, st.frame.rects, host.code_font, title)
+    if st.lab.code == "modern":
+        from pv112demo.ui.modern_window import draw_modern_window
+
+        host.command_fit = draw_modern_window(st, host.rooms.modern, host.code_font, title)
+    else:
+        host.command_fit = draw_command_window(st, st.frame.rects, host.code_font, title)
     lo, size = imgui.get_window_pos(), imgui.get_window_size()
     st.frame.rects["window.commands"] = Rect(lo.x, lo.y, size.x, size.y)
     command_window_menu(st, host.run)
@@ -182,6 +202,20 @@ def panel_window(host: Host, name: str, title: str) -> None:
     imgui.pop_font()
 
 
+def _lab(function: str) -> Callable:
+    """A body (or title) of the lab's windows, from :mod:`pv112demo.ui.lab_panel`.
+
+    That module is loaded when the lab is first shown: the window starts without the grader's.
+    """
+    def call(*args):
+        from pv112demo.ui import lab_panel
+
+        return getattr(lab_panel, function)(*args)
+
+    call.__name__ = function
+    return call
+
+
 #: Every window the layouts place, in drawing order (later ones are drawn over earlier ones).
 WINDOWS: tuple[Pane, ...] = (
     Pane("screen", VIEW_TITLES["screen"], tutor_view, view=True),
@@ -190,6 +224,12 @@ WINDOWS: tuple[Pane, ...] = (
     Pane("explain", N_("Explain: the lighting equation at the probed pixel"), explain_window),
     Pane("commands", commands_title, commands_window, title_bar=False, padding_y=0.5),
     Pane("panel", N_("Controls"), panel_window),
+    # the shader lab (its editor first: the views show what it compiled)
+    Pane("editor", _lab("editor_title"), _lab("editor_window")),
+    Pane("labview*", "", _lab("lab_view_window"), view=True),
+    Pane("exercise", N_("Exercise: the task and the battery of scenes"), _lab("exercise_window")),
+    Pane("lab_explain", N_("Explain: the reference's terms beside yours"),
+         _lab("lab_explain_window")),
 )
 
 _FIXED = (imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize
