@@ -110,7 +110,8 @@ def test_the_material_tables_numbers_have_every_digit_and_no_float32_leftovers()
 
 @pytest.mark.gl
 def test_step_26_shows_each_spheres_numbers_inside_its_cell(app_factory):
-    app = app_factory("--lesson", "pv112-05", "--step", "26")
+    names = [s.name for s in load_lesson("pv112-05").steps]
+    app = app_factory("--lesson", "pv112-05", "--step", str(1 + names.index("26-materialy")))
     rects = app.state.frame.rects
     cells = sorted(n for n in rects if n.startswith("view.view"))
     assert len(cells) == 19

@@ -26,9 +26,10 @@ from pv112demo.ui.presentation import (
     Presentation,
 )
 
-#: The step with a probed pixel (the reflection vector: its Explain window), by its name:
-#: steps added to the lesson move the numbers.
-REFLECTION = str(1 + [s.name for s in load_lesson("pv112-05").steps].index("12-vektor-odrazu"))
+#: The steps' numbers by their names (steps added to the lesson move the numbers); the one
+#: with a probed pixel (the reflection vector: its Explain window).
+STEP_OF = {s.name: str(k + 1) for k, s in enumerate(load_lesson("pv112-05").steps)}
+REFLECTION = STEP_OF["12-vektor-odrazu"]
 
 pytestmark = pytest.mark.gl
 HALL = (1920, 1080)
@@ -279,7 +280,7 @@ def test_each_size_has_its_own_scale(app_factory):
     assert app.state.frame.rects["view.screen"].h >= 0.5 * views  # the views keep a pane
 
 
-@pytest.mark.parametrize("step", ["1", "13"])
+@pytest.mark.parametrize("step", ["1", STEP_OF["13-lesklost"]])
 def test_at_1280x720_ui_scale_2_the_code_is_as_large_as_at_1(app_factory, step):
     # The lesson bar took 217 of the 720 rows, the panel the width of its page names and the
     # views their half of the rest: the code's digits were 4 pixels tall (9 at UI scale 1).
