@@ -6,4 +6,9 @@ Modules, in the direction data flows: :mod:`~pv112demo.scene` (what is lit),
 mirror it), :mod:`pv112demo.ui` (the window).
 """
 
-__version__ = "0.1.0"
+from importlib import metadata
+
+try:  # the one home of the version is pyproject.toml, read back from the installed metadata
+    __version__ = metadata.version("pv112demo")
+except metadata.PackageNotFoundError:  # a source tree that was never installed
+    __version__ = "unknown (not installed: pip install -e .)"

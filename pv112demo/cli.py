@@ -21,7 +21,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from pv112demo import fields, i18n
+from pv112demo import __version__, fields, i18n
 from pv112demo.compare import COMPONENTS, Compare, parse_compare
 from pv112demo.i18n import N_
 from pv112demo.kinds import KindError, printable
@@ -51,7 +51,24 @@ WINDOWS = ("glfw", "headless")
 WINDOW_SIZE = (1280, 720)
 #: The largest side of a window or image (a screenshot's buffer is allocated at once).
 MAX_SIZE = 8192
-PROG = "app.py"
+
+
+def invoked_as(argv0: str) -> tuple[str, str]:
+    """(the name usage and messages start with, the command a suggestion shows) for argv[0].
+
+    ``app.py`` in the source tree, the installed ``pv112demo`` command, or
+    ``python -m pv112demo``; anything else (a test calling :func:`main`) reads as ``app.py``.
+    """
+    path = Path(argv0)
+    name = path.name.lower()
+    if name == "__main__.py" and path.parent.name == "pv112demo":
+        return "python -m pv112demo", "python -m pv112demo"
+    if name.removesuffix(".exe").removesuffix("-script.py") == "pv112demo":
+        return "pv112demo", "pv112demo"
+    return "app.py", "python app.py"
+
+
+PROG, COMMAND = invoked_as(sys.argv[0] if sys.argv else "")
 #: The exit status when whoever read the output went away (``... | head``): silence, and the
 #: status a Unix tool killed by SIGPIPE has (128 + 13).
 EXIT_PIPE = 141
@@ -163,11 +180,57 @@ def _terms(text: str) -> tuple[str, ...]:
             from None
 
 
+def _epilog() -> str:
+    """What skips the window, what an export writes, and examples: the end of ``--help``."""
+    lesson = (packaged_lessons() or ["LESSON"])[0]
+    return "\n".join([
+        "without a window (each does its work and exits; no display needed):",
+        "  --screenshot OUT.png    one PNG of --view (screen, world, window, compare, "
+        "components)",
+        "  --probe X,Y             the lighting equation at a pixel, as text (or --json)",
+        "  --print-shader          the shader specialized for the scene",
+        "  --lesson L --export DIR every step as DIR/<step file name>.png (e.g.",
+        f"                          {lesson} gives DIR/{_first_step(lesson)}.png, ...)",
+        "  --check FILE|DIR        grade a student's shaders (see --exercise, --report)",
+        "  --list-fields           the field paths, --version, --help",
+        "",
+        "examples:",
+        f"  {COMMAND} --demo position",
+        f"  {COMMAND} --screenshot world.png --view world --size 640x480",
+        f"  {COMMAND} --compare material.shininess=8,64,128",
+        f"  {COMMAND} --lesson {lesson} --export slides",
+    ])
+
+
+def _first_step(lesson: str) -> str:
+    from pv112demo.lessons import find_lesson, step_files
+
+    try:
+        return step_files(find_lesson(lesson))[0].name.removesuffix(".toml")
+    except (LessonError, IndexError):
+        return "01-name"
+
+
+def list_fields() -> str:
+    """Every field path and what it allows, one a line (``--list-fields``)."""
+    rows = [(path, fields.info(path).allowed) for path in fields.paths()]
+    width = max(len(p) for p, _ in rows)
+    return "\n".join([f"{p:<{width}}  {allowed}" for p, allowed in rows]
+                     + ["(lights[0] stands for any light: lights[1], lights[2], ...; one "
+                        "component of a vector: position[3])"])
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The app's flags (moderngl-window's generic ones are not offered: we open the window)."""
     parser = OneLineParser(
-        prog=PROG, description="PV112 lighting tutors: Light & Material and Light Positioning. "
-        "Without --screenshot or --print-shader it opens a window.")
+        prog=PROG, formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="PV112 lighting tutors: Light & Material and Light Positioning.\n"
+        "Opens a window, unless a flag below that skips it is given.",
+        epilog=_epilog())
+    parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
+    parser.add_argument("--list-fields", action="store_true",
+                        help="print every field path (what --compare, a lesson's step and the "
+                        "command window name) with what it allows, and exit")
     parser.add_argument("--demo", choices=sorted(DEMOS), default="material",
                         help="which tutor to start (default: material)")
     parser.add_argument("--scene", type=Path, metavar="S.toml",
@@ -524,6 +587,9 @@ def _run(argv: Sequence[str] | None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     try:
         args = parse(argv)
+        if args.list_fields:
+            emit(list_fields())
+            return 0
         if args.check is not None:
             return lab_cli.run(args)
         # The scene is loaded once, here; a bad scene or mesh file is reported in one line
@@ -548,7 +614,7 @@ def _run(argv: Sequence[str] | None) -> int:
                              "--screenshot OUT.png --view window")
         if not _has_display():
             raise UsageError(f"{PROG}: no display to open a window on (DISPLAY is not set); "
-                             "render headless instead: python app.py --screenshot out.png "
+                             f"render headless instead: {COMMAND} --screenshot out.png "
                              "[--view screen|world|window]")
         from pv112demo.ui.app import create_app, run_loop
 

@@ -12,6 +12,7 @@ field's metadata, the one home of each range), narrowed to the component it inde
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import re
 import typing
 from dataclasses import dataclass
@@ -206,7 +207,7 @@ def info(path: str) -> FieldInfo:
         if not (isinstance(cls, type) and dataclasses.is_dataclass(cls)) \
                 or step not in _field_names(cls):
             raise FieldPathError(_("{path}: no value named '{step}' there").format(
-                path=path, step=step))
+                path=path, step=step) + _did_you_mean(path))
         owner = cls
         field_ = next(f for f in dataclasses.fields(cls) if f.name == step)
         cls = _hints(cls)[step]
@@ -231,6 +232,44 @@ def info(path: str) -> FieldInfo:
     if isinstance(slider, tuple):
         slider = slider[index] if index is not None else None
     return FieldInfo(path, owner, field_.name, index, kind, meta["doc"], slider, real)
+
+
+@cache
+def paths() -> tuple[str, ...]:
+    """Every path that names a value, in the scene's order (a list's first element for all).
+
+    The table ``--list-fields`` prints and a misspelt path is matched against: built from the
+    scene's dataclasses, so a new field is listed without being named here.
+    """
+    out: list[str] = []
+
+    def walk(cls: Any, prefix: str) -> None:
+        for f in dataclasses.fields(cls):
+            hint = _hints(cls)[f.name]
+            path = f"{prefix}{f.name}"
+            if typing.get_origin(hint) is list:
+                walk(typing.get_args(hint)[0], f"{path}[0].")
+            elif dataclasses.is_dataclass(hint):
+                walk(hint, f"{path}.")
+            elif "kind" in f.metadata:
+                out.append(path)
+
+    walk(Scene, "")
+    return tuple(out)
+
+
+def _did_you_mean(path: str) -> str:
+    """" (did you mean 'x'?)" for the nearest known path, or "" when none is near."""
+    # Indices of any light stand for the table's lights[0]; the suggestion keeps the user's.
+    generic = re.sub(r"\[\d+\]", "[0]", path)
+    near = difflib.get_close_matches(generic, paths(), n=1, cutoff=0.6)
+    if not near:
+        return ""
+    user_index = re.search(r"^\w+(\[\d+\])", path)
+    best = near[0]
+    if user_index and re.match(r"^\w+\[0\]", best):
+        best = re.sub(r"\[0\]", user_index.group(1), best, count=1)
+    return _(" (did you mean '{path}'?)").format(path=best)
 
 
 @cache

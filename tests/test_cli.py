@@ -132,3 +132,91 @@ def test_bad_mesh_is_reported_before_a_window_opens(tmp_path):
     scene.write_text('[model]\npath = "empty.obj"\n')
     p = run("--scene", str(scene), "--window", "headless")
     assert_one_line_error(p, "empty.obj")
+
+
+# Issue 24, item 4: the command says its own name, its version, its fields.
+
+def _entry_points() -> dict[str, list[str]]:
+    script = Path(sys.executable).with_name("pv112demo" + (".exe" if os.name == "nt" else ""))
+    return {"app.py": [sys.executable, str(ROOT / "app.py")],
+            "python -m pv112demo": [sys.executable, "-m", "pv112demo"],
+            "pv112demo": [str(script)]}
+
+
+@pytest.mark.parametrize("name", ["app.py", "python -m pv112demo", "pv112demo"])
+def test_each_entry_point_says_its_own_name(name):
+    command = _entry_points()[name]
+    assert Path(command[-1]).exists() or command[1] == "-m", \
+        f"{command[-1]} missing: the package is not installed (pip install -e .)"
+    p = subprocess.run([*command, "--help"], capture_output=True, text=True, cwd=ROOT,
+                       timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.startswith(f"usage: {name} "), p.stdout[:80]
+    suggested = "python app.py" if name == "app.py" else name
+    assert f"  {suggested} --demo position" in p.stdout
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    p = subprocess.run(command, capture_output=True, text=True, cwd=ROOT, env=env, timeout=120)
+    assert_one_line_error(p, f"{name}: no display",
+                          f"render headless instead: {suggested} --screenshot out.png")
+    if name != "app.py":
+        assert "app.py" not in p.stderr
+
+
+def test_version_comes_from_the_package_metadata():
+    from importlib.metadata import version
+
+    from pv112demo import __version__
+    from pv112demo.scene import tomllib
+
+    declared = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
+    assert __version__ == version("pv112demo") == declared
+    p = run("--version")
+    assert p.returncode == 0 and p.stdout.strip() == f"app.py {declared}", p.stdout
+
+
+def test_list_fields_prints_every_field_path_with_its_range():
+    from pv112demo import fields
+
+    p = run("--list-fields")
+    assert p.returncode == 0, p.stderr
+    listed = [line.split()[0] for line in p.stdout.splitlines()[:-1]]
+    assert listed == list(fields.paths())
+    # Every listed path is one the field table accepts, and the table's own fields are there.
+    for path in listed:
+        fields.info(path)
+    for path in ("material.shininess", "lights[0].spot_cutoff", "light_model.local_viewer",
+                 "shading.terms", "model.normal_matrix"):
+        assert path in listed
+    shininess = next(line for line in p.stdout.splitlines() if line.startswith("material.shin"))
+    assert fields.info("material.shininess").allowed in shininess
+
+
+@pytest.mark.parametrize("typed, meant", [
+    ("material.shinyness", "material.shininess"),
+    ("lights[1].postion", "lights[1].position"),
+    ("camra.fovy", "camera.fovy"),
+])
+def test_a_misspelt_field_path_gets_a_did_you_mean(typed, meant):
+    p = run("--compare", f"{typed}=1,2", "--screenshot", "never.png", "--view", "compare")
+    assert_one_line_error(p, typed, f"did you mean '{meant}'?")
+    assert not (ROOT / "never.png").exists()
+
+
+def test_a_path_near_nothing_gets_no_guess():
+    p = run("--compare", "zzzz=1,2", "--screenshot", "never.png", "--view", "compare")
+    assert_one_line_error(p, "zzzz")
+    assert "did you mean" not in p.stderr
+
+
+def test_help_names_every_windowless_flag_and_the_export_file_names():
+    from pv112demo.lessons import find_lesson, packaged_lessons, step_files
+
+    p = run("--help")
+    assert p.returncode == 0, p.stderr
+    tail = p.stdout.split("without a window", 1)[1]
+    for flag in ("--screenshot", "--probe", "--print-shader", "--export", "--check",
+                 "--list-fields", "--version", "--help"):
+        assert flag in tail, flag
+    lesson = packaged_lessons()[0]
+    first = step_files(find_lesson(lesson))[0].stem
+    assert f"DIR/{first}.png" in tail
