@@ -2,8 +2,13 @@
 
 Every ``_("...")``, ``N_("...")``, ``n_("...", "...", n)`` and ``C_("context", "...")`` with
 literal text (also spelled ``i18n._(...)``), in every module of the package.
-``python tests/catalogue.py`` prints the ones the Czech catalogue lacks as ``.po`` entries to
-translate (a helper for whoever adds a string).
+``python tests/catalogue.py [LANG]`` is the helper for whoever adds or changes a string: it
+prints the ones the catalogue (Czech by default) lacks as ``.po`` entries to translate (append
+them to ``pv112demo/locale/LANG/LC_MESSAGES/pv112demo.po`` and fill in ``msgstr``), and on
+stderr a summary: how many strings the code marks, how many are translated, the entries no
+code marks any more (a string changed or removed: its translation is dead) and the
+translations whose ``{fields}`` differ from the original's. Exit status 1 when anything is
+to do, 0 when the catalogue is complete.
 """
 
 from __future__ import annotations
@@ -53,7 +58,8 @@ def messages(root: Path = PACKAGE) -> list[Message]:
                 continue
             if name not in MARKERS:
                 continue
-            where = f"{path.relative_to(ROOT)}:{node.lineno}"
+            shown = path.relative_to(ROOT) if path.is_relative_to(ROOT) else path
+            where = f"{shown}:{node.lineno}"
             texts = [_literal(a) for a in node.args[:MARKERS[name]]]
             if any(t is None for t in texts):
                 continue  # a variable: translated where shown, marked where defined
@@ -75,13 +81,13 @@ def _quote(text: str) -> str:
     return '"' + text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
 
 
-def missing_entries(lang: str = "cs") -> str:
+def missing_entries(lang: str = "cs", root: Path = PACKAGE) -> str:
     """The marked strings the catalogue of ``lang`` lacks, as ``.po`` entries."""
     from pv112demo.i18n import catalogue
 
     have = catalogue(lang)
     out, seen = [], set()
-    for m in messages():
+    for m in messages(root):
         key = (m.context, m.msgid)
         if key in have or key in seen:
             continue
@@ -99,6 +105,39 @@ def missing_entries(lang: str = "cs") -> str:
     return "\n".join(out)
 
 
+def report(lang: str = "cs", root: Path = PACKAGE) -> tuple[str, list[str], bool]:
+    """(the missing entries as ``.po`` text, the summary's lines, whether all is done)."""
+    from pv112demo.i18n import catalogue, po_path
+
+    have = catalogue(lang)
+    keys = {(m.context, m.msgid) for m in messages(root)}
+    missing = missing_entries(lang, root)
+    n_missing = sum(1 for line in missing.splitlines() if line.startswith("msgid "))
+    dead = sorted((k for k in have if k not in keys), key=lambda k: (k[0] or "", k[1]))
+    broken = [(k, t) for k, ts in have.items() if k in keys for t in ts
+              if t and fields(t) != fields(k[1])]
+    po = Path(str(po_path(lang)))
+    po = po.relative_to(ROOT) if po.is_relative_to(ROOT) else po
+    lines = [f"{len(keys)} strings marked in the code, {len(keys) - n_missing} in {po}, "
+             f"{n_missing} missing" + (" (printed above as .po entries: append them to the "
+                                       "file and translate)" if n_missing else "")]
+    if dead:
+        lines.append(f"{len(dead)} entries no code marks any more (a changed or removed "
+                     "string; remove them or mark the string again):")
+        lines += [f"  {k[1]!r}" + (f" (context {k[0]!r})" if k[0] else "") for k in dead]
+    if broken:
+        lines.append(f"{len(broken)} translations whose {{fields}} differ from the original's:")
+        lines += [f"  {k[1]!r} -> {t!r}" for k, t in broken]
+    done = not (n_missing or dead or broken)
+    if done:
+        lines.append(f"the {lang} catalogue is complete")
+    return missing, lines, done
+
+
 if __name__ == "__main__":
     sys.path.insert(0, str(ROOT))
-    print(missing_entries(sys.argv[1] if len(sys.argv) > 1 else "cs"))
+    entries, summary, done = report(sys.argv[1] if len(sys.argv) > 1 else "cs")
+    if entries:
+        print(entries)
+    print("\n".join(summary), file=sys.stderr)
+    sys.exit(0 if done else 1)

@@ -139,6 +139,7 @@ def test_help_shows_only_our_flags():
     ours = {"-h", "--help", "--demo", "--scene", "--screenshot", "--view", "--compare",
             "--probe", "--json", "--terms", "--size", "--overwrite", "--print-shader",
             "--ui-scale", "--fullscreen", "--lang", "--window", "--lesson", "--step", "--export",
+            "--version", "--list-fields",  # issue 24, item 4
             # the shader lab's grader (pv112demo/lab/cli.py)
             "--check", "--vert", "--exercise", "--report", "--jobs", "--time-limit"}
     assert flags <= ours, flags - ours
