@@ -5,10 +5,16 @@ headless test may not have; this one needs nothing. Saving over an existing file
 and only the user's "Replace" lets the save replace a file: one that appears after OK is kept
 (the save says so, and the dialog then asks). The folder is listed when it changes (another
 folder typed, its modification time) or every :data:`LISTING_SECONDS`, not every frame.
+
+It navigates: ``..`` and the folder's subfolders are listed above its files; a click on one
+goes there (a save keeps the typed file name). Enter is OK. Only files the caller's
+``accept`` takes are offered (a scene dialog does not offer ``pyproject.toml``). Its text
+wraps at the dialog's width, which never exceeds the window's.
 """
 
 from __future__ import annotations
 
+import os
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -30,6 +36,7 @@ class _Request:
     suffixes: tuple[str, ...]
     on_ok: Callable[..., str | None]
     saving: bool
+    accept: Callable[[Path], bool] | None = None
     opened: bool = False
     confirm: bool = False
     error: str = ""
@@ -40,15 +47,20 @@ class FileDialog:
 
     Attributes:
         listings: How many times a folder was listed (tests: not once a frame).
+        shown: The dialog's window as last drawn, (x, y, width, height) in pixels, or None.
     """
 
     def __init__(self) -> None:
         self.request: _Request | None = None
         self.listings = 0
+        self.shown: tuple[float, float, float, float] | None = None
         self._listing: tuple[tuple[str, tuple[str, ...], int], float, list[Path]] | None = None
+        #: The subfolders of the folder last listed by :meth:`files` (navigation).
+        self.folders: list[Path] = []
 
     def ask(self, title: str, path: Path | str, suffixes: tuple[str, ...],
-            on_ok: Callable[..., str | None], saving: bool = False) -> None:
+            on_ok: Callable[..., str | None], saving: bool = False,
+            accept: Callable[[Path], bool] | None = None) -> None:
         """Open the dialog (it shows on the next frame).
 
         Args:
@@ -58,12 +70,15 @@ class FileDialog:
             on_ok: Called with the chosen path; when ``saving``, also with whether the user
                 said "Replace" (without it the save must not replace a file).
             saving: Whether the dialog saves (it asks before naming an existing file).
+            accept: Which of the files with a right suffix are offered (e.g. only those a
+                scene loader reads); all of them when None.
         """
-        self.request = _Request(title, str(path), suffixes, on_ok, saving)
+        self.request = _Request(title, str(path), suffixes, on_ok, saving, accept)
         self._listing = None
 
     def files(self, path_text: str, suffixes: tuple[str, ...],
-              now: float | None = None) -> list[Path]:
+              now: float | None = None,
+              accept: Callable[[Path], bool] | None = None) -> list[Path]:
         """:meth:`candidates`, listed again only when the folder or its contents changed.
 
         The folder's modification time is checked every frame (one stat); the listing is
@@ -80,7 +95,8 @@ class FileDialog:
             old_key, when, entries = self._listing
             if old_key == key and now - when < LISTING_SECONDS:
                 return entries
-        entries = self.candidates(str(folder), suffixes)
+        entries = self.candidates(str(folder), suffixes, accept)
+        self.folders = subfolders(folder)
         self.listings += 1
         self._listing = (key, now, entries)
         return entries
@@ -91,15 +107,16 @@ class FileDialog:
         return self.request is not None
 
     @staticmethod
-    def candidates(path_text: str, suffixes: tuple[str, ...]) -> list[Path]:
-        """Files with the right suffix in the folder the typed path points into."""
+    def candidates(path_text: str, suffixes: tuple[str, ...],
+                   accept: Callable[[Path], bool] | None = None) -> list[Path]:
+        """Files with the right suffix (and ``accept``'s yes) in the typed path's folder."""
         try:  # whatever is typed (a name too long, a NUL, a loop of links) lists nothing
             p = Path(path_text).expanduser()
             folder = p if p.is_dir() else p.parent
             entries = sorted(folder.iterdir())
             # A name that is not UTF-8 cannot be shown or typed in ImGui: it is not offered.
             return [e for e in entries if e.is_file() and e.suffix.lower() in suffixes
-                    and _utf8(e.name)][:200]
+                    and _utf8(e.name) and (accept is None or accept(e))][:200]
         except (OSError, ValueError, RuntimeError):
             return []
 
@@ -134,20 +151,36 @@ class FileDialog:
             imgui.open_popup("###dialog")
             r.opened = True
         scale = imgui.get_style().font_scale_main
-        imgui.set_next_window_size(imgui.ImVec2(560 * scale, 0), imgui.Cond_.appearing)
+        pad = imgui.get_style().window_padding.x
+        # Never wider than the window: its contents (and a long error) fit inside.
+        width = max(120 * scale, min(520 * scale, imgui.get_io().display_size.x - 4 * pad))
+        imgui.set_next_window_size(imgui.ImVec2(width + 2 * pad, 0), imgui.Cond_.appearing)
         visible, _open = imgui.begin_popup_modal(f"{r.title}###dialog", None,
                                                  imgui.WindowFlags_.always_auto_resize)
         if not visible:
             return
-        imgui.set_next_item_width(520 * scale)
+        imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + width)
+        imgui.set_next_item_width(width)
+        if imgui.is_window_appearing():
+            imgui.set_keyboard_focus_here()
         changed, r.path = imgui.input_text("##path", r.path)
         if changed:
             r.confirm = False
             r.error = ""
         imgui.text_disabled(_("files here ({suffixes}):").format(suffixes=" ".join(r.suffixes)))
-        if imgui.begin_child("files", imgui.ImVec2(520 * scale, 160 * scale),
+        if imgui.begin_child("files", imgui.ImVec2(width, 160 * scale),
                              imgui.ChildFlags_.borders):
-            for f in self.files(r.path, r.suffixes):
+            files = self.files(r.path, r.suffixes, accept=r.accept)
+            here = _folder(r.path)
+            places = ([here.parent] if here is not None and here.parent != here else []) \
+                + self.folders
+            for k, place in enumerate(places):
+                name = ".." if k == 0 and here is not None and place == here.parent \
+                    else place.name
+                if imgui.selectable(f"{name}{os.sep}##folder{k}", False)[0]:
+                    r.path = go_to(place, r.path, r.saving)
+                    r.confirm, r.error = False, ""
+            for f in files:
                 if imgui.selectable(f.name, str(f) == r.path)[0]:
                     r.path = str(f)
                     r.confirm = False
@@ -158,15 +191,52 @@ class FileDialog:
         if r.confirm:
             imgui.text_colored(imgui.ImVec4(1, 0.8, 0.3, 1),
                                _("{name} exists. Replace it?").format(name=target.name))
+        imgui.pop_text_wrap_pos()
         label = _("Replace") if r.confirm else _("OK")
-        if imgui.button(label, imgui.ImVec2(120 * scale, 0)) and self.ok():
+        enter = imgui.is_key_pressed(imgui.Key.enter) \
+            or imgui.is_key_pressed(imgui.Key.keypad_enter)
+        pos, size = imgui.get_window_pos(), imgui.get_window_size()
+        self.shown = (pos.x, pos.y, size.x, size.y)
+        if (imgui.button(label, imgui.ImVec2(120 * scale, 0)) or enter) and self.ok():
             imgui.close_current_popup()
+            imgui.end_popup()
+            return
         imgui.same_line()
         if imgui.button(_("Cancel"), imgui.ImVec2(120 * scale, 0)) \
                 or imgui.is_key_pressed(imgui.Key.escape):
             self.request = None
             imgui.close_current_popup()
         imgui.end_popup()
+
+
+def _folder(path_text: str) -> Path | None:
+    """The folder a typed path points into, or None (a name that cannot be a path)."""
+    try:
+        p = Path(path_text).expanduser()
+        return p if p.is_dir() else p.parent
+    except (OSError, ValueError, RuntimeError):
+        return None
+
+
+def subfolders(folder: Path) -> list[Path]:
+    """The folder's subfolders one can go into (not hidden, names ImGui can show)."""
+    try:
+        return [e for e in sorted(folder.iterdir()) if not e.name.startswith(".")
+                and _utf8(e.name) and e.is_dir()][:200]
+    except (OSError, ValueError, RuntimeError):
+        return []
+
+
+def go_to(folder: Path, path_text: str, saving: bool) -> str:
+    """The path after a click on ``folder``: a save keeps the typed file name."""
+    typed = Path(path_text).expanduser()
+    try:
+        name = "" if typed.is_dir() or path_text.endswith(("/", os.sep)) else typed.name
+    except (OSError, ValueError):
+        name = ""
+    if saving and name:
+        return str(folder / name)
+    return str(folder) + os.sep
 
 
 def _exists(path: Path) -> bool:

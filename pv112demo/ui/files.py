@@ -6,6 +6,7 @@ the status line; a callback returns an error message (shown in the dialog) or No
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from pathlib import Path
 
@@ -29,6 +30,27 @@ SCREENSHOTS = ((N_("screen view"), "screen"), (N_("world view"), "world"),
 SCREENSHOT_TITLES = {"screen": N_("Save a screenshot of the screen view"),
                      "world": N_("Save a screenshot of the world view"),
                      "window": N_("Save a screenshot of the whole window")}
+
+
+def is_scene_file(path: Path) -> bool:
+    """Whether the scene loader reads ``path`` (the dialogs offer no ``pyproject.toml``)."""
+    try:
+        st = path.stat()
+    except OSError:
+        return False
+    return _reads_as_scene(str(path), st.st_mtime_ns, st.st_size)
+
+
+@functools.lru_cache(maxsize=512)
+def _reads_as_scene(path: str, _mtime_ns: int, _size: int) -> bool:
+    # Keyed by the file's time and size: a listing every few seconds parses each file once.
+    try:
+        load_scene(path)
+    except SceneError:
+        return False
+    except Exception:  # a file the loader words badly is still just not offered
+        return False
+    return True
 
 
 def next_free(folder: Path, stem: str, suffix: str) -> Path:
@@ -84,13 +106,14 @@ class FileActions:
         """The "Save scene..." dialog."""
         st = self.state
         default = st.scene_path or next_free(Path.cwd(), "scene", ".toml")
-        self.dialog.ask(_("Save the scene"), default, (".toml",), self.save, saving=True)
+        self.dialog.ask(_("Save the scene"), default, (".toml",), self.save, saving=True,
+                        accept=is_scene_file)
 
     def ask_load(self) -> None:
         """The "Load scene..." dialog."""
         st = self.state
         folder = st.scene_path.parent if st.scene_path else Path.cwd()
-        self.dialog.ask(_("Load a scene"), folder, (".toml",), self.load)
+        self.dialog.ask(_("Load a scene"), folder, (".toml",), self.load, accept=is_scene_file)
 
     def ask_screenshot(self, what: str) -> None:
         """The dialog for a screenshot of a view or of the whole window."""

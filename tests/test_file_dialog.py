@@ -1,0 +1,73 @@
+"""The in-app file dialog (issue 24, item 4): it fits the window, Enter confirms, it goes into
+folders and back, and it offers only files the scene loader reads."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+from test_app import press, settle
+
+from pv112demo.ui.dialog import FileDialog, go_to, subfolders
+from pv112demo.ui.files import is_scene_file
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_a_scene_dialog_offers_scenes_only():
+    offered = [p.name for p in FileDialog.candidates(str(ROOT) + os.sep, (".toml",),
+                                                     is_scene_file)]
+    assert "pyproject.toml" not in offered
+    assert [p.name for p in FileDialog.candidates(str(ROOT / "assets" / "scenes") + os.sep,
+                                                  (".toml",), is_scene_file)] \
+        == sorted(p.name for p in (ROOT / "assets" / "scenes").glob("*.toml"))
+    # a lesson's step (a scene with a [step] table) is not one the scene loader reads
+    steps = ROOT / "assets" / "lessons" / "pv112-05"
+    assert FileDialog.candidates(str(steps) + os.sep, (".toml",), is_scene_file) == []
+
+
+def test_folders_are_listed_and_a_save_keeps_its_name(tmp_path):
+    (tmp_path / "b").mkdir()
+    (tmp_path / "a").mkdir()
+    (tmp_path / ".hidden").mkdir()
+    (tmp_path / "x.toml").write_text("")
+    assert subfolders(tmp_path) == [tmp_path / "a", tmp_path / "b"]
+    d = FileDialog()
+    assert d.files(str(tmp_path / "new.toml"), (".toml",)) == [tmp_path / "x.toml"]
+    assert d.folders == [tmp_path / "a", tmp_path / "b"]
+    assert go_to(tmp_path / "a", str(tmp_path / "mine.toml"), saving=True) \
+        == str(tmp_path / "a" / "mine.toml")
+    assert go_to(tmp_path, str(tmp_path / "a" / "mine.toml"), saving=True) \
+        == str(tmp_path / "mine.toml")
+    assert go_to(tmp_path / "a", str(tmp_path) + os.sep, saving=False) \
+        == str(tmp_path / "a") + os.sep
+
+
+
+
+@pytest.mark.gl
+def test_enter_saves_and_a_long_error_wraps_inside_the_window(app_factory, tmp_path,
+                                                              monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    app = app_factory("--demo", "material", size=(640, 480))
+    app.files.ask_save()
+    app.render_frame()
+    settle(app)
+    req = app.files.dialog.request
+    target = tmp_path / "by-enter.toml"
+    req.path = str(target)
+    press(app, app.keys.ENTER)
+    assert target.is_file() and app.files.dialog.request is None
+    assert "by-enter.toml" in app.state.message
+    # an error longer than the window: the dialog stays inside it
+    app.files.ask_save()
+    app.render_frame()
+    req = app.files.dialog.request
+    req.path = str(tmp_path / "no-such-folder" / "x.toml")
+    req.error = "a very long message " * 40
+    for _ in range(3):
+        app.render_frame()
+    x, _y, w, h = app.files.dialog.shown
+    assert 0 <= x and x + w <= 640, (x, w)
+    assert h > 200  # the message took lines, not width
