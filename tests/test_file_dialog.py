@@ -71,3 +71,24 @@ def test_enter_saves_and_a_long_error_wraps_inside_the_window(app_factory, tmp_p
     x, _y, w, h = app.files.dialog.shown
     assert 0 <= x and x + w <= 640, (x, w)
     assert h > 200  # the message took lines, not width
+
+
+@pytest.mark.gl
+def test_a_language_switch_clears_the_status_line(app_factory, tmp_path, monkeypatch):
+    """Issue 24, item 4: a status line in the language before does not stay after a switch."""
+    monkeypatch.chdir(tmp_path)
+    app = app_factory("--demo", "material", "--lang", "en", size=(640, 480))
+    app.files.ask_save()
+    app.render_frame()
+    app.files.dialog.request.path = str(tmp_path / "s.toml")
+    press(app, app.keys.ENTER)
+    assert app.state.message.startswith("saved ")
+    app.state.set_lang("cs")  # what the panel's language combo calls
+    app.render_frame()
+    settle(app)
+    assert app.state.message == ""
+    app.files.ask_save()
+    app.render_frame()
+    app.files.dialog.request.path = str(tmp_path / "t.toml")
+    press(app, app.keys.ENTER)
+    assert app.state.message.startswith("uloženo ")
