@@ -3,7 +3,11 @@ folders and back, and it offers only files the scene loader reads."""
 
 from __future__ import annotations
 
+import json
 import os
+import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -92,3 +96,20 @@ def test_a_language_switch_clears_the_status_line(app_factory, tmp_path, monkeyp
     app.files.dialog.request.path = str(tmp_path / "t.toml")
     press(app, app.keys.ENTER)
     assert app.state.message.startswith("uloženo ")
+
+
+@pytest.mark.xvfb
+def test_typing_into_the_real_windows_dialog_needs_no_mouse_move(tmp_path):
+    """Issue 24, item 4: ``xdotool type --delay 20`` into the save dialog, then a click on OK
+    with the mouse still: the file is saved without waiting for the mouse to move."""
+    if shutil.which("xvfb-run") is None or shutil.which("xdotool") is None:
+        pytest.skip("xvfb-run or xdotool not installed (apt-get install xvfb xdotool)")
+    p = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1400x900x24", sys.executable,
+                        str(ROOT / "tests" / "xvfb_typing.py"), str(tmp_path)],
+                       capture_output=True, text=True, timeout=240)
+    assert p.returncode == 0, p.stderr
+    result = json.loads(p.stdout.strip().splitlines()[-1])
+    assert result["window"], result
+    assert result["written"], result
+    assert result["text"].startswith("# pv112demo scene"), result
+    assert result["returncode"] == 0, result["stderr"]

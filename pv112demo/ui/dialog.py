@@ -48,12 +48,14 @@ class FileDialog:
     Attributes:
         listings: How many times a folder was listed (tests: not once a frame).
         shown: The dialog's window as last drawn, (x, y, width, height) in pixels, or None.
+        ok_button: Its OK (or Replace) button as last drawn, the same way (tests click it).
     """
 
     def __init__(self) -> None:
         self.request: _Request | None = None
         self.listings = 0
         self.shown: tuple[float, float, float, float] | None = None
+        self.ok_button: tuple[float, float, float, float] | None = None
         self._listing: tuple[tuple[str, tuple[str, ...], int], float, list[Path]] | None = None
         #: The subfolders of the folder last listed by :meth:`files` (navigation).
         self.folders: list[Path] = []
@@ -197,7 +199,10 @@ class FileDialog:
             or imgui.is_key_pressed(imgui.Key.keypad_enter)
         pos, size = imgui.get_window_pos(), imgui.get_window_size()
         self.shown = (pos.x, pos.y, size.x, size.y)
-        if (imgui.button(label, imgui.ImVec2(120 * scale, 0)) or enter) and self.ok():
+        clicked = imgui.button(label, imgui.ImVec2(120 * scale, 0))
+        lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+        self.ok_button = (lo.x, lo.y, hi.x - lo.x, hi.y - lo.y)
+        if (clicked or enter) and self.ok():
             imgui.close_current_popup()
             imgui.end_popup()
             return

@@ -21,6 +21,7 @@ from pv112demo.resources import MODELS_DIR
 from pv112demo.scene import Model, SceneError, load_scene, save_scene
 from pv112demo.ui.dialog import FileDialog
 from pv112demo.ui.flow import next_on_line
+from pv112demo.ui.layout import Rect
 from pv112demo.ui.state import AppState
 from pv112demo.userfiles import UserFileError, display_path, stat_user_file
 
@@ -179,6 +180,8 @@ class FileActions:
         """The File tab's buttons: save / load a scene, screenshots."""
         if imgui.button(_("Save scene...")):
             self.ask_save()
+        lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+        self.state.frame.rects["button.save"] = Rect(lo.x, lo.y, hi.x - lo.x, hi.y - lo.y)
         imgui.same_line()
         if imgui.button(_("Load scene...")):
             self.ask_load()
