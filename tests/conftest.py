@@ -23,6 +23,9 @@ if "OpenGL" not in sys.modules:
 # The messages the tests read are the English ones, whatever this machine's locale (the app's
 # default language is the system's); a test of the Czech ones asks for them (--lang cs).
 os.environ["LANGUAGE"] = "en"
+# The app's own file dialog, never the desktop's (zenity on a developer's machine): the tests,
+# and the real windows they start, meet the same dialog everywhere (pv112demo/ui/dialog.py).
+os.environ["PV112DEMO_DIALOGS"] = "app"
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402

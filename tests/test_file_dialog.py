@@ -113,3 +113,63 @@ def test_typing_into_the_real_windows_dialog_needs_no_mouse_move(tmp_path):
     assert result["written"], result
     assert result["text"].startswith("# pv112demo scene"), result
     assert result["returncode"] == 0, result["stderr"]
+
+
+class FakeNative:
+    """A desktop dialog that answers after a few polls (what portable_file_dialogs gives)."""
+
+    def __init__(self, answer):
+        self.answer, self.polls = answer, 0
+
+    def ready(self, timeout=20):
+        self.polls += 1
+        return self.polls > 2
+
+    def result(self):
+        return self.answer
+
+
+def test_the_desktops_dialog_where_there_is_one_the_apps_otherwise(tmp_path, monkeypatch):
+    from pv112demo.ui import dialog as dialog_module
+
+    monkeypatch.setenv("PV112DEMO_DIALOGS", "app")
+    assert not dialog_module.native_available()
+    monkeypatch.setenv("PV112DEMO_DIALOGS", "")
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    monkeypatch.setattr(dialog_module.sys, "platform", "linux")
+    assert not dialog_module.native_available()  # no desktop at all
+    monkeypatch.setenv("DISPLAY", ":99")
+    monkeypatch.setattr(dialog_module.shutil, "which", lambda name: None)
+    assert not dialog_module.native_available()  # Xvfb without zenity / kdialog
+    monkeypatch.setattr(dialog_module.shutil, "which",
+                        lambda name: "/usr/bin/zenity" if name == "zenity" else None)
+    assert dialog_module.native_available()
+    # The desktop's answer goes to on_ok; a refusal opens the app's dialog saying why.
+    chosen = []
+    native = FakeNative(str(tmp_path / "picked.toml"))
+    monkeypatch.setattr(dialog_module, "_native", lambda *a: native)
+    d = FileDialog()
+    d.ask("Save", tmp_path / "scene.toml", (".toml",),
+          lambda p, replace: chosen.append((p, replace)) or None, saving=True)
+    assert d.native is native and d.is_open
+    d.poll()
+    assert chosen == [] and d.is_open  # not ready yet
+    d.poll()
+    d.poll()
+    assert chosen == [(tmp_path / "picked.toml", False)] and not d.is_open
+    d.ask("Save", tmp_path / "scene.toml", (".toml",), lambda p, replace: "refused: why",
+          saving=True)
+    native.polls = 0
+    for _ in range(3):
+        d.poll()
+    assert d.native is None and d.request.error == "refused: why"
+    assert d.request.path == str(tmp_path / "picked.toml")  # the app's dialog, on that path
+    native.answer, native.polls = "", 0
+    d.ask("Open", tmp_path, (".toml",), lambda p: None)
+    for _ in range(3):
+        d.poll()
+    assert not d.is_open  # cancelled
+    d.allow_native = False  # a headless window: always the app's
+    d.ask("Open", tmp_path, (".toml",), lambda p: None)
+    assert d.native is None and d.is_open

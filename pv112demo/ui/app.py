@@ -151,6 +151,7 @@ class TutorApp(mglw.WindowConfig):
         self.gouraud = GouraudCheck()
         self.files = FileActions(state, lambda what: self.views.targets[what].read(),
                                  self.shoot_window)
+        self.files.dialog.allow_native = self.wnd.name != "headless"  # nothing to show it on
         self.actions: dict[str, Callable[[], None]] = {
             "reset": state.reset,
             "swap": state.swap,
@@ -309,11 +310,13 @@ class TutorApp(mglw.WindowConfig):
 
         Also while ImGui still holds input events: it takes a key's press and release, or a
         typed character, one frame at a time (its trickled input queue), so a fast typist's
-        last keys waited in it, unseen, for the next mouse move. And once a minute while
+        last keys waited in it, unseen, for the next mouse move. While the desktop's file
+        dialog is showing (its answer comes with no event). And once a minute while
         presenting, for the clock.
         """
         return (self.pending > 0 or self.state.held is not None or self.window_shot is not None
                 or self.contexts.imgui.input_events_queue.size() > 0
+                or self.files.dialog.native is not None  # polled for the desktop's answer
                 or self._clock_text() != self.clock_shown)
 
     def _clock_text(self) -> str:

@@ -1,7 +1,11 @@
-"""A small ImGui file dialog: a path to type, the matching files beside it, OK / Cancel.
+"""The file dialog: the desktop's own where it has one, else a small ImGui one.
 
-Native dialogs need a desktop's helper programs (zenity, kdialog) that a lab machine or a
-headless test may not have; this one needs nothing. Saving over an existing file asks first,
+The desktop's (imgui-bundle's ``portable_file_dialogs``: Windows' and macOS's own, zenity or
+kdialog on Linux) is used where :func:`native_available` says so; the ImGui one, a path to
+type and the matching files beside it, needs nothing and is the fallback: a headless window,
+Xvfb without those helpers, ``PV112DEMO_DIALOGS=app`` (the tests set it, so that they meet
+the same dialog everywhere), and after the native one's choice was refused (it then shows
+the refusal with the chosen path). Saving over an existing file asks first,
 and only the user's "Replace" lets the save replace a file: one that appears after OK is kept
 (the save says so, and the dialog then asks). The folder is listed when it changes (another
 folder typed, its modification time) or every :data:`LISTING_SECONDS`, not every frame.
@@ -15,14 +19,44 @@ wraps at the dialog's width, which never exceeds the window's.
 from __future__ import annotations
 
 import os
+import shutil
+import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from imgui_bundle import imgui
 
 from pv112demo.i18n import _
+
+#: The environment variable that picks the dialog: "app" (the ImGui one), or "native".
+DIALOGS_ENV = "PV112DEMO_DIALOGS"
+#: The helper programs portable_file_dialogs runs on Linux, one of which must be there.
+LINUX_HELPERS = ("zenity", "kdialog", "matedialog", "qarma")
+
+
+def native_available() -> bool:
+    """Whether the desktop's own file dialog can be shown (see the module's description)."""
+    choice = os.environ.get(DIALOGS_ENV, "").strip().lower()
+    if choice == "app":
+        return False
+    if sys.platform in ("win32", "darwin"):
+        return True
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        return False
+    return any(shutil.which(h) for h in LINUX_HELPERS)
+
+
+def _native(title: str, path: str, suffixes: tuple[str, ...], saving: bool) -> Any:
+    from imgui_bundle import portable_file_dialogs as pfd
+
+    filters = [" ".join(suffixes), " ".join(f"*{s}" for s in suffixes), _("All files"), "*"]
+    if saving:
+        return pfd.save_file(title, path, filters)
+    return pfd.open_file(title, path, filters)
+
 
 #: How old a folder's listing may get before it is read again (files another program adds
 #: show up within this time even where the folder's modification time does not change).
@@ -56,6 +90,10 @@ class FileDialog:
         self.listings = 0
         self.shown: tuple[float, float, float, float] | None = None
         self.ok_button: tuple[float, float, float, float] | None = None
+        #: The desktop's dialog while it is showing (polled each frame), else None.
+        self.native: Any = None
+        #: Whether :meth:`ask` may use the desktop's dialog (False: a headless window).
+        self.allow_native = True
         self._listing: tuple[tuple[str, tuple[str, ...], int], float, list[Path]] | None = None
         #: The subfolders of the folder last listed by :meth:`files` (navigation).
         self.folders: list[Path] = []
@@ -77,6 +115,33 @@ class FileDialog:
         """
         self.request = _Request(title, str(path), suffixes, on_ok, saving, accept)
         self._listing = None
+        self.native = None
+        if self.allow_native and native_available():
+            try:
+                self.native = _native(title, str(path), suffixes, saving)
+            except Exception:  # no desktop dialog after all: the ImGui one
+                self.native = None
+
+    def poll(self) -> None:
+        """Take the desktop's dialog's answer, once it has one.
+
+        Cancelled closes the request; a chosen file goes to ``on_ok``, and a refusal opens the
+        ImGui dialog on that path, saying why.
+        """
+        r, native = self.request, self.native
+        if r is None or native is None or not native.ready(0):
+            return
+        self.native = None
+        chosen = native.result()
+        if isinstance(chosen, list):
+            chosen = chosen[0] if chosen else ""
+        if not chosen:
+            self.request = None  # cancelled
+            return
+        r.path = chosen
+        # The desktop's save dialog asked before naming an existing file itself.
+        r.confirm = r.saving and _exists(Path(chosen))
+        self.ok()
 
     def files(self, path_text: str, suffixes: tuple[str, ...],
               now: float | None = None,
@@ -146,8 +211,9 @@ class FileDialog:
 
     def draw(self) -> None:
         """Draw the dialog if one is asked for."""
+        self.poll()
         r = self.request
-        if r is None:
+        if r is None or self.native is not None:
             return
         if not r.opened:
             imgui.open_popup("###dialog")
