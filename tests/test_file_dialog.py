@@ -173,3 +173,19 @@ def test_the_desktops_dialog_where_there_is_one_the_apps_otherwise(tmp_path, mon
     d.allow_native = False  # a headless window: always the app's
     d.ask("Open", tmp_path, (".toml",), lambda p: None)
     assert d.native is None and d.is_open
+
+
+@pytest.mark.gl
+def test_a_path_set_while_the_field_has_the_keyboard_stays(app_factory, tmp_path, monkeypatch):
+    """A folder or file clicked, or a refusal, sets the path while the text field has the
+    keyboard (it takes it when the dialog opens): the field must not put the old text back."""
+    monkeypatch.chdir(tmp_path)
+    app = app_factory("--demo", "material", size=(640, 480))
+    app.files.ask_save()
+    for _ in range(3):
+        app.render_frame()
+    req = app.files.dialog.request
+    req.path, req.confirm, req.error = str(tmp_path / "there.toml"), True, "why"
+    for _ in range(3):
+        app.render_frame()
+    assert (req.path, req.confirm, req.error) == (str(tmp_path / "there.toml"), True, "why")

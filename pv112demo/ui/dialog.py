@@ -71,6 +71,7 @@ class _Request:
     on_ok: Callable[..., str | None]
     saving: bool
     accept: Callable[[Path], bool] | None = None
+    typed: str | None = None  # the path as the text field last had it
     opened: bool = False
     confirm: bool = False
     error: str = ""
@@ -229,9 +230,16 @@ class FileDialog:
             return
         imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + width)
         imgui.set_next_item_width(width)
-        if imgui.is_window_appearing():
+        if r.typed is not None and r.path != r.typed:
+            # The path changed outside the field (a folder or file clicked, a refusal): the
+            # field, while it has the keyboard, keeps its own copy of the text and would put
+            # the old one back; it takes the new text and keeps the keyboard.
+            imgui.internal.clear_active_id()
+            imgui.set_keyboard_focus_here()
+        elif imgui.is_window_appearing():
             imgui.set_keyboard_focus_here()
         changed, r.path = imgui.input_text("##path", r.path)
+        r.typed = r.path
         if changed:
             r.confirm = False
             r.error = ""
