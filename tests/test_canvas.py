@@ -199,3 +199,15 @@ def test_the_probe_reads_a_view_drawn_straight_into_the_window(app_factory, monk
     # the colour the probe says was drawn is the window's own pixel there, within rounding
     assert np.abs(np.asarray(ex.drawn) - window).max() <= 1
     assert np.abs(ex.drawn - ex.color[:3] * 255).max() <= 1.0
+
+
+def test_vertices_that_are_not_numbers_decide_no_damage():
+    # Found by the window monkey: a widget laid out from a NaN size gave NaN vertices, and the
+    # canvas's damage box raised "cannot convert float NaN to integer" out of the frame.
+    from pv112demo.ui.backend.canvas import _Frame
+
+    frame = _Frame(0.0, 0.0, 1.0, 1.0, 100, 50)
+    nan = float("nan")
+    assert frame.box(np.array([nan, nan]), np.array([1.0, nan])) is None
+    assert frame.box(np.array([10.0, nan, 20.0]), np.array([5.0, 7.0, nan])) == (9, 4, 11, 6)
+    assert frame.box(np.array([10.0, 20.0]), np.array([5.0, 6.0])) == (9, 4, 21, 7)

@@ -93,6 +93,13 @@ class _Frame:
 
     def box(self, x: np.ndarray, y: np.ndarray) -> PixelRect | None:
         """The pixels that triangles with vertices at (x, y) may touch."""
+        # A widget laid out from a value that is not a number (a NaN size) has NaN vertices:
+        # GL draws nothing of those, and neither may they decide the damage.
+        finite = np.isfinite(x) & np.isfinite(y)
+        if not finite.all():
+            if not finite.any():
+                return None
+            x, y = x[finite], y[finite]
         # One pixel of margin: rasterization rounding and anti-aliased fringes.
         r = (max(0, int(np.floor((float(x.min()) - self.left) * self.sx)) - 1),
              max(0, int(np.floor((float(y.min()) - self.top) * self.sy)) - 1),
