@@ -214,8 +214,9 @@ def term_switches(state: AppState, run: Callable[[str], None]) -> None:
     for k, term in enumerate(TERMS):
         key = keys.label(f"term_{term}", state.demo)
         label = f"{key} {_(TERM_LABELS[term])}"
-        if k:  # wrap rather than run out of the window
-            next_on_line(imgui.calc_text_size(label).x + imgui.get_frame_height() * 1.5)
+        if k:  # wrap rather than run out of the window (the box, its gap, the label)
+            next_on_line(imgui.calc_text_size(label).x + imgui.get_frame_height()
+                         + imgui.get_style().item_inner_spacing.x)
         changed, _on = imgui.checkbox(f"{label}##term_{term}", term in on)
         tip(_("Draw the {term} term or leave it out (key {key}; [shading] terms in a scene "
               "file)").format(term=_(TERM_LABELS[term]), key=key))

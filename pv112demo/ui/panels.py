@@ -130,8 +130,11 @@ def fit(label: str, least: float = 0.0) -> str:
     if room >= max(0.45 * avail, least):
         imgui.set_next_item_width(room)
         return label
-    imgui.text(shown)
-    imgui.set_next_item_width(avail)
+    imgui.text_unformatted(wrapped(shown, avail))
+    # Never narrower than its numbers need: a field cut at the panel's edge shows whole
+    # digits up to it, and the panel's extent (draw_panel: "panel.content") says so; squeezed
+    # into the width it showed "0.11(" (1920x1080, UI scale 2, a lesson).
+    imgui.set_next_item_width(max(avail, least))
     return f"##{label}"
 
 
@@ -234,12 +237,38 @@ def combo(state: AppState, path: str, label: str, options: Sequence[str]) -> boo
     current = fields.get(state.scene, path)
     names = OPTION_LABELS.get(path, {})
     shown = [_(names[o]) if o in names else o for o in options]
-    changed, k = imgui.combo(fit(label, choices(shown)),
-                             options.index(current) if current in options else 0, shown)
+    k = options.index(current) if current in options else 0
+    # the chosen option whole (the list opened shows every option whole, as wide as they
+    # need); one wider than the whole panel: the options as radio buttons, wrapped
+    if choices(shown[k:k + 1]) > imgui.get_content_region_avail().x:
+        changed, k = radio_list(label, shown, k)
+    else:
+        changed, k = imgui.combo(fit(label, choices(shown[k:k + 1])), k, shown)
     tip(doc(path))
     if changed:
         fields.assign(state.scene, path, options[k])
     return changed
+
+
+def radio_list(label: str, shown: Sequence[str], chosen: int) -> tuple[bool, int]:
+    """A combo's options as radio buttons under its label, each wrapped to the panel."""
+    imgui.text_unformatted(wrapped(label, imgui.get_content_region_avail().x))
+    changed = False
+    for n, option in enumerate(shown):
+        if toggle_radio(f"{option}##{label}.{n}", n == chosen):
+            chosen, changed = n, True
+    return changed, chosen
+
+
+def toggle_radio(label: str, on: bool) -> bool:
+    """A radio button whose label wraps onto more lines where the panel is narrow."""
+    shown, _sep, ident = label.partition("##")
+    style = imgui.get_style()
+    room = imgui.get_content_region_avail().x - imgui.get_frame_height() \
+        - style.item_inner_spacing.x
+    if imgui.calc_text_size(shown).x <= room:
+        return imgui.radio_button(label, on)
+    return imgui.radio_button(f"{wrapped(shown, room)}##{ident}", on)
 
 
 def surface_combo(state: AppState) -> bool:
@@ -250,8 +279,11 @@ def surface_combo(state: AppState) -> bool:
     shown = [_("default ({surface})").format(
         surface=_(names[model.surface_in(state.scene.shading.mode)])),
         *(_(names[s]) for s in SURFACES)]
-    changed, k = imgui.combo(fit(_("surface"), choices(shown)), values.index(model.surface),
-                             shown)
+    k = values.index(model.surface)
+    if choices(shown[k:k + 1]) > imgui.get_content_region_avail().x:
+        changed, k = radio_list(_("surface"), shown, k)
+    else:
+        changed, k = imgui.combo(fit(_("surface"), choices(shown[k:k + 1])), k, shown)
     tip(doc("model.surface"))
     if changed:
         fields.assign(state.scene, "model.surface", values[k])
@@ -266,6 +298,19 @@ def same_line_if_fits(label: str, extra: float = 0.0) -> None:
     style = imgui.get_style()
     next_on_line(imgui.calc_text_size(label.split("##")[0]).x + 2 * style.frame_padding.x
                  + extra)
+
+
+def button(label: str) -> bool:
+    """A button whose label wraps onto more lines where the panel is narrower than it.
+
+    Every word shows at a large UI scale ("frame the eye, the model and every light (v)" ran
+    83 pixels past the panel at 1280x720, UI scale 2).
+    """
+    shown, _sep, ident = label.partition("##")
+    room = imgui.get_content_region_avail().x - 2 * imgui.get_style().frame_padding.x
+    if imgui.calc_text_size(shown).x <= room:
+        return imgui.button(label)
+    return imgui.button(f"{wrapped(shown, room)}##{ident or shown}")
 
 
 def section(title: str) -> None:
@@ -310,13 +355,13 @@ def light_selector(state: AppState) -> int | None:
             state.light_index = new
             i = new
         same_line_if_fits(_("Add light"))
-    if imgui.button(_("Add light")):
+    if button(_("Add light")):
         state.add_light()
         i = state.current_light()
     tip(_("Add GL_LIGHT1..7 (up to 8 lights)"))
     if names:
         same_line_if_fits(_("Remove"))
-        if imgui.button(_("Remove")):
+        if button(_("Remove")):
             state.remove_light(i)
             i = state.current_light()
         tip(_("Remove this light (the ones after it move down)"))
@@ -368,12 +413,12 @@ def lmodel_section(state: AppState) -> None:
 def material_page(state: AppState) -> None:
     """glMaterial, front and back edited separately; the presets with their exact values."""
     imgui.text(_("Edit:"))
-    imgui.same_line()
+    same_line_if_fits(_("front (GL_FRONT)"), imgui.get_frame_height())
     side = state.material_side
-    if imgui.radio_button(_("front (GL_FRONT)"), side == "material"):
+    if toggle_radio(_("front (GL_FRONT)"), side == "material"):
         side = "material"
     same_line_if_fits(_("back (GL_BACK)"), imgui.get_frame_height())
-    if imgui.radio_button(_("back (GL_BACK)"), side == "back_material"):
+    if toggle_radio(_("back (GL_BACK)"), side == "back_material"):
         side = "back_material"
     tip(_("The back material shows only with two-sided lighting (Light page)"))
     state.material_side = side
@@ -452,9 +497,9 @@ def shading_page(state: AppState, info: str, run: Callable[[str], None]) -> None
     section(_("terms of the equation (keys 1..5)"))
     term_switches(state, run)
     if state.layout == "compare" and state.compare is COMPONENTS:
-        if imgui.button(_("back to the tutor's views")):
+        if button(_("back to the tutor's views")):
             state.set_compare(None)
-    elif imgui.button(_("components: ambient, diffuse, specular, sum")):
+    elif button(_("components: ambient, diffuse, specular, sum")):
         state.set_compare(COMPONENTS)
     tip(_("Slide 6: four live screen views, each term alone and their sum"))
     imgui.separator()
@@ -475,13 +520,13 @@ def shading_page(state: AppState, info: str, run: Callable[[str], None]) -> None
     modern = state.lab.code == "modern"
     label = (_("the 1997 calls ({key})") if modern else _("modern OpenGL ({key})")).format(
         key=keys.label("code_form", state.demo))
-    if imgui.button(label):
+    if button(label):
         run("code_form")
     tip(_("The command window: the tutors' 1997 calls, or the same scene as a modern OpenGL "
           "program sets it (the normal buffer, the uniforms, the shader)"))
     label = _("the shader lab ({key})").format(key=keys.label("lab", state.demo))
     next_on_line(imgui.calc_text_size(label).x + 2 * imgui.get_style().frame_padding.x)
-    if imgui.button(label):
+    if button(label):
         run("lab")
     tip(_("Write the lighting in GLSL beside the exact reference: an editor, your picture, the "
           "core's and their difference (python app.py --lab FILE watches your own file)"))
@@ -555,11 +600,11 @@ def normals_section(state: AppState, run: Callable[[str], None]) -> None:
     section(_("model transform M = T R S"))
     drag3(state, "model.translation", _("translate"), " " + _("(shift+drag in the screen view)"))
     scale_drag(state)
-    if imgui.button(_("reset rotation")):
+    if button(_("reset rotation")):
         fields.assign(scene, "model.orientation", (1.0, 0.0, 0.0, 0.0))
     tip(_("Drag in the screen view to rotate the model; this undoes it"))
-    imgui.same_line()
-    if imgui.button(_("reset transform")):
+    same_line_if_fits(_("reset transform"))
+    if button(_("reset transform")):
         for path, value in (("model.translation", (0.0, 0.0, 0.0)),
                             ("model.scale", (1.0, 1.0, 1.0)),
                             ("model.orientation", (1.0, 0.0, 0.0, 0.0))):
@@ -571,16 +616,17 @@ def normals_section(state: AppState, run: Callable[[str], None]) -> None:
           _("draw ({key})").format(key=keys.label("cycle_normals", state.demo)), SHOW_NORMALS)
     slider(state, "model.normal_length", _("length"))
     flat = scene.shading.mode == "flat"
-    if imgui.button((_("smooth") if flat else _("flat"))
+    if button((_("smooth") if flat else _("flat"))
                     + f" ({keys.label('flat_smooth', state.demo)})"):
         run("flat_smooth")
     tip(_("One click between face normals (flat, slide 2) and vertex normals (smooth, slide 3)"))
-    imgui.same_line()
     weighting = WEIGHTING_NAMES.get(scene.model.normals)
-    if imgui.button(_("weighting: {how}").format(
-            how=_(weighting) if weighting else _(OPTION_LABELS["model.normals"].get(
-                scene.model.normals, scene.model.normals)))
-            + f" ({keys.label('cycle_weighting', state.demo)})"):
+    label = _("weighting: {how}").format(
+        how=_(weighting) if weighting else _(OPTION_LABELS["model.normals"].get(
+            scene.model.normals, scene.model.normals))) \
+        + f" ({keys.label('cycle_weighting', state.demo)})"
+    same_line_if_fits(label)
+    if button(label):
         run("cycle_weighting")
     tip(_("Vertex normals averaged (the lecture), area- or angle-weighted; see them differ on "
           "the prism"))
@@ -589,7 +635,7 @@ def normals_section(state: AppState, run: Callable[[str], None]) -> None:
     tip(doc("model.picked_vertex") + "; " + _("double-click a vertex in the screen view"))
     if changed and mesh_vertices is not None:
         fields.assign(scene, "model.picked_vertex", min(max(k, -1), mesh_vertices - 1))
-    if imgui.button(_("the prism's fan corner")):
+    if button(_("the prism's fan corner")):
         scene.model = shape_model(scene.model, "prism")
     tip(_("A low prism whose caps are fans from one corner: there the three weightings differ "
           "by 17 to 37 degrees"))
@@ -613,7 +659,8 @@ def _legend() -> None:
     for n, (label, rgba) in enumerate(items):
         if n:
             next_on_line(imgui.calc_text_size(label).x)
-        imgui.text_colored(imgui.ImVec4(*rgba[:3], 1.0), label)
+        imgui.text_colored(imgui.ImVec4(*rgba[:3], 1.0),
+                           wrapped(label, imgui.get_content_region_avail().x))
 
 
 def compare_page(state: AppState) -> None:
@@ -625,16 +672,17 @@ def compare_page(state: AppState) -> None:
             state.start_compare(text)
         tip(text)
         remember(state, f"compare.{text}")
+    style = imgui.get_style()
     imgui.set_next_item_width(-imgui.calc_text_size(_("compare")).x
-                              - 3 * imgui.get_style().frame_padding.x)
+                              - 2 * style.frame_padding.x - style.item_spacing.x)
     _changed, state.compare_input = imgui.input_text_with_hint("##compare", "PATH=V1,V2,...",
                                                                state.compare_input)
     tip(_("Any scene value and its values, as in a scene file: material.shininess=8,64,128, "
           "lights[0].position[3]=0,1, model.scale=[1,1,1],[2,0.5,1]"))
     imgui.same_line()
-    if imgui.button(_("compare")) and state.compare_input.strip():
+    if button(_("compare")) and state.compare_input.strip():
         state.start_compare(state.compare_input.strip())
-    if state.compare is not None and imgui.button(_("stop comparing")):
+    if state.compare is not None and button(_("stop comparing")):
         state.set_compare(None)
 
 
@@ -656,7 +704,7 @@ def camera_page(state: AppState, run: Callable[[str], None]) -> None:
     slider(state, "world_view.distance", _("distance"))
     slider(state, "world_view.yaw", _("yaw"))
     slider(state, "world_view.pitch", _("pitch"))
-    if imgui.button(_("frame the eye, the model and every light ({key})").format(
+    if button(_("frame the eye, the model and every light ({key})").format(
             key=keys.label("frame_world", state.demo))):
         run("frame_world")
 
@@ -692,7 +740,7 @@ def interface_page(state: AppState, files: FileActions, run: Callable[[str], Non
                          ("copy_code", _("copy the command window's code")),
                          ("reset", _("reset"))):
         key = keys.label(action, state.demo)
-        if imgui.button(f"{text} ({key})" if key else text):
+        if button(f"{text} ({key})" if key else text):
             run(action)
         tip(_("all the keys of the window") if action == "key_help" else "")
     imgui.text_wrapped(_("Drag the green numbers up and down; double-click one to type it."))
@@ -731,6 +779,37 @@ def page_buttons(state: AppState) -> None:
         tip(_(what))
 
 
+#: The panel's content width in its font's sizes that its widest row needs (a colour's four
+#: numbers with its swatch, "Edit: front (GL_FRONT)" in Czech, the combos' longest options).
+PANEL_EMS = 17.0
+
+
+def controls_size(size: float, width: float, least: float) -> float:
+    """The panel's font size: ``size``, less where its content's ``width`` would cut rows.
+
+    Never below ``least`` (its size at UI scale 1).
+
+    At 1920x1080, UI scale 2, in a lesson the code's room left the panel 290 pixels: at the
+    UI's 32 px its labels were cut ("předn..."), its numbers too ("0.11(").
+    """
+    return max(least, min(size, width / PANEL_EMS))
+
+
+def remember_extent(state: AppState) -> None:
+    """Note the page's visible inner rectangle and how far its items reach.
+
+    "panel.page": the page's inner rectangle; "panel.content": from its left edge to the
+    rightmost item's right edge (and down to the lowest item).
+    """
+    window = imgui.internal.get_current_window()
+    inner = window.inner_rect
+    reach = window.dc.cursor_max_pos.x
+    state.frame.rects["panel.page"] = Rect(inner.min.x, inner.min.y, inner.max.x - inner.min.x,
+                                           inner.max.y - inner.min.y)
+    state.frame.rects["panel.content"] = Rect(inner.min.x, inner.min.y, reach - inner.min.x,
+                                              window.dc.cursor_max_pos.y - inner.min.y)
+
+
 def draw_panel(state: AppState, files: FileActions, run: Callable[[str], None],
                info: str) -> None:
     """The whole panel: the page buttons, then the page (scrolling); refuses invalid edits.
@@ -763,6 +842,7 @@ def draw_panel(state: AppState, files: FileActions, run: Callable[[str], None],
             camera_page(state, run)
         else:
             interface_page(state, files, run)
+        remember_extent(state)
         if state.demo == "material" and page in ("material", "spot"):
             state.page = page  # the command window shows the tutor's page of what is edited
     imgui.end_child()

@@ -48,7 +48,7 @@ from pv112demo.ui.layout import (
     layout,
 )
 from pv112demo.ui.lesson_bar import bar_height, draw_bar
-from pv112demo.ui.panels import PANEL_PAGES, draw_panel
+from pv112demo.ui.panels import PANEL_PAGES, controls_size, draw_panel
 from pv112demo.ui.presentation import UI_SIZE, Sizes
 from pv112demo.ui.presenter import draw_presentation, push_size
 from pv112demo.ui.state import AppState
@@ -194,7 +194,9 @@ def panel_window(host: Host, name: str, title: str) -> None:
     st = host.state
     lo, size = imgui.get_window_pos(), imgui.get_window_size()
     st.frame.rects["window.panel"] = Rect(lo.x, lo.y, size.x, size.y)
-    push_size(st.frame.sizes.controls)
+    style = imgui.get_style()
+    inner = size.x - 2 * style.window_padding.x - style.scrollbar_size - style.item_spacing.x
+    push_size(controls_size(st.frame.sizes.controls, inner, UI_SIZE * min(st.ui_scale, 1.0)))
     if st.message:
         imgui.text_wrapped(printable(st.message, 2000))  # one paragraph, controls escaped
         imgui.separator()
