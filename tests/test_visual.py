@@ -37,3 +37,63 @@ def test_the_panels_rows_stay_inside_it(app_factory, lang, size, scale):
         page, content = rects["panel.page"], rects["panel.content"]
         over[key] = round(content.x + content.w - (page.x + page.w))
     assert all(v <= spacing for v in over.values()), over
+
+
+# --- the Explain window's plots ---------------------------------------------------------------
+
+
+def explain_app(app_factory, size, scale, lang="en"):
+    from pv112demo.lessons import load_lesson
+
+    steps = {s.name: str(k + 1) for k, s in enumerate(load_lesson("pv112-05").steps)}
+    return app_factory("--lesson", "pv112-05", "--step", steps["12-vektor-odrazu"],
+                       "--ui-scale", scale, "--lang", lang, size=size)
+
+
+def plots(rects) -> dict:
+    return {k.removeprefix("explain.plot."): r for k, r in rects.items()
+            if k.startswith("explain.plot.") and not k.endswith(".note")}
+
+
+@pytest.mark.parametrize("size", SIZES)
+@pytest.mark.parametrize("scale", SCALES)
+def test_the_falloff_plots_keep_their_least_size(app_factory, size, scale):
+    # At 1280x720, UI scale 2 they were strips 145 x 110 px beside the text, their ticks on
+    # each other: now each keeps CURVE_LINES x CURVE_EMS of its text, the window scrolls.
+    from pv112demo.ui.explain_panel import CURVE_EMS, CURVE_LINES, PLOT_TEXT
+
+    app = explain_app(app_factory, size, scale)
+    render(app)
+    rects = app.state.frame.rects
+    font = PLOT_TEXT * app.state.frame.sizes.panel
+    drawn = plots(rects)
+    assert set(drawn) == {"attenuation", "specular", "lambert"}, drawn  # a point light
+    for key, r in drawn.items():
+        assert r.h >= CURVE_LINES * font - 1 and r.h >= 90, (key, r, font)
+        assert r.w >= CURVE_EMS * font - 1 and r.w >= 150, (key, r, font)
+    boxes = list(drawn.values())
+    for k, a in enumerate(boxes):  # side by side or one below the other, never on each other
+        for b in boxes[k + 1:]:
+            assert (a.x + a.w <= b.x + 0.5 or b.x + b.w <= a.x + 0.5
+                    or a.y + a.h <= b.y + 0.5 or b.y + b.h <= a.y + 0.5), (a, b)
+    text = rects["explain.rows"]
+    assert text.h >= 4 * app.state.frame.sizes.panel, text  # the explanation keeps lines too
+
+
+def test_a_spot_curve_only_for_a_spot(app_factory):
+    # The step's light is a point light: its spot factor is 1 everywhere, said in a line, not
+    # drawn as a flat curve; made a spot, the curve is drawn.
+    from pv112demo.ui.plots import curves
+
+    app = explain_app(app_factory, (1920, 1080), "1")
+    render(app)
+    rects = app.state.frame.rects
+    assert "spot" not in plots(rects) and "explain.plot.spot.note" in rects
+    st = app.state
+    assert not st.scene.lights[st.current_light()].is_spot
+    assert not {c.key: c for c in curves(st.scene, st.current_light())}["spot"].applies
+    st.scene.lights[st.current_light()].spot_cutoff = 30.0
+    st.changed()
+    render(app)
+    assert "spot" in plots(app.state.frame.rects)
+    assert "explain.plot.spot.note" not in app.state.frame.rects

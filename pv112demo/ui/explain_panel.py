@@ -10,6 +10,7 @@ The plain panel functions draw the explanation (:func:`pv112demo.explain.rows`, 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import TYPE_CHECKING
 
@@ -27,6 +28,7 @@ from pv112demo.transforms import units_per_pixel
 from pv112demo.ui import keys
 from pv112demo.ui.flow import next_on_line
 from pv112demo.ui.layout import Rect
+from pv112demo.ui.presenter import push_size
 from pv112demo.ui.state import AppState
 from pv112demo.ui.tooltips import tip
 
@@ -300,27 +302,64 @@ def draw_rows(explanation: Explanation, state: AppState) -> int:
 
 
 #: The least height of one falloff plot, in lines of the panel's text (title, ticks, label and
-#: a curve between them).
+#: a curve between them), and its least width (its x ticks "0 40 80 120 160" apart).
 CURVE_LINES = 6.5
+CURVE_EMS = 8.0
+#: The plots' text (title, ticks) against the explanation's: a plot's least size follows it
+#: (at the explanation's 32 px, at 1920x1080 UI scale 2, the least plot was 208 px tall).
+PLOT_TEXT = 0.75
+#: The least height of the explanation's text above the plots, in lines.
+TEXT_LINES = 5.0
+
+
+def explain_sizes(avail: tuple[float, float], font: float, spacing: tuple[float, float],
+                  count: int) -> tuple[bool, int, tuple[float, float], tuple[float, float]]:
+    """Where the explanation's text and the ``count`` plots go in ``avail`` (w, h) pixels.
+
+    Side by side where the window is wide and the plots' column holds them at their least
+    size (CURVE_EMS x CURVE_LINES of their text, PLOT_TEXT of ``font``); else the text
+    above, the plots below in two columns (one where two would be narrower than their
+    least), each at least its least height. Where the text's least (TEXT_LINES) and the
+    plots' do not fit, the two are taller than ``avail`` together and the Explain window
+    scrolls: at 1280x720, UI scale 2 the plots had been strips 110 px tall, their ticks on
+    each other.
+
+    Returns:
+        (side by side, columns, the text's (w, h), the plots' (w, h)).
+    """
+    w, h = avail
+    sx, sy = spacing
+    small = PLOT_TEXT * font
+    least_w, least_h = CURVE_EMS * small, CURVE_LINES * small
+    notes = (4 - count) * 2 * (small + sy)  # two lines for each factor that does not apply
+    line = font + sy
+
+    def need(columns: int) -> float:
+        rows = math.ceil(count / columns)
+        return rows * least_h + (rows - 1) * sy + notes + 2 * sy
+
+    side = w * 0.44 - sx
+    if w > 1.6 * h and side >= 2 * least_w + sx and need(2) <= h:
+        return True, 2, (w * 0.56, h), (side, h)
+    columns = 2 if w >= 2 * least_w + sx else 1
+    plots = max(need(columns), h * 0.48)
+    plots = max(need(columns), min(plots, h - TEXT_LINES * line - sy))
+    text = max(TEXT_LINES * line, h - plots - sy)
+    return False, columns, (w, text), (w, plots)
 
 
 def draw_explain(state: AppState, session: ProbeSession, run: Callable[[str], None]) -> None:
     """The Explain window's body: the term switches, the explanation, the curves."""
-    from pv112demo.ui.plots import draw_curves
+    from pv112demo.ui.plots import draw_curves, drawn_count
 
     term_switches(state, run)
     avail = imgui.get_content_region_avail()
-    wide = avail.x > 1.6 * avail.y
-    if wide:
-        text_size = imgui.ImVec2(avail.x * 0.56, avail.y)
-        curves_size = (avail.x * 0.44 - imgui.get_style().item_spacing.x, avail.y)
-    else:
-        # two rows of plots, each a few lines tall: at a large UI scale half the column
-        # left them strips whose ticks overlapped (the text above scrolls instead)
-        least = 2 * CURVE_LINES * imgui.get_font_size() + imgui.get_style().item_spacing.y
-        share = min(max(avail.y * 0.48, least), avail.y * 0.7)
-        text_size = imgui.ImVec2(avail.x, avail.y - share)
-        curves_size = (avail.x, share - imgui.get_style().item_spacing.y)
+    style = imgui.get_style()
+    font = imgui.get_font_size()
+    wide, columns, (tw, th), curves_size = explain_sizes(
+        (avail.x, avail.y), font, (style.item_spacing.x, style.item_spacing.y),
+        drawn_count(state.scene, state.current_light()))
+    text_size = imgui.ImVec2(tw, th)
     ex = session.explanation
     if imgui.begin_child("explain_text", text_size):
         if ex is None:
@@ -338,7 +377,15 @@ def draw_explain(state: AppState, session: ProbeSession, run: Callable[[str], No
         imgui.same_line()
     pos = imgui.get_cursor_screen_pos()
     state.frame.rects["explain.curves"] = Rect(pos.x, pos.y, *curves_size)
+    push_size(PLOT_TEXT * font)
+    small = imgui.get_font_size()
     if imgui.begin_child("explain_curves", imgui.ImVec2(*curves_size)):
         inner = imgui.get_content_region_avail()
-        draw_curves(state.scene, state.current_light(), ex, inner.x, inner.y)
+        where = draw_curves(state.scene, state.current_light(), ex, inner.x, inner.y, columns,
+                            (CURVE_EMS * small, CURVE_LINES * small))
+        for key in [k for k in state.frame.rects if k.startswith("explain.plot.")]:
+            del state.frame.rects[key]  # a curve that no longer applies is not drawn
+        for key, rect in where.items():
+            state.frame.rects[f"explain.plot.{key}"] = Rect(*rect)
     imgui.end_child()
+    imgui.pop_font()

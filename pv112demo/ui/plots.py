@@ -40,6 +40,9 @@ class Curve:
         mark: (x, y) of the probed point on this curve, if there is one.
         note: One line under the title ("directional: no attenuation").
         x_max: The right end of the x axis.
+        applies: Whether the factor applies to the light (a spot's to a spot, attenuation
+            to a positional light): one that does not is 1 everywhere, said by its note
+            instead of drawn as a flat line.
     """
 
     key: str
@@ -51,6 +54,7 @@ class Curve:
     mark: tuple[float, float] | None = None
     note: str = ""
     x_max: float = 1.0
+    applies: bool = True
 
 
 def _angles(limit: float) -> np.ndarray:
@@ -93,7 +97,7 @@ def _curves(scene: Scene, light_index: int | None, explanation: Explanation | No
         att = attenuation_factor(k, d, k[1] > 0.0 or k[2] > 0.0)
         note = f"Kc {k[0]:g}, Kl {k[1]:g}, Kq {k[2]:g}"
     c = Curve("attenuation", _("attenuation"), "d: 1 / (Kc + Kl d + Kq d^2)", d, att,
-              note=note, x_max=far)
+              note=note, x_max=far, applies=light is not None and not light.is_directional)
     if probed is not None and probed.distance is not None and math.isfinite(probed.distance):
         c.mark = (probed.distance, probed.attenuation)
     out.append(c)
@@ -109,7 +113,7 @@ def _curves(scene: Scene, light_index: int | None, explanation: Explanation | No
         note = _("cutoff {cutoff} deg, exponent {exponent}").format(
             cutoff=f"{light.spot_cutoff:g}", exponent=f"{light.spot_exponent:g}")
     c = Curve("spot", _("spot"), _("a off the axis: (cos a)^exp"), a, spot,
-              note=note, x_max=180.0)
+              note=note, x_max=180.0, applies=light is not None and light.is_spot)
     if probed is not None:
         c.mark = (_acos_deg(probed.spot_cos), probed.spot)
     out.append(c)
@@ -138,6 +142,14 @@ def _curves(scene: Scene, light_index: int | None, explanation: Explanation | No
         c.mark = (_acos_deg(probed.n_dot_l), max(probed.n_dot_l, 0.0))
     out.append(c)
     return out
+
+
+def drawn_count(scene: Scene, light_index: int | None) -> int:
+    """How many of the four curves apply to the light (:attr:`Curve.applies`)."""
+    light = scene.lights[light_index] if light_index is not None else None
+    if light is None:
+        return 2
+    return 2 + int(not light.is_directional) + int(light.is_spot)
 
 
 # --- drawing (implot) -------------------------------------------------------------------------
@@ -183,17 +195,37 @@ def draw_curve(curve: Curve, width: float, height: float) -> None:
 
 
 def draw_curves(scene: Scene, light_index: int | None, explanation: Explanation | None,
-                width: float, height: float, columns: int = 2) -> list[Curve]:
-    """The four curves in a grid of ``columns`` filling width x height; returns them."""
+                width: float, height: float, columns: int = 2,
+                least: tuple[float, float] = (60.0, 60.0)) -> dict[str, tuple[float, ...]]:
+    """The curves that apply in a grid of ``columns`` filling width x height.
+
+    A factor that does not apply to the light (a spot's for a light that is not a spot,
+    attenuation for a directional one) is its note on a line above, not a flat curve.
+    Each plot is at least ``least`` (width, height) pixels: the child scrolls beyond.
+
+    Returns:
+        Where each plot was drawn, (x, y, w, h) by its key ("spot.note": the notes' line).
+    """
     from imgui_bundle import imgui
 
     all_curves = curves(scene, light_index, explanation)
-    rows = math.ceil(len(all_curves) / columns)
+    drawn = [c for c in all_curves if c.applies]
+    where: dict[str, tuple[float, ...]] = {}
+    for c in all_curves:
+        if not c.applies:
+            pos = imgui.get_cursor_screen_pos()
+            imgui.text_wrapped(f"{c.title}: {c.note}")
+            where[f"{c.key}.note"] = (pos.x, pos.y, *imgui.get_item_rect_size())
+            height -= imgui.get_item_rect_size().y + imgui.get_style().item_spacing.y
+    columns = max(1, min(columns, len(drawn)))
+    rows = math.ceil(len(drawn) / columns)
     spacing = imgui.get_style().item_spacing
-    w = max(60.0, (width - spacing.x * (columns - 1)) / columns)
-    h = max(60.0, (height - spacing.y * (rows - 1)) / rows)
-    for k, curve in enumerate(all_curves):
+    w = max(least[0], (width - spacing.x * (columns - 1)) / columns)
+    h = max(least[1], (height - spacing.y * (rows - 1)) / rows)
+    for k, curve in enumerate(drawn):
         if k % columns:
             imgui.same_line()
+        pos = imgui.get_cursor_screen_pos()
         draw_curve(curve, w, h)
-    return all_curves
+        where[curve.key] = (pos.x, pos.y, w, h)
+    return where
