@@ -325,10 +325,12 @@ def test_a_presets_exact_values_on_hover_and_in_the_panel(app_factory, monkeypat
 
 def test_a_long_gl_name_wraps_after_an_underscore_never_inside_a_word(app_factory,  # noqa: F811
                                                                       monkeypatch):
-    # 1920x1080 at UI scale 2: the panel is too narrow for "GL_LIGHT_MODEL_LOCAL_VIEWER" beside
-    # its box; ImGui's own wrapping cut it as "...LOCAL_VIEWE" / "R"
-    app = app_factory("--demo", "material", "--ui-scale", "2", "--lang", "cs",
-                      size=(1920, 1080))
+    # 1920x1080 at UI scale 2: the panel was too narrow for "GL_LIGHT_MODEL_LOCAL_VIEWER" beside
+    # its box; ImGui's own wrapping cut it as "...LOCAL_VIEWE" / "R". (Its text now fits the
+    # panel's width there: a lesson at 1280x720, UI scale 2 leaves the panel narrower still.)
+    app = app_factory("--lesson", "pv112-05", "--ui-scale", "2", "--lang", "cs",
+                      size=(1280, 720))
+    app.state.panel_page = "light"
     from imgui_bundle import imgui
 
     from pv112demo.ui.flow import wrapped

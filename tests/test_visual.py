@@ -50,6 +50,28 @@ def explain_app(app_factory, size, scale, lang="en"):
                        "--ui-scale", scale, "--lang", lang, size=size)
 
 
+def scrolled_plots(app) -> dict:
+    """Each plot as it is when the Explain window, scrolled down by the mouse wheel a step at
+    a time, first shows it whole below its title bar (the plots that never do are missing)."""
+    from pv112demo.ui.layout import Rect
+
+    text = app.state.frame.rects["explain.rows"]
+    app.on_mouse_position_event(text.x + 10, text.y - 5, 0, 0)  # over the term switches
+    render(app)
+    seen = {}
+    for _ in range(40):
+        rects = app.state.frame.rects
+        w = rects["window.explain"]
+        title = app.state.frame.sizes.panel * 1.2
+        body = Rect(w.x, w.y + title, w.w, w.h - title)
+        for key, r in plots(rects).items():
+            if key not in seen and r.inside(body):
+                seen[key] = r
+        app.on_mouse_scroll_event(0, -0.5)
+        render(app, 2)
+    return seen
+
+
 def plots(rects) -> dict:
     return {k.removeprefix("explain.plot."): r for k, r in rects.items()
             if k.startswith("explain.plot.") and not k.endswith(".note")}
@@ -64,20 +86,19 @@ def test_the_falloff_plots_keep_their_least_size(app_factory, size, scale):
 
     app = explain_app(app_factory, size, scale)
     render(app)
-    rects = app.state.frame.rects
+    text = app.state.frame.rects["explain.rows"]
+    assert text.h >= 4 * app.state.frame.sizes.panel, text  # the explanation keeps lines too
     font = PLOT_TEXT * app.state.frame.sizes.panel
-    drawn = plots(rects)
+    drawn = scrolled_plots(app)
     assert set(drawn) == {"attenuation", "specular", "lambert"}, drawn  # a point light
     for key, r in drawn.items():
         assert r.h >= CURVE_LINES * font - 1 and r.h >= 90, (key, r, font)
         assert r.w >= CURVE_EMS * font - 1 and r.w >= 150, (key, r, font)
-    boxes = list(drawn.values())
+    boxes = list(plots(app.state.frame.rects).values())
     for k, a in enumerate(boxes):  # side by side or one below the other, never on each other
         for b in boxes[k + 1:]:
             assert (a.x + a.w <= b.x + 0.5 or b.x + b.w <= a.x + 0.5
                     or a.y + a.h <= b.y + 0.5 or b.y + b.h <= a.y + 0.5), (a, b)
-    text = rects["explain.rows"]
-    assert text.h >= 4 * app.state.frame.sizes.panel, text  # the explanation keeps lines too
 
 
 def test_a_spot_curve_only_for_a_spot(app_factory):

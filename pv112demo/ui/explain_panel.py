@@ -66,6 +66,10 @@ class ProbeSession:
         self.explanation: Explanation | None = None
         self.updates = 0
         self._key: tuple | None = None
+        #: How far below the explanation's top its first colour's numbers end (pixels, as
+        #: last drawn): its text keeps that height, the plots go below (at 1920x1080, UI
+        #: scale 2, the point's and the normal's wrapped rows had left them out of sight).
+        self.numbers_at = 0.0
 
     @property
     def prober(self) -> Prober:
@@ -308,12 +312,14 @@ CURVE_EMS = 8.0
 #: The plots' text (title, ticks) against the explanation's: a plot's least size follows it
 #: (at the explanation's 32 px, at 1920x1080 UI scale 2, the least plot was 208 px tall).
 PLOT_TEXT = 0.75
-#: The least height of the explanation's text above the plots, in lines.
+#: The least height of the explanation's text above the plots, in lines; and at least down to
+#: its first colour's numbers (:attr:`ProbeSession.numbers_at`).
 TEXT_LINES = 5.0
 
 
 def explain_sizes(avail: tuple[float, float], font: float, spacing: tuple[float, float],
-                  count: int) -> tuple[bool, int, tuple[float, float], tuple[float, float]]:
+                  count: int, text_least: float = 0.0
+                  ) -> tuple[bool, int, tuple[float, float], tuple[float, float]]:
     """Where the explanation's text and the ``count`` plots go in ``avail`` (w, h) pixels.
 
     Side by side where the window is wide and the plots' column holds them at their least
@@ -343,8 +349,9 @@ def explain_sizes(avail: tuple[float, float], font: float, spacing: tuple[float,
         return True, 2, (w * 0.56, h), (side, h)
     columns = 2 if w >= 2 * least_w + sx else 1
     plots = max(need(columns), h * 0.48)
-    plots = max(need(columns), min(plots, h - TEXT_LINES * line - sy))
-    text = max(TEXT_LINES * line, h - plots - sy)
+    least = max(TEXT_LINES * line, text_least)
+    plots = max(need(columns), min(plots, h - least - sy))
+    text = max(least, h - plots - sy)
     return False, columns, (w, text), (w, plots)
 
 
@@ -358,7 +365,7 @@ def draw_explain(state: AppState, session: ProbeSession, run: Callable[[str], No
     font = imgui.get_font_size()
     wide, columns, (tw, th), curves_size = explain_sizes(
         (avail.x, avail.y), font, (style.item_spacing.x, style.item_spacing.y),
-        drawn_count(state.scene, state.current_light()))
+        drawn_count(state.scene, state.current_light()), session.numbers_at)
     text_size = imgui.ImVec2(tw, th)
     ex = session.explanation
     if imgui.begin_child("explain_text", text_size):
@@ -372,6 +379,11 @@ def draw_explain(state: AppState, session: ProbeSession, run: Callable[[str], No
             state.frame.rects["explain.rows"] = Rect(*imgui.get_cursor_screen_pos(), text_size.x,
                                                text_size.y)
             draw_rows(ex, state)
+            number = state.frame.rects.get("explain.number")
+            if number is not None:
+                top = state.frame.rects["explain.rows"].y
+                session.numbers_at = number.y + number.h - top + imgui.get_scroll_y() \
+                    + 2 * style.window_padding.y
     imgui.end_child()
     if wide:
         imgui.same_line()
@@ -379,12 +391,12 @@ def draw_explain(state: AppState, session: ProbeSession, run: Callable[[str], No
     state.frame.rects["explain.curves"] = Rect(pos.x, pos.y, *curves_size)
     push_size(PLOT_TEXT * font)
     small = imgui.get_font_size()
+    for key in [k for k in state.frame.rects if k.startswith("explain.plot.")]:
+        del state.frame.rects[key]  # as drawn this frame: none scrolled out of sight
     if imgui.begin_child("explain_curves", imgui.ImVec2(*curves_size)):
         inner = imgui.get_content_region_avail()
         where = draw_curves(state.scene, state.current_light(), ex, inner.x, inner.y, columns,
                             (CURVE_EMS * small, CURVE_LINES * small))
-        for key in [k for k in state.frame.rects if k.startswith("explain.plot.")]:
-            del state.frame.rects[key]  # a curve that no longer applies is not drawn
         for key, rect in where.items():
             state.frame.rects[f"explain.plot.{key}"] = Rect(*rect)
     imgui.end_child()

@@ -171,6 +171,8 @@ def commands_window(host: Host, name: str, title: str) -> None:
 
 def explain_window(host: Host, name: str, title: str) -> None:
     """The Explain window: the equation at the probed pixel (at the panels' text size)."""
+    lo, size = imgui.get_window_pos(), imgui.get_window_size()
+    host.state.frame.rects["window.explain"] = Rect(lo.x, lo.y, size.x, size.y)
     push_size(host.state.frame.sizes.panel)
     draw_explain(host.state, host.probe, host.run)
     imgui.pop_font()
@@ -196,7 +198,10 @@ def panel_window(host: Host, name: str, title: str) -> None:
     st.frame.rects["window.panel"] = Rect(lo.x, lo.y, size.x, size.y)
     style = imgui.get_style()
     inner = size.x - 2 * style.window_padding.x - style.scrollbar_size - style.item_spacing.x
-    push_size(controls_size(st.frame.sizes.controls, inner, UI_SIZE * min(st.ui_scale, 1.0)))
+    # the panel's text as large as its width lets its rows be whole (one home: the sizes)
+    st.frame.sizes = dataclasses.replace(st.frame.sizes, controls=controls_size(
+        st.frame.sizes.controls, inner, UI_SIZE * min(st.ui_scale, 1.0)))
+    push_size(st.frame.sizes.controls)
     if st.message:
         imgui.text_wrapped(printable(st.message, 2000))  # one paragraph, controls escaped
         imgui.separator()
