@@ -29,12 +29,15 @@ class Frame:
             cursor and reports relative motion while it is.
         sizes: The text's sizes this frame (:meth:`Presentation.sizes`: the caption's, the
             code's, the panels'), set before anything is drawn.
+        texts: What a named overlay said, as of the last frame that drew it (tests read the
+            numbers drawn: the normal matrix's tangent argument, "tangent.view0").
     """
 
     rects: dict[str, Rect] = field(default_factory=dict)
     hint: str = ""
     relative_drag: bool = False
     sizes: Sizes = field(default_factory=lambda: Presentation().sizes(1.0, 720.0))
+    texts: dict[str, list[str]] = field(default_factory=dict)
 
     def start(self) -> None:
         """A new frame: no hint, no relative drag yet (the rects stay until redrawn)."""

@@ -62,6 +62,11 @@ def compare_view(host: Host, name: str, title: str) -> None:
             draw_view(host, name, variant.scene, "screen", titles[k], widest)
         else:
             draw_view(host, name, variant.scene, "screen", _(variant.label))
+        if compare is not None and compare.path == "model.normal_matrix":  # slide 7's proof
+            from pv112demo.ui.tangent_view import draw_tangent_proof
+
+            draw_tangent_proof(host.state, name, variant.scene,
+                               host.state.frame.rects[f"view.{name}"])
 
 
 #: The least a view's title is shrunk to fit its view (its font's share).
