@@ -60,7 +60,7 @@ class TangentProof:
 
     @property
     def t_dot_n(self) -> float:
-        """t . n (0: the normal is perpendicular to the surface)."""
+        """The tangent . the normal, t . n (0: the normal is perpendicular to the surface)."""
         return float(np.dot(self.t, self.n))
 
     @property

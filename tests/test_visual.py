@@ -6,6 +6,7 @@ a spot."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from pv112demo.ui.panels import PANEL_PAGES
@@ -118,3 +119,65 @@ def test_a_spot_curve_only_for_a_spot(app_factory):
     render(app)
     assert "spot" in plots(app.state.frame.rects)
     assert "explain.plot.spot.note" not in app.state.frame.rects
+
+
+# --- step 05: the tangent argument -------------------------------------------------------------
+
+
+def overlapping(boxes: dict) -> list:
+    names = list(boxes)
+    return [(a, b) for k, a in enumerate(names) for b in names[k + 1:]
+            if boxes[a].x < boxes[b].x + boxes[b].w and boxes[b].x < boxes[a].x + boxes[a].w
+            and boxes[a].y < boxes[b].y + boxes[b].h and boxes[b].y < boxes[a].y + boxes[a].h]
+
+
+def test_the_tangent_arguments_numbers_are_the_cores():
+    # Computed here from the core's matrices directly: M's 3x3 and normals.normal_matrix.
+    from pv112demo.normals import normal_matrix
+    from pv112demo.scene import Model
+    from pv112demo.tangent_proof import tangent_proof
+    from pv112demo.transforms import model_matrix
+
+    for scale, orientation in (((2.0, 0.5, 1.0), (1.0, 0.0, 0.0, 0.0)),
+                               ((3.0, 1.0, 0.25), (0.8, 0.2, 0.5, 0.2))):
+        model = Model(scale=scale, orientation=orientation, translation=(1.0, -2.0, 0.5))
+        m = model_matrix(model)
+        t, n = np.array([-1.0, 1.0, 0.0]) / 2 ** 0.5, np.array([1.0, 1.0, 0.0]) / 2 ** 0.5
+        p = tangent_proof(model)
+        assert p.t_dot_n == pytest.approx(0.0, abs=1e-15)
+        assert p.mt_dot_mn == pytest.approx((m[:3, :3] @ t) @ (m[:3, :3] @ n), abs=1e-12)
+        assert abs(p.mt_dot_mn) > 0.1  # a non-uniform scale: M n leaves the surface
+        assert p.mt_dot_nn == pytest.approx((m[:3, :3] @ t) @ (normal_matrix(m) @ n), abs=1e-12)
+        assert abs(p.mt_dot_nn) < 1e-12  # the inverse transpose keeps it perpendicular
+    uniform = tangent_proof(Model(scale=(2.0, 2.0, 2.0)))
+    assert abs(uniform.mt_dot_mn) < 1e-12  # a uniform scale: M itself is right too
+
+
+@pytest.mark.parametrize("size", SIZES)
+@pytest.mark.parametrize("scale", SCALES)
+def test_step_05_draws_the_cores_dot_products(app_factory, size, scale):
+    from pv112demo.lessons import load_lesson
+    from pv112demo.tangent_proof import angle_deg, number, tangent_proof
+
+    steps = {s.name: str(k + 1) for k, s in enumerate(load_lesson("pv112-05").steps)}
+    app = app_factory("--lesson", "pv112-05", "--step", steps["05-normalova-matice"],
+                      "--ui-scale", scale, size=size)
+    render(app)
+    st = app.state
+    assert st.compare is not None and st.compare.path == "model.normal_matrix"
+    for k, variant in enumerate(st.variants()):
+        drawn = st.frame.texts[f"tangent.view{k}"]
+        p = tangent_proof(variant.scene.model)  # the panel's own scene's M
+        assert drawn[1] == (f"M t · M n = {number(p.mt_dot_mn)}  "
+                            f"({angle_deg(p.mt, p.mn):.1f}°)"), drawn
+        assert drawn[2] == "M t · (M^-1)^T n = 0.000  (90.0°)", drawn
+        assert number(p.mt_dot_mn) != "0.000"
+        rects = st.frame.rects
+        box, view = rects[f"tangent.view{k}"], rects[f"view.view{k}"]
+        assert box.inside(view), (box, view)
+        labels = {name: r for name, r in rects.items() if name.startswith(f"tangent.view{k}.")}
+        assert len(labels) == 5, labels  # t, n, M t, M n, (M^-1)^T n
+        assert all(r.inside(box) for r in labels.values()), (box, labels)
+        if size == (1920, 1080):  # room enough: no label on another
+            assert not overlapping(labels), overlapping(labels)
+            assert min(r.h for r in labels.values()) >= 18, labels  # readable from the hall
