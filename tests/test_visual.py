@@ -181,3 +181,31 @@ def test_step_05_draws_the_cores_dot_products(app_factory, size, scale):
         if size == (1920, 1080):  # room enough: no label on another
             assert not overlapping(labels), overlapping(labels)
             assert min(r.h for r in labels.values()) >= 18, labels  # readable from the hall
+
+
+# --- the probe's labels ------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("size", SIZES)
+@pytest.mark.parametrize("scale", SCALES)
+def test_probe_labels_lie_apart_and_off_the_arrows(app_factory, size, scale):
+    # At 1280x720, UI scale 2 "L0" was drawn on "N" and "40.4°" on "7.3°" and their arcs:
+    # the overlay's spacing assumed 14 px text.
+    from pv112demo.ui.explain_panel import crosses
+
+    app = explain_app(app_factory, size, scale)
+    render(app)
+    rects = app.state.frame.rects
+    for kind in ("screen", "world"):
+        labels = {k: r for k, r in rects.items() if k.startswith(f"probe.{kind}.label.")}
+        assert len(labels) >= 4, labels  # N, L0, R0 and the angles
+        assert not overlapping(labels), (kind, overlapping(labels))
+        view = rects[f"view.{kind}"]
+        title = rects[f"overlay.{kind}.title"]
+        assert all(r.inside(view) for r in labels.values()), (kind, view, labels)
+        assert not overlapping({"title": title, **labels}), (kind, overlapping(labels))
+        if kind == "screen":  # room enough there: no label on an arrow's shaft
+            shafts = [(np.array([r.x, r.y]), np.array([r.x + r.w, r.y + r.h]))
+                      for k, r in rects.items() if k.startswith("probe.screen.line.")]
+            assert shafts
+            assert sum(crosses(r, a, b) for r in labels.values() for a, b in shafts) <= 1

@@ -200,6 +200,8 @@ def world_camera(scene: Scene, aspect: float) -> tuple[np.ndarray, np.ndarray]:
     return world_view_matrix(wv), perspective(wv.fovy, aspect, *world_clip(scene))
 
 
+#: The labels' largest share of the view's height when the window asks for a larger size.
+LABEL_MOST = 1.0 / 12.0
 #: Share of the view's half-width and half-height that framing fills (room for the labels).
 FRAME_FILL = 0.82
 
@@ -308,15 +310,16 @@ class WorldViewRenderer:
         self.vao.render(primitive, vertices=len(rows))
 
     def render(self, renderer: Renderer, scene: Scene, target: RenderTarget | Region,
-               screen_aspect: float, labels: bool = True) -> None:
+               screen_aspect: float, labels: bool = True, label_least: int = 0) -> None:
         """Draw the world view into ``target``; the frustum has the screen view's aspect.
 
-        ``labels`` False leaves the text labels out (tests: what the labels cover).
+        ``labels`` False leaves the text labels out (tests: what the labels cover);
+        ``label_least``: their least font size in pixels (the window's panel text size).
         """
         _begin(target, WORLD_BACKGROUND)
         w, h = target.size
         view, proj, triangles, lines, translucent, placed, pixels = self._gizmos(
-            scene, screen_aspect, (w, h), labels)
+            scene, screen_aspect, (w, h), labels, label_least)
         if scene.world_view.show_model:
             renderer.draw_model(scene, view, proj)
             renderer.draw_normals(scene, view, proj)
@@ -339,7 +342,7 @@ class WorldViewRenderer:
         ctx.scissor = None
 
     def _gizmos(self, scene: Scene, screen_aspect: float, size: tuple[int, int],
-                labels: bool) -> tuple:
+                labels: bool, label_least: int = 0) -> tuple:
         """The camera, the gizmos' vertices and the placed labels (kept while they hold).
 
         They depend on the camera, the lights, the model's extent (a directional light's
@@ -350,20 +353,28 @@ class WorldViewRenderer:
         m = scene.model
         # (and the functions that make them: what they made is what is kept)
         key = (repr((scene.camera, scene.lights, m.scale, m.translation, scene.world_view,
-                     screen_aspect, size, labels)),
+                     screen_aspect, size, labels, label_least)),
                build_gizmos, world_camera, place_labels, label_pixels, measure)
         if self._memo is not None and self._memo[0] == key:
             return self._memo[1]
         w, h = size
         view, proj = world_camera(scene, w / h)
         g = build_gizmos(scene, screen_aspect)
-        pixels = label_pixels(h)
+        # the window's panel size, but not over LABEL_MOST of a low view (crowded)
+        pixels = max(label_pixels(h), min(label_least, round(h * LABEL_MOST)))
         placed = place_labels(g.labels, proj @ view, (w, h),
                               lambda t: measure(t, pixels)) if labels else []
         parts = (view, proj, g.array("triangles"), g.array("lines"),
                  _far_to_near(g.array("translucent"), view), placed, pixels)
         self._memo = (key, parts)
         return parts
+
+    def placed_labels(self) -> list:
+        """The labels of the world view drawn last (:class:`PlacedLabel`, the view's pixels).
+
+        What the probe's labels over it keep off.
+        """
+        return [] if self._memo is None else list(self._memo[1][5])
 
     def release(self) -> None:
         """Free the GL objects."""

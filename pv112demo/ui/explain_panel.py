@@ -153,7 +153,8 @@ def view_overlay(explanation: Explanation, scene: Scene, kind: str,
 
 
 def draw_vectors(explanation: Explanation | None, scene: Scene, kind: str, rect: Rect,
-                 pixels: tuple[int, int]) -> overlays.Overlay | None:
+                 pixels: tuple[int, int], rects: dict[str, Rect] | None = None,
+                 keep_off: list[Rect] = ()) -> overlays.Overlay | None:
     """The probed point's arrows, arcs and labels over a view's image.
 
     Args:
@@ -162,6 +163,11 @@ def draw_vectors(explanation: Explanation | None, scene: Scene, kind: str, rect:
         kind: "screen" or "world": which camera the view has.
         rect: Where the view's image is in the window.
         pixels: The view's size in pixels (its render target).
+        rects: Where each label was put is written here ("probe.<kind>.label.<text>"), and
+            each line of the arrows and arcs ("probe.<kind>.line.<n>": its start, and its end
+            minus its start as a signed width and height).
+        keep_off: More that the labels keep off (the world view's own labels, in the view's
+            pixels).
 
     Returns:
         What was drawn, in the view's pixels (tests), or None.
@@ -177,17 +183,118 @@ def draw_vectors(explanation: Explanation | None, scene: Scene, kind: str, rect:
     dl = imgui.get_window_draw_list()
     dl.push_clip_rect(imgui.ImVec2(rect.x, rect.y), imgui.ImVec2(rect.x + rect.w, rect.y + rect.h),
                       True)
+    lines = []
     for a, b, color in overlay.segments:
-        dl.add_line(at(a), at(b), _u32(color), 2.0)
+        pa, pb = at(a), at(b)
+        dl.add_line(pa, pb, _u32(color), 2.0)
+        lines.append((np.array([pa.x, pa.y]), np.array([pb.x, pb.y])))
     shadow = _u32((0.0, 0.0, 0.0, 0.85))
-    for p, label, color in overlay.labels:
-        q = at(p)
-        dl.add_text(imgui.ImVec2(q.x + 1, q.y + 1), shadow, label)
-        dl.add_text(q, _u32(color), label)
+    # the view's title strip and its probe button, as last drawn
+    avoid = [r for k, r in (rects or {}).items()
+             if k.startswith("overlay.") and k.endswith(".title") and overlaps(r, rect)
+             or k == "button.probe" and kind == "screen"]
+    avoid += [Rect(rect.x + r.x * sx, rect.y + r.y * sy, r.w * sx, r.h * sy) for r in keep_off]
+    centre = at(overlay.point) if overlay.point is not None else None
+    anchors = [(np.array([at(p).x, at(p).y]), label) for p, label, _c in overlay.labels]
+    placed = place_labels(anchors,
+                          None if centre is None else np.array([centre.x, centre.y]), lines,
+                          imgui.calc_text_size, rect, avoid)
+    for (_p, label, color), r in zip(overlay.labels, placed):
+        dl.add_text(imgui.ImVec2(r.x + 1, r.y + 1), shadow, label)
+        dl.add_text(imgui.ImVec2(r.x, r.y), _u32(color), label)
+        if rects is not None:
+            rects[f"probe.{kind}.label.{label}"] = r
+    if rects is not None:
+        for key in [k for k in rects if k.startswith(f"probe.{kind}.line.")]:
+            del rects[key]
+        for n, (a, b) in enumerate(lines):  # (start, end - start): signed, not a box
+            rects[f"probe.{kind}.line.{n}"] = Rect(float(a[0]), float(a[1]),
+                                                    float(b[0] - a[0]), float(b[1] - a[1]))
     if overlay.point is not None:
         dl.add_circle(at(overlay.point), 4.0, _u32((1.0, 1.0, 1.0, 1.0)), 12, 2.0)
     dl.pop_clip_rect()
     return overlay
+
+
+def crosses(r: Rect, a: np.ndarray, b: np.ndarray, samples: int = 24) -> bool:
+    """Whether the segment a-b passes through the rectangle (sampled along its length)."""
+    for t in np.linspace(0.0, 1.0, samples):
+        p = a + t * (b - a)
+        if r.x < p[0] < r.x + r.w and r.y < p[1] < r.y + r.h:
+            return True
+    return False
+
+
+def overlaps(a: Rect, b: Rect) -> bool:
+    """Whether two rectangles share any area."""
+    return a.x < b.x + b.w and b.x < a.x + a.w and a.y < b.y + b.h and b.y < a.y + a.h
+
+
+#: Where a label tries to go: lines further out along its direction, and lines aside.
+LABEL_STEPS = (0.0, 0.6, 1.2, 2.0, 3.0, -1.0, -2.0)
+LABEL_ASIDE = (0.0, 1.1, -1.1, 2.2, -2.2)
+
+
+def _label_box(anchor: np.ndarray, u: np.ndarray, w: float, h: float, step: float,
+               aside: float) -> Rect:
+    """A w x h label beyond ``anchor`` along ``u``.
+
+    Its near edge a quarter line away, then ``step`` lines further out and ``aside`` lines
+    to the side.
+    """
+    reach = abs(u[0]) * w / 2 + abs(u[1]) * h / 2 + 0.25 * h + step * h
+    c = anchor + reach * u + aside * h * np.array([-u[1], u[0]])
+    return Rect(float(c[0] - w / 2), float(c[1] - h / 2), w, h)
+
+
+def place_labels(labels: list[tuple[np.ndarray, str]], centre: np.ndarray | None,
+                 lines: list[tuple[np.ndarray, np.ndarray]], measure, bounds: Rect,
+                 avoid: list[Rect] = ()) -> list[Rect]:
+    """Where each label goes, beyond its anchor (an arrow's tip, an arc's middle).
+
+    At a large UI scale the labels' text is larger than the overlay's spacing assumed: "L0"
+    was drawn on "N", "40.4°" on "7.3°" and on their arcs. Each label tries places further
+    out along its direction (away from the probed point) and to either side, and keeps the
+    best: off the labels before it, inside the view and off its title, over the fewest
+    lines, nearest its anchor.
+
+    Args:
+        labels: (anchor in window pixels, text).
+        centre: The probed point (labels point away from it), or None.
+        lines: The drawn lines (start, end) in window pixels.
+        measure: The text's size (``imgui.calc_text_size``).
+        bounds: The view: labels stay inside it.
+        avoid: What labels keep off (the view's title, its probe button).
+    """
+    placed: list[Rect] = []
+    # the lines sampled once (numpy: a label's options are checked against all at once)
+    t = np.linspace(0.0, 1.0, 24)[None, :, None]
+    if lines:
+        starts = np.array([a for a, _b in lines], float)[:, None, :]
+        ends = np.array([b for _a, b in lines], float)[:, None, :]
+        points = (starts + t * (ends - starts)).reshape(-1, 2)
+        owner = np.repeat(np.arange(len(lines)), t.shape[1])
+    else:
+        points, owner = np.zeros((0, 2)), np.zeros(0, int)
+
+    def crossed(r: Rect) -> int:
+        inside = ((points[:, 0] > r.x) & (points[:, 0] < r.x + r.w)
+                  & (points[:, 1] > r.y) & (points[:, 1] < r.y + r.h))
+        return int(np.unique(owner[inside]).size)
+
+    for anchor, text in labels:
+        size = measure(text)
+        d = anchor - centre if centre is not None else np.array([1.0, 0.0])
+        n = float(np.linalg.norm(d))
+        u = d / n if n > 1e-6 else np.array([1.0, 0.0])
+        options = [_label_box(anchor, u, float(size.x), float(size.y), step, aside)
+                   for step in LABEL_STEPS for aside in LABEL_ASIDE]
+        costs = [1000.0 * sum(overlaps(r, q) for q in placed)
+                 + 300.0 * (not r.inside(bounds) or any(overlaps(r, q) for q in avoid))
+                 + 10.0 * crossed(r) + k
+                 for k, r in enumerate(options)]
+        placed.append(options[int(np.argmin(costs))])
+    return placed
 
 
 def probe_button(state: AppState, run: Callable[[str], None], view: Rect) -> None:

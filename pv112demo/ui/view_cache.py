@@ -145,7 +145,8 @@ class ViewCache:
             requested = {n: self._requested[n] for n in names if n in self._requested}
         for name, (kind, scene, screen_aspect, version) in requested.items():
             size = self._sizes[name]
-            key = (state.version if version is None else version, size, round(screen_aspect, 4))
+            key = (state.version if version is None else version, size, round(screen_aspect, 4),
+                   world_label_pixels(state))
             if self.direct:
                 self._want[name] = (kind, scene or state.scene, screen_aspect, key)
                 if self._drawn.get(name) != key:
@@ -169,7 +170,8 @@ class ViewCache:
             if kind == "screen":
                 render_screen_view(self.renderer, scene, target)
             else:
-                self.world_renderer.render(self.renderer, scene, target, screen_aspect)
+                self.world_renderer.render(self.renderer, scene, target, screen_aspect,
+                                           label_least=world_label_pixels(state))
         except MeshError as e:
             if state is not None:
                 state.message = _("{error} (the model is not drawn; choose another on the "
@@ -286,3 +288,13 @@ class _Pictures(Mapping):
 
     def __len__(self) -> int:
         return len(list(iter(self)))
+
+
+def world_label_pixels(state: AppState | None) -> int:
+    """The world view's labels' least font size: the panel's text's.
+
+    The per-element "panel" scale, as the Explain window's numbers: "L0", "eye" and
+    "center" read as the panel does (13 px by the view's height alone: 8 px capitals at
+    1280x720).
+    """
+    return 0 if state is None else int(round(state.frame.sizes.panel))

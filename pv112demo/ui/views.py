@@ -16,6 +16,7 @@ import dataclasses
 
 from imgui_bundle import imgui
 
+from pv112demo.gpu.views import LABEL_MOST
 from pv112demo.i18n import N_, _
 from pv112demo.materials import table_numbers
 from pv112demo.scene import Scene
@@ -26,6 +27,7 @@ from pv112demo.ui.host import Host
 from pv112demo.ui.layout import Rect
 from pv112demo.ui.lesson_bar import TEXT as LESSON_TEXT
 from pv112demo.ui.menus import compare_menu_items, models_menu_items
+from pv112demo.ui.presentation import UI_SIZE
 from pv112demo.ui.presenter import push_size
 from pv112demo.ui.state import AppState
 
@@ -131,7 +133,12 @@ def draw_view(host: Host, name: str, scene: Scene | None = None, kind: str | Non
     rects = st.frame.rects
     rect = rects[f"view.{name}"] = Rect(pos.x, pos.y, size[0], size[1])
     if tutor:
-        draw_vectors(host.probe.explanation, st.scene, kind, rect, pixels)
+        # the labels at the Explain window's size, not over LABEL_MOST of a low view
+        push_size(min(st.frame.sizes.panel, max(UI_SIZE, LABEL_MOST * rect.h)))
+        own = [Rect(p.x, p.y, p.w, p.h) for p in views.world_renderer.placed_labels()] \
+            if kind == "world" else []
+        draw_vectors(host.probe.explanation, st.scene, kind, rect, pixels, st.frame.rects, own)
+        imgui.pop_font()
     rects[f"overlay.{name}.title"] = view_title(rect, title or _(VIEW_TITLES[name]), st.ui_scale,
                                                   title_width)
     imgui.set_cursor_screen_pos(pos)
