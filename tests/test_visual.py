@@ -209,3 +209,43 @@ def test_probe_labels_lie_apart_and_off_the_arrows(app_factory, size, scale):
                       for k, r in rects.items() if k.startswith("probe.screen.line.")]
             assert shafts
             assert sum(crosses(r, a, b) for r in labels.values() for a, b in shafts) <= 1
+
+
+# --- compare panels show their models whole ------------------------------------------------------
+
+
+def projected_bounds(scene, w: float, h: float) -> tuple[float, float, float, float]:
+    """The model's vertices as the panel's camera projects them: x0, y0, x1, y1 in pixels."""
+    from pv112demo.gpu.views import screen_camera
+    from pv112demo.meshes import mesh_for_model
+    from pv112demo.transforms import model_matrix
+
+    mesh = mesh_for_model(scene.model, scene.shading.mode)
+    view, proj = screen_camera(scene, w / h)
+    v = np.c_[mesh.vertices, np.ones(len(mesh.vertices))] @ (proj @ view
+                                                           @ model_matrix(scene.model)).T
+    ndc = v[:, :2] / v[:, 3:4]
+    x, y = (ndc[:, 0] + 1) / 2 * w, (1 - ndc[:, 1]) / 2 * h
+    return float(x.min()), float(y.min()), float(x.max()), float(y.max())
+
+
+@pytest.mark.parametrize("size,scale", [((1280, 720), "2"), ((1920, 1080), "1")])
+def test_compare_panels_show_their_models_whole(app_factory, size, scale):
+    # Step 09's teapot (four panels, each 2:3) had its spout and handle cut at every size.
+    # A floor (step 17's plane) is meant to run past the panel's edges.
+    from pv112demo.lessons import load_lesson
+
+    cut = []
+    for k, step in enumerate(load_lesson("pv112-05").steps):
+        if step.compare is None or step.scene.model.shape == "plane":
+            continue
+        app = app_factory("--lesson", "pv112-05", "--step", str(k + 1), "--ui-scale", scale,
+                          size=size)
+        st = app.state
+        assert st.layout == "compare", step.name
+        for j, variant in enumerate(st.variants()):
+            r = st.frame.rects[f"view.view{j}"]
+            x0, y0, x1, y1 = projected_bounds(variant.scene, r.w, r.h)
+            if x0 < 0 or y0 < 0 or x1 > r.w or y1 > r.h:
+                cut.append((step.name, j, round(x0), round(y0), round(x1), round(y1), r))
+    assert not cut, cut
