@@ -249,3 +249,24 @@ def test_compare_panels_show_their_models_whole(app_factory, size, scale):
             if x0 < 0 or y0 < 0 or x1 > r.w or y1 > r.h:
                 cut.append((step.name, j, round(x0), round(y0), round(x1), round(y1), r))
     assert not cut, cut
+
+
+def test_the_material_tables_numbers_wrap_rather_than_shrink(app_factory):
+    # At 1280x720 the 19 cells' lines ("Ks 0.992157 0.941176 0.807843") were shrunk to an
+    # 11 px font; wrapped between their numbers they keep TABLE_LEAST of the interface's 16.
+    from pv112demo.materials import table_numbers
+    from pv112demo.ui.views import TABLE_LEAST
+
+    for size, least in (((1280, 720), 16 * TABLE_LEAST - 0.5), ((1920, 1080), 15.5)):
+        app = app_factory("--lesson", "pv112-05", "--step", "29", "--lang", "cs", size=size)
+        st = app.state
+        assert st.compare is not None and st.compare.path == "material.preset"
+        for k in range(len(st.variants())):
+            strip = st.frame.rects[f"overlay.view{k}.title"]
+            lines = st.frame.texts[f"overlay.view{k}.title"]
+            font = (strip.h - 8.0) / len(lines)  # the strip's padding: 4 px each side
+            assert font >= least, (size, k, font, lines)
+            assert strip.inside(st.frame.rects[f"view.view{k}"]), (size, k)
+            m = st.variants()[k].scene.material  # every number whole, only wrapped
+            assert " ".join(lines[1:]).split() == table_numbers(
+                m.ambient, m.diffuse, m.specular, m.shininess).split(), lines

@@ -23,6 +23,7 @@ from pv112demo.scene import Scene
 from pv112demo.ui import gestures, keys
 from pv112demo.ui.backend.imgui_renderer import image
 from pv112demo.ui.explain_panel import CLICK_SLOP, draw_vectors, probe_button
+from pv112demo.ui.flow import wrapped
 from pv112demo.ui.host import Host
 from pv112demo.ui.layout import Rect
 from pv112demo.ui.lesson_bar import TEXT as LESSON_TEXT
@@ -59,7 +60,16 @@ def compare_view(host: Host, name: str, title: str) -> None:
                                                         v.scene.material.specular,
                                                         v.scene.material.shininess)
                       for v in variants]
-            # every cell's numbers at one size: that of the widest
+            # every cell's numbers at one size: that of the widest; where a line would need
+            # the text below TABLE_LEAST of its size, it wraps between its numbers instead
+            # (at 1280x720 the 19 cells' digits were 9 px: the font at TITLE_LEAST)
+            # (and not where the wrapped lines would cover more than TABLE_COVER of the cell)
+            avail = imgui.get_content_region_avail()
+            room = avail.x - 8.0 * host.state.ui_scale
+            wrapped_titles = [wrap_lines(t, room / TABLE_LEAST) for t in titles]
+            tallest = max(imgui.calc_text_size(t).y for t in wrapped_titles) * TABLE_LEAST
+            if tallest <= TABLE_COVER * avail.y:
+                titles = wrapped_titles
             widest = max(imgui.calc_text_size(t).x for t in titles)
             draw_view(host, name, variant.scene, "screen", titles[k], widest)
         else:
@@ -73,6 +83,22 @@ def compare_view(host: Host, name: str, title: str) -> None:
 
 #: The least a view's title is shrunk to fit its view (its font's share).
 TITLE_LEAST = 0.6
+#: ... and the material table's numbers (wrapped rather than smaller, while the wrapped
+#: lines cover at most TABLE_COVER of the cell's height).
+TABLE_LEAST = 0.85
+TABLE_COVER = 0.7
+
+
+def wrap_lines(text: str, width: float) -> str:
+    """Each line of ``text`` wrapped between its words to ``width`` pixels (the font now)."""
+    out = []
+    for line in text.split("\n"):
+        if imgui.calc_text_size(line).x <= width:
+            out.append(line)
+        else:  # the continuation indented under the first number
+            first, *rest = wrapped(line, width).split("\n")
+            out += [first, *("   " + r for r in rest)]
+    return "\n".join(out)
 
 
 def view_title(rect: Rect, title: str, scale: float, widest: float | None = None) -> Rect:
@@ -139,8 +165,9 @@ def draw_view(host: Host, name: str, scene: Scene | None = None, kind: str | Non
             if kind == "world" else []
         draw_vectors(host.probe.explanation, st.scene, kind, rect, pixels, st.frame.rects, own)
         imgui.pop_font()
-    rects[f"overlay.{name}.title"] = view_title(rect, title or _(VIEW_TITLES[name]), st.ui_scale,
-                                                  title_width)
+    shown = title or _(VIEW_TITLES[name])
+    rects[f"overlay.{name}.title"] = view_title(rect, shown, st.ui_scale, title_width)
+    st.frame.texts[f"overlay.{name}.title"] = shown.split("\n")
     imgui.set_cursor_screen_pos(pos)
     imgui.set_next_item_allow_overlap()  # the probe button sits on top of the view
     imgui.invisible_button(f"##mouse_{name}", imgui.ImVec2(*size),
