@@ -270,3 +270,22 @@ def test_the_material_tables_numbers_wrap_rather_than_shrink(app_factory):
             m = st.variants()[k].scene.material  # every number whole, only wrapped
             assert " ".join(lines[1:]).split() == table_numbers(
                 m.ambient, m.diffuse, m.specular, m.shininess).split(), lines
+
+
+@pytest.mark.parametrize("size", SIZES)
+def test_world_view_labels_at_the_panels_size(app_factory, size):
+    # "L0", "eye", "center" were 13 px by the view's height alone (8 px capitals at 1280x720):
+    # now at least the panel's text size (the per-element "panel" scale), at most a twelfth
+    # of the view's height.
+    from pv112demo.gpu.labels import measure
+    from pv112demo.gpu.views import LABEL_MOST
+
+    app = app_factory("--lesson", "pv112-05", "--step", "1", size=size)
+    st = app.state
+    view = st.frame.rects["view.world"]
+    placed = app.views.world_renderer.placed_labels()
+    assert placed, "no labels in the world view"
+    want = min(round(st.frame.sizes.panel), round(view.h * LABEL_MOST))
+    assert want >= 15, (want, st.frame.sizes.panel, view)
+    least = measure("eye", want)[1]  # a line's height at that size
+    assert min(p.h for p in placed) >= least - 0.5, ([p.h for p in placed], least)
