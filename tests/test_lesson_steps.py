@@ -117,10 +117,13 @@ def test_step_26_shows_each_spheres_numbers_inside_its_cell(app_factory):
     assert len(cells) == 19
     heights = set()
     for name in cells:
-        title, cell = rects[f"overlay.{name.removeprefix('view.')}.title"], rects[name]
+        key = f"overlay.{name.removeprefix('view.')}.title"
+        title, cell = rects[key], rects[name]
         assert title.inside(cell), (name, title, cell)  # never cut at the cell's edge
-        heights.add(round(title.h))
-    assert len(heights) == 1 and heights.pop() >= 5 * 8  # five lines, one size for all
+        lines = app.state.frame.texts[key]  # five, or more where a line wraps (ui/views.py)
+        assert len(lines) >= 5
+        heights.add(round((title.h - 8.0) / len(lines), 1))  # a line's height: its size
+    assert len(heights) == 1 and heights.pop() >= 8  # one size for all
 
 
 def test_every_comparison_of_the_lesson_is_labelled_in_words(steps):
