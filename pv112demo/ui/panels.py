@@ -779,9 +779,9 @@ def page_buttons(state: AppState) -> None:
         tip(_(what))
 
 
-#: The panel's content width in its font's sizes that its widest row needs (a colour's four
+#: The panel's content width in its font's sizes that its rows need whole (a colour's four
 #: numbers with its swatch, "Edit: front (GL_FRONT)" in Czech, the combos' longest options).
-PANEL_EMS = 17.0
+PANEL_EMS = 13.0
 
 
 def controls_size(size: float, width: float, least: float) -> float:
