@@ -31,6 +31,7 @@ from pv112demo.lessons import Lesson, LessonError, load_lesson, packaged_lessons
 from pv112demo.meshes import MeshError, check_picked_vertex, mesh_for_model
 from pv112demo.resources import SCENES_DIR
 from pv112demo.scene import Scene, SceneError, load_scene
+from pv112demo.ui import lecture
 from pv112demo.ui.state import UI_SCALE_RANGE, AppState
 from pv112demo.userfiles import (
     UserFileError,
@@ -349,13 +350,13 @@ def state_from_args(args: argparse.Namespace, scene: Scene,
                             ui_scale=args.ui_scale or 1.0, lang=args.lang or i18n.language())
     if lesson is not None:  # the step says the rest (parse refuses flags that would too)
         state.lesson = lesson
-        state.show_step(_step_index(args))
+        lecture.show_step(state, _step_index(args))
         state.presentation.start()  # a lesson is taught: the text for the back of the hall
         return state
     if args.view == "components" and args.compare is None:
-        state.set_compare(COMPONENTS)
+        state.comparison.set(state, COMPONENTS)
     if args.compare is not None:
-        state.set_compare(args.compare)
+        state.comparison.set(state, args.compare)
     if args.probe is not None:
         state.probe_at(args.probe)
     state.lab.code = args.code

@@ -13,7 +13,7 @@ panel). Drawn normals and the terms are the scene's own (``[model] show_normals`
 Everything is checked when the lesson is loaded, every step at once, so a lecturer's typo is
 refused before the lecture rather than at slide 14: one line naming the file, the key, the
 value and what is allowed (:class:`LessonError`), as a scene file's mistakes are. Pure: no
-GL, no UI (the window's side is :mod:`pv112demo.ui.lesson_bar` and ``AppState.show_step``).
+GL, no UI (the window's side is :mod:`pv112demo.ui.lesson_bar` and ``ui.lecture.show_step``).
 """
 
 from __future__ import annotations

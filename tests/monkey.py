@@ -271,7 +271,8 @@ class Monkey:
             app.state.set_lang(rng.choice(["cs", "en"]))
             app.wake()
         elif kind == "compare":
-            app.state.start_compare(rng.choice(COMPARISONS))  # the panel's typed comparison
+            # the panel's typed comparison
+            app.state.comparison.start(app.state, rng.choice(COMPARISONS))
             app.wake()
         elif kind == "fullscreen":
             self.key("F11")

@@ -275,7 +275,7 @@ def test_compare_layout_shows_one_live_view_per_value(app_factory):
     app.render_frame()
     after = [app.views.targets[f"view{k}"].read().astype(int) for k in range(3)]
     assert all(np.abs(a - b).max() > 20 for a, b in zip(images, after))
-    st.set_compare(None)
+    st.comparison.set(st, None)
     app.render_frame()
     assert st.layout == "tutor" and set(app.views.targets) == {"screen", "world"}
 
@@ -314,10 +314,11 @@ def test_normals_keys_and_a_one_click_compare(app_factory):
     x, y = center(st.frame.rects[f"compare.{text}"])
     click(app, x, y)
     assert st.layout == "compare"
-    assert [v.scene.model.normal_matrix for v in st.variants()] == ["inverse_transpose", "model"]
+    assert [v.scene.model.normal_matrix for v in st.comparison.variants(st)] == [
+        "inverse_transpose", "model"]
     right, wrong = (app.views.targets[f"view{k}"].read().astype(int) for k in range(2))
     assert np.abs(right - wrong)[..., :3].max(axis=2).mean() > 5  # the highlight moved
-    st.set_compare(None)
+    st.comparison.set(st, None)
     app.render_frame()
     assert st.layout == "tutor"
 

@@ -244,8 +244,8 @@ def test_a_click_in_probe_mode_explains_that_pixel(app_factory):  # noqa: F811
 def test_the_probe_button_and_the_components_layout(app_factory):  # noqa: F811
     app = app_factory("--demo", "position", "--view", "components")
     st = app.state
-    assert st.layout == "compare" and [v.label for v in st.variants()][-1] == "sum"
-    st.set_compare(None)
+    assert st.layout == "compare" and [v.label for v in st.comparison.variants(st)][-1] == "sum"
+    st.comparison.set(st, None)
     app.render_frame()
     settle(app)
     x, y = center(st.frame.rects["button.probe"])

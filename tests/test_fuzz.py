@@ -233,9 +233,9 @@ def test_compare_texts_in_the_window_are_a_message(text, demo):
     CASES["compare texts (window)"] += 1
     scene = load_scene(ROOT / f"assets/scenes/light_{demo}.toml")
     state = AppState.create(scene, demo)
-    shown = state.start_compare(text)
+    shown = state.comparison.start(state, text)
     if shown:
-        assert state.layout == "compare" and state.variants()
+        assert state.layout == "compare" and state.comparison.variants(state)
         OUTCOMES["compare texts (window): shown"] += 1
     else:
         assert state.layout == "tutor"
@@ -323,8 +323,8 @@ height = st.one_of(st.floats(1, 8192), st.sampled_from([1.0, 8192.0]))
 typed = st.one_of(st.floats(allow_nan=False), st.sampled_from([float("inf"), float("-inf"),
                                                                0.0, -0.0, 5e-324]))
 aspect = st.floats(1 / 8192, 8192)
-#: The window's actions (the state object's, the gestures' and the history's) and what the
-#: window hands them.
+#: The window's actions (the state object's and its parts', the gestures', the lecture's) and
+#: what the window hands them.
 ACTIONS = {
     "undo": st.tuples(), "redo": st.tuples(), "reset": st.tuples(), "swap": st.tuples(),
     "changed": st.tuples(), "toggle_key_help": st.tuples(), "add_light": st.tuples(),
@@ -336,13 +336,13 @@ ACTIONS = {
     "set_lang": st.tuples(st.sampled_from(["cs", "en"])),
     "set_ui_scale": st.tuples(st.floats(0.5, 4) | st.just(float("nan"))),
     "zoom_ui": st.tuples(st.integers(-3, 3)),
-    "step_by": st.tuples(st.integers(-30, 30)),
-    "show_step": st.tuples(st.integers(-30, 30)),
+    "lecture.step_by": st.tuples(st.integers(-30, 30)),
+    "lecture.show_step": st.tuples(st.integers(-30, 30)),
     "set_page": st.tuples(st.sampled_from(["material", "spot", "lmodel"])),
     "remove_light": st.tuples(st.integers(-2, 9)),
-    "start_compare": st.tuples(compare_texts()),
-    "set_compare": st.tuples(st.none()),
-    "take_variant": st.tuples(st.integers(-1, 30)),
+    "comparison.start": st.tuples(compare_texts()),
+    "comparison.set": st.tuples(st.none()),
+    "comparison.take": st.tuples(st.integers(-1, 30)),
     "pick_vertex": st.tuples(st.none() | st.integers(0, 20)),  # what pick_at finds
     "probe_at": st.tuples(st.tuples(st.integers(-5, 2000), st.integers(-5, 2000))),
     "toggle_term": st.tuples(st.sampled_from(["emission", "global_ambient", "ambient",
@@ -364,7 +364,7 @@ ACTIONS = {
 
 def _act(state, name: str, arguments: tuple) -> None:
     from pv112demo.commands import Cell
-    from pv112demo.ui import gestures
+    from pv112demo.ui import gestures, lecture
 
     if name == "apply":
         cells = [t for line in state.command_window_text().lines for t in line.tokens
@@ -372,8 +372,11 @@ def _act(state, name: str, arguments: tuple) -> None:
         k, value = arguments
         if cells:  # none when there is no light to show
             state.apply(cells[k % len(cells)], value)
-    elif name.startswith("gestures."):
-        getattr(gestures, name.partition(".")[2])(state, *arguments)
+    elif name.startswith(("gestures.", "lecture.")):
+        module = gestures if name.startswith("gestures.") else lecture
+        getattr(module, name.partition(".")[2])(state, *arguments)
+    elif name.startswith("comparison."):
+        getattr(state.comparison, name.partition(".")[2])(state, *arguments)
     elif name.startswith("history."):
         getattr(state.history, name.partition(".")[2])(*arguments)
     else:
@@ -399,6 +402,6 @@ def test_the_windows_actions_keep_a_valid_scene(start, actions):
     for name, arguments in actions:
         _act(state, name, arguments)
         validate_scene(state.scene, f"after {name}{arguments}")
-        state.variants()
+        state.comparison.variants(state)
         if state.message:
             one_line(state.message)

@@ -17,6 +17,7 @@ from test_app import center, click
 
 from pv112demo import i18n
 from pv112demo.i18n import CatalogueError, catalogue, compile_po, parse_po, system_language
+from pv112demo.ui import lecture
 
 ROOT = Path(__file__).resolve().parents[1]
 CZECH_LETTERS = "áčďéěíňóřšťúůýžÁČĎÉĚÍŇÓŘŠŤÚŮÝŽ"
@@ -386,7 +387,7 @@ def walk(app, tmp_path: Path) -> int:
     c = cells(st.scene, st.demo, st.page)
     st.apply(c["model.scale[0]"], 0.0)  # refused: a zero scale
     frame(1)
-    st.start_compare("material.nothing=1,2")  # refused: no such value
+    st.comparison.start(st, "material.nothing=1,2")  # refused: no such value
     frame(1)
     # the Explain window: a probed pixel, then the background
     st.reset()
@@ -400,9 +401,9 @@ def walk(app, tmp_path: Path) -> int:
     frame()
     app.run("probe")
     # the compare layout and the key help
-    st.set_compare(COMPONENTS)
+    st.comparison.set(st, COMPONENTS)
     frame()
-    st.set_compare(None)
+    st.comparison.set(st, None)
     st.show_key_help = True
     frame()
     st.show_key_help = False
@@ -565,7 +566,7 @@ def test_a_lesson_in_czech_shows_no_untranslated_word(app_factory, monkeypatch):
     capture = Capture(monkeypatch)
     steps = len(app.state.lesson.steps)
     for k in range(steps):
-        app.state.show_step(k)
+        lecture.show_step(app.state, k)
         for _frame in range(3):
             app.render_frame()
     texts = {t for _fn, t in capture.texts}

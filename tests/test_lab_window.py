@@ -20,6 +20,7 @@ from pv112demo.commands import Cell, line_text
 from pv112demo.lab.document import POLL_SECONDS
 from pv112demo.lab.exercises import load_exercise
 from pv112demo.lab.report import NOT_DRAWN
+from pv112demo.ui import lecture
 
 pytestmark = pytest.mark.gl
 ROOT = Path(__file__).resolve().parents[1]
@@ -388,7 +389,7 @@ def test_a_lesson_step_can_be_the_lab(app_factory, tmp_path, monkeypatch):
     st = app.state
     steps = st.lesson.steps
     k = next(i for i, s in enumerate(steps) if s.exercise == "01-difuzni")
-    st.show_step(k)
+    lecture.show_step(st, k)
     frames(app)
     lab = app.rooms.lab
     assert st.layout == "lab" and st.lab.exercise.name == "01-difuzni"
@@ -400,7 +401,7 @@ def test_a_lesson_step_can_be_the_lab(app_factory, tmp_path, monkeypatch):
     key(app, "R")  # r: the battery's scene again, the text stays the student's
     assert st.scene.lights[0].position != (0.0, 1.0, 0.0, 0.0)
     assert lab.editor.text.endswith("// typed\n")
-    st.show_step(k + 1)
+    lecture.show_step(st, k + 1)
     frames(app)
     assert st.layout != "lab" or st.lesson.steps[k + 1].exercise is not None
 
@@ -544,11 +545,11 @@ def test_a_lesson_step_may_show_the_modern_form(app_factory):
     app = app_factory("--lesson", "pv112-05")
     st = app.state
     k = next(i for i, s in enumerate(st.lesson.steps) if s.table.code == "modern")
-    st.show_step(k)
+    lecture.show_step(st, k)
     frames(app)
     assert st.lab.code == "modern"
     assert "glBufferData(GL_ARRAY_BUFFER" in "\n".join(st.command_window_text().line_texts)
-    st.show_step(0)
+    lecture.show_step(st, 0)
     assert st.lab.code == "1997"
 
 

@@ -17,6 +17,7 @@ from pv112demo.compare import COMPONENTS
 from pv112demo.lessons import LANGUAGES, LessonError, load_lesson, packaged_lessons
 from pv112demo.resources import LESSONS_DIR
 from pv112demo.scene import load_scene
+from pv112demo.ui import lecture
 from pv112demo.ui.layout import grid_layout
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -275,7 +276,7 @@ def test_r_restores_the_step_after_a_slider_and_a_click(app_factory):
     st = app.state
     k = next(i for i, s in enumerate(st.lesson.steps) if _compares(s, "material.preset"))
     _press(app, app.keys.END)
-    assert st.step == k and st.layout == "compare" and st.compare.is_preset
+    assert st.step == k and st.layout == "compare" and st.comparison.compare.is_preset
     # a click on the fourth sphere (chrome) takes its material, in the tutor's views
     r = st.frame.rects["view.view3"]
     x, y = r.x + r.w / 2, r.y + r.h / 2
@@ -299,7 +300,7 @@ def test_the_caption_follows_the_language(app_factory):
     bar = app.state.frame.rects["lesson.bar"]
     english = app.read_window()[int(bar.y):, :, :3].astype(int)
     app.state.lang = "cs"
-    app.state.show_step(app.state.step)
+    lecture.show_step(app.state, app.state.step)
     for _ in range(3):
         app.render_frame()
     czech = app.read_window()[int(bar.y):, :, :3].astype(int)

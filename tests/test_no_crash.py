@@ -125,8 +125,8 @@ def test_a_bad_compare_on_the_command_line_is_one_line_before_any_window(capsys,
                                   "\x1b[2J=1", "material.shininess=\x1b]0;x\x07,8"])
 def test_the_windows_typed_comparison_says_why_and_stays(text):
     state = AppState.create(load_scene(ROOT / "assets/scenes/light_material.toml"), "material")
-    assert state.start_compare(text) is False
-    assert state.layout == "tutor" and state.compare is None
+    assert state.comparison.start(state, text) is False
+    assert state.layout == "tutor" and state.comparison.compare is None
     assert "\x1b" not in state.message and "\x07" not in state.message
     one_line(state.message)
 
@@ -138,7 +138,7 @@ def test_the_window_menus_comparisons_on_a_scene_that_cannot_take_them():
     state = AppState.create(Scene(), "material")
     state.scene.lights = []
     for text in PRESETS.values():
-        state.start_compare(text)  # shown or refused in the status line, never raised
+        state.comparison.start(state, text)  # shown or refused in the status line, never raised
         one_line(state.message)
 
 

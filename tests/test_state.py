@@ -154,10 +154,11 @@ def test_picking_draws_a_vertex_and_a_bad_compare_is_one_line(material):
     assert material.scene.model.picked_vertex == 5 and "average red" in material.message
     material.pick_vertex(None)
     assert material.scene.model.picked_vertex == -1
-    assert material.start_compare("model.normal_matrix=inverse_transpose,model")
-    assert material.layout == "compare" and len(material.variants()) == 2
-    assert not material.start_compare("model.normal_matrix=inverse,model")
+    assert material.comparison.start(material, "model.normal_matrix=inverse_transpose,model")
+    assert material.layout == "compare" and len(material.comparison.variants(material)) == 2
+    assert not material.comparison.start(material, "model.normal_matrix=inverse,model")
     assert "\n" not in material.message and "allowed" in material.message
-    assert not material.start_compare("model.tessellation=[3]")  # does not fit the torus
+    # does not fit the torus
+    assert not material.comparison.start(material, "model.tessellation=[3]")
     assert "does not fit" in material.message
     assert material.layout == "compare"  # a refused comparison leaves the shown one

@@ -20,7 +20,7 @@ def states():
                 yield st
     for values in ("8,64", "1,2,4,8,16,32"):
         st = AppState.create(load_scene("assets/scenes/light_material.toml"), "material")
-        st.set_compare(parse_compare(f"material.shininess={values}"))
+        st.comparison.set(st, parse_compare(f"material.shininess={values}"))
         yield st
     for probe in (False, True):  # the modern form: its code below the screen view, probing
         st = AppState.create(load_scene("assets/scenes/light_material.toml"), "material")

@@ -15,7 +15,7 @@ from imgui_bundle import imgui
 
 from pv112demo.i18n import _
 from pv112demo.scene import TERMS
-from pv112demo.ui import keys
+from pv112demo.ui import keys, lecture
 from pv112demo.ui.views import per_fragment
 
 if TYPE_CHECKING:
@@ -48,14 +48,14 @@ def window_actions(app: TutorApp) -> dict[str, Callable[..., None]]:
         "escape": lambda: escape(app),
         "present_start": lambda: present(app, True),
         "present_here": lambda: present(app, False),
-        "blackout": state.blackout,
-        "jump_digit": state.jump_digit,
-        "jump_go": state.jump,
-        "notes": state.toggle_notes,
-        "step_next": lambda: state.step_by(1),
-        "step_previous": lambda: state.step_by(-1),
-        "step_first": lambda: state.show_step(0),
-        "step_last": lambda: state.show_step(-1),
+        "blackout": lambda: lecture.blackout(state),
+        "jump_digit": lambda digit: lecture.jump_digit(state, digit),
+        "jump_go": lambda: lecture.jump(state),
+        "notes": lambda: lecture.toggle_notes(state),
+        "step_next": lambda: lecture.step_by(state, 1),
+        "step_previous": lambda: lecture.step_by(state, -1),
+        "step_first": lambda: lecture.show_step(state, 0),
+        "step_last": lambda: lecture.show_step(state, -1),
         "undo": state.undo,
         "redo": state.redo,
         "zoom_in": lambda: state.zoom_ui(1),
@@ -107,7 +107,7 @@ def escape(app: TutorApp) -> None:
 def present(app: TutorApp, from_start: bool) -> None:
     """F5 / Shift F5: presentation mode, fullscreen (if it is not yet)."""
     p = app.state.presentation
-    app.state.present(from_start)
+    lecture.present(app.state, from_start)
     if not app.fullscreen:
         app.toggle_fullscreen()
         p.fullscreen_by_us = app.fullscreen
@@ -119,7 +119,7 @@ def stop_presenting(app: TutorApp) -> None:
     if p.fullscreen_by_us and app.fullscreen:
         app.toggle_fullscreen()
     p.fullscreen_by_us = False
-    app.state.stop_presenting()
+    lecture.stop_presenting(app.state)
 
 
 def key_pressed(app: TutorApp, key: int, modifiers, wanted: bool) -> None:

@@ -19,6 +19,7 @@ import moderngl_window as mglw
 import numpy as np
 
 from pv112demo.gpu.headless import ContextError, create_context, remedy
+from pv112demo.ui import lecture
 from pv112demo.ui.app import SETTLE_FRAMES, WINDOW_SIZE, TutorApp
 from pv112demo.ui.state import AppState
 
@@ -114,7 +115,7 @@ def window_shots(state: AppState, size: tuple[int, int] = WINDOW_SIZE,
     try:
         for k in (steps if steps is not None else [None]):
             if k is not None:
-                app.state.show_step(k)
+                lecture.show_step(app.state, k)
             for _frame in range(SETTLE_FRAMES):
                 app.idle()  # what waits between frames (the lab's battery) is in the picture
                 app.render_frame()

@@ -67,8 +67,10 @@ def shape_model(model: Model, shape: str) -> Model:
 def compare_menu_items(state: AppState) -> None:
     """The lecture's comparisons (compare.PRESETS), and stopping the one shown."""
     for label, text in PRESETS.items():
-        current = state.compare is not None and state.compare == parse_compare(text)
+        compare = state.comparison.compare
+        current = compare is not None and compare == parse_compare(text)
         if imgui.menu_item(_(label), "", current)[0]:
-            state.start_compare(text)
-    if state.compare is not None and imgui.menu_item(_("stop comparing"), "", False)[0]:
-        state.set_compare(None)
+            state.comparison.start(state, text)
+    if state.comparison.compare is not None and imgui.menu_item(_("stop comparing"), "",
+                                                                False)[0]:
+        state.comparison.set(state, None)

@@ -451,11 +451,11 @@ def shading_page(state: AppState, info: str, run: Callable[[str], None]) -> None
     combo(state, "shading.specular", _("specular"), SPECULAR_MODELS)
     section(_("terms of the equation (keys 1..5)"))
     term_switches(state, run)
-    if state.layout == "compare" and state.compare is COMPONENTS:
+    if state.layout == "compare" and state.comparison.compare is COMPONENTS:
         if imgui.button(_("back to the tutor's views")):
-            state.set_compare(None)
+            state.comparison.set(state, None)
     elif imgui.button(_("components: ambient, diffuse, specular, sum")):
-        state.set_compare(COMPONENTS)
+        state.comparison.set(state, COMPONENTS)
     tip(_("Slide 6: four live screen views, each term alone and their sum"))
     imgui.separator()
     color(state, "shading.background", _("background"))
@@ -621,21 +621,21 @@ def compare_page(state: AppState) -> None:
     width = imgui.get_content_region_avail().x - 2 * imgui.get_style().frame_padding.x
     for label, text in PRESETS.items():
         shown = wrapped(_(label), width)
-        if imgui.selectable(f"{shown}##{text}", state.compare == parse_compare(text))[0]:
-            state.start_compare(text)
+        if imgui.selectable(f"{shown}##{text}", state.comparison.compare == parse_compare(text))[0]:
+            state.comparison.start(state, text)
         tip(text)
         remember(state, f"compare.{text}")
     imgui.set_next_item_width(-imgui.calc_text_size(_("compare")).x
                               - 3 * imgui.get_style().frame_padding.x)
-    _changed, state.compare_input = imgui.input_text_with_hint("##compare", "PATH=V1,V2,...",
-                                                               state.compare_input)
+    _changed, state.comparison.input = imgui.input_text_with_hint(
+        "##compare", "PATH=V1,V2,...", state.comparison.input)
     tip(_("Any scene value and its values, as in a scene file: material.shininess=8,64,128, "
           "lights[0].position[3]=0,1, model.scale=[1,1,1],[2,0.5,1]"))
     imgui.same_line()
-    if imgui.button(_("compare")) and state.compare_input.strip():
-        state.start_compare(state.compare_input.strip())
-    if state.compare is not None and imgui.button(_("stop comparing")):
-        state.set_compare(None)
+    if imgui.button(_("compare")) and state.comparison.input.strip():
+        state.comparison.start(state, state.comparison.input.strip())
+    if state.comparison.compare is not None and imgui.button(_("stop comparing")):
+        state.comparison.set(state, None)
 
 
 def camera_page(state: AppState, run: Callable[[str], None]) -> None:

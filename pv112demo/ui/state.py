@@ -14,9 +14,7 @@ from pathlib import Path
 
 from pv112demo import fields, i18n
 from pv112demo.commands import COMMAND_PAGES, Cell, CommandText
-from pv112demo.compare import Compare, Variant, parse_compare
 from pv112demo.i18n import N_, _
-from pv112demo.kinds import printable
 from pv112demo.lessons import Lesson
 from pv112demo.materials import presets
 from pv112demo.scene import (
@@ -27,10 +25,10 @@ from pv112demo.scene import (
     Light,
     Material,
     Scene,
-    SceneError,
     camera_problem,
 )
-from pv112demo.ui import keys
+from pv112demo.ui import lecture
+from pv112demo.ui.compare_session import CompareSession
 from pv112demo.ui.frame import Frame
 from pv112demo.ui.history import History
 from pv112demo.ui.lab_state import LabState
@@ -84,12 +82,13 @@ class AppState:
         select_tab: A panel tab to bring to the front on the next frame (keys m / s / l).
         layout: The layout shown (a key of :data:`pv112demo.ui.windows.LAYOUTS`): "tutor"
             (the tutors' views and command window), "compare" (one screen view per value
-            of ``compare``, side by side) or "lab" (the shader lab: ``lab``).
-        compare: What the compare layout compares, or None.
+            of ``comparison.compare``, side by side) or "lab" (the shader lab: ``lab``).
+        comparison: What the compare layout compares (``comparison.compare``, or None),
+            the panel's typed comparison and the layout's panels
+            (:class:`~pv112demo.ui.compare_session.CompareSession`).
         smooth_mode: The shading mode flat/smooth goes back to (the last one not flat).
-        compare_input: What is typed in the panel's compare field (``PATH=V1,V2``).
         probe: The probe mode and the probed point (the Explain window).
-        lesson: The lesson being taught, or None.
+        lesson: The lesson being taught, or None (its steps: :mod:`pv112demo.ui.lecture`).
         step: The index of the lesson's step shown (0 is the first).
         lang: The language of the interface, "cs" or "en" (:mod:`pv112demo.i18n`).
         show_key_help: Whether the key help is shown over the window (F1, ``?``).
@@ -119,9 +118,8 @@ class AppState:
     material_side: str = "material"
     select_tab: str | None = None
     layout: str = "tutor"
-    compare: Compare | None = None
+    comparison: CompareSession = field(default_factory=CompareSession)
     smooth_mode: str = "gouraud"
-    compare_input: str = ""
     probe: ProbeState = field(default_factory=ProbeState)
     lesson: Lesson | None = None
     step: int = 0
@@ -134,7 +132,6 @@ class AppState:
                                        compare=False)
     _fresh_gesture: bool = field(default=False, repr=False, compare=False)
     lab: LabState = field(default_factory=LabState, repr=False, compare=False)
-    _variants: tuple[int, list[Variant]] | None = field(default=None, repr=False, compare=False)
     _commands: tuple[tuple, CommandText] | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -167,8 +164,7 @@ class AppState:
         self.history.record(self.scene)
 
     def _restore(self, scene: Scene) -> None:
-        self.scene = scene.copy()
-        self._variants = None
+        self.scene = scene.copy()  # the comparison's panels follow: the version moves
         self.held = None
         self.editing = None
         self.edit_text = None
@@ -240,7 +236,7 @@ class AppState:
             self.lab.reset(self)
             return
         if self.lesson is not None:
-            self.show_step(self.step)
+            lecture.show_step(self, self.step)
             self.message = _("the step restored")
             return
         self.scene = self.initial.copy()
@@ -251,99 +247,6 @@ class AppState:
         self.edit_text = None
         self.message = _("reset to the start-up values")
         self.changed()
-
-    # -- a lesson's steps ----------------------------------------------------------------------
-
-    def show_step(self, k: int) -> None:
-        """Show step ``k`` of the lesson (-1: the last; clamped): its scene, layout and probe.
-
-        The scene becomes what ``r`` restores; whatever was moved in the step before is let
-        go, as is a comparison, a probe or an edit in progress.
-        """
-        if self.lesson is None:
-            self.message = _("no lesson (start one with --lesson pv112-05)")
-            return
-        count = len(self.lesson.steps)
-        self.step = k = min(max(k + count if k < 0 else k, 0), count - 1)
-        self.presentation.black = False
-        self.presentation.jump = ""
-        self.message = ""  # what the step before said is not about this one
-        step = self.lesson.steps[k]
-        table = step.table
-        self.scene, self.initial = step.scene.copy(), step.scene.copy()
-        self.demo, self.light_index = step.demo, 0
-        self.set_page(table.page)  # the panel's tab too: an open tab would set the page back
-        if self.demo == "position":
-            self.select_tab = "light"  # Light Positioning has one page: the light's
-        self.held = self.editing = self.edit_text = None
-        self.smooth_mode = "gouraud" if self.scene.shading.mode == "flat" else \
-            self.scene.shading.mode
-        self.leave_probe_mode()
-        self.lab.drop()
-        self.lab.code = table.code
-        self.probe.on = table.explain or table.probe is not None
-        self.probe.fraction = table.probe
-        self.show_panel = table.panel
-        # A new step starts a new history: Ctrl Z undoes what was moved in this step, it does
-        # not bring back the step before (Page Up does).
-        self.history.restart(None)
-        self.set_compare(step.compare_in(self.lang))
-        if step.exercise is not None:  # a live lab step: the exercise's template, its battery
-            self.lab.open_named(self, step.exercise)
-        self.history.restart(self.scene)
-
-    def step_by(self, delta: int) -> None:
-        """Page Down / Space (+1), Page Up / Backspace (-1): the next or previous step."""
-        if self.lesson is None or 0 <= self.step + delta < len(self.lesson.steps):
-            self.show_step(self.step + delta)
-        else:
-            self.presentation.black = False
-            self.message = _("the lesson's last step") if delta > 0 else \
-                _("the lesson's first step")
-
-    # -- presenting ------------------------------------------------------------------------
-
-    def present(self, from_start: bool) -> None:
-        """F5 (``from_start``: a lesson's first step) or Shift F5 (this step): present."""
-        self.presentation.start()
-        if self.lesson is not None and from_start:
-            self.show_step(0)
-        self.message = _("presenting: {quit} quits, {help} shows the keys").format(
-            quit=keys.label("quit", self.demo), help=keys.label("key_help", self.demo))
-
-    def stop_presenting(self) -> None:
-        """Esc without a lesson: the interface's own sizes again."""
-        self.presentation.stop()
-        self.message = _("presentation mode off ({key} starts it)").format(
-            key=keys.label("present_start", self.demo))
-
-    def blackout(self) -> None:
-        """B or ".": a black screen, or back from it."""
-        self.presentation.black = not self.presentation.black
-
-    def jump_digit(self, digit: str) -> None:
-        """A digit typed in a lesson: the number of the step Enter goes to."""
-        self.presentation.type_digit(digit)
-
-    def jump(self) -> None:
-        """Enter in a lesson: the step whose number was typed."""
-        n = self.presentation.take_jump()
-        if self.lesson is None or n is None:
-            return
-        count = len(self.lesson.steps)
-        if 1 <= n <= count:
-            self.show_step(n - 1)
-        else:
-            self.message = _("no step {n}: the lesson has steps 1 to {count}").format(
-                n=n, count=count)
-
-    def toggle_notes(self) -> None:
-        """Ctrl N: the step's presenter notes, or not."""
-        p = self.presentation
-        p.notes = not p.notes
-        if p.notes and (self.lesson is None or not self.lesson.steps[self.step].notes(
-                self.lang)):
-            self.message = _("this step has no presenter notes ([step] notes in its file)")
 
     def set_page(self, page: str) -> None:
         """``m`` / ``s`` / ``l``: the Light & Material command window page."""
@@ -423,58 +326,6 @@ class AppState:
             return False
         self.changed()
         return True
-
-    def set_compare(self, compare: Compare | None) -> None:
-        """Show one screen view per value of ``compare`` (None: back to the tutor's views)."""
-        self.compare = compare
-        self.lab.drop()
-        self.layout = "tutor" if compare is None else "compare"
-        self._variants = None
-        self.changed()
-
-    def start_compare(self, text: str) -> bool:
-        """Compare ``PATH=V1,V2,...`` (a preset's or typed); a bad one goes to the status line.
-
-        Returns:
-            Whether the compare layout is now shown.
-        """
-        try:
-            compare = parse_compare(text)
-            compare.variants(self.scene)  # a value this scene cannot take is refused now
-        except SceneError as e:
-            self.message = str(e)
-            return False
-        self.set_compare(compare)
-        self.message = _("comparing {what} (stop: the panel's Model & normals page or the "
-                         "view's menu)").format(what=printable(text))
-        return True
-
-    def take_variant(self, k: int) -> None:
-        """A click on panel ``k`` of a material table: that material, in the tutor's views."""
-        variants = self.variants()
-        if self.compare is None or not self.compare.is_preset or not 0 <= k < len(variants):
-            return
-        table = self.compare.path.split(".")[0]
-        setattr(self.scene, table, dataclasses.replace(getattr(variants[k].scene, table)))
-        self.set_compare(None)
-        self.message = f"{table}: {variants[k].label} (r: back)"
-
-    def variants(self) -> list[Variant]:
-        """The compare layout's panels for the current scene (made once per scene version).
-
-        A value that does not fit the scene as it is now (a slider moved it elsewhere) is
-        said in the status line, and the layout goes back to the tutor's views.
-        """
-        if self.compare is None:
-            return []
-        if self._variants is None or self._variants[0] != self.version:
-            try:
-                self._variants = (self.version, self.compare.variants(self.scene))
-            except SceneError as e:
-                self.message = str(e)
-                self.set_compare(None)
-                return []
-        return self._variants[1]
 
     def command_window_text(self) -> CommandText:
         """The command window's lines and texts (made once per scene version, page and form)."""

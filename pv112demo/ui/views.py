@@ -47,10 +47,10 @@ def tutor_view(host: Host, name: str, title: str) -> None:
 def compare_view(host: Host, name: str, title: str) -> None:
     """A panel of the compare layout ("view0", "view1", ...): its variant of the scene."""
     k = int(name.removeprefix("view"))
-    variants = host.state.variants()
+    variants = host.state.comparison.variants(host.state)
     if k < len(variants):
         variant = variants[k]
-        compare = host.state.compare
+        compare = host.state.comparison.compare
         if compare is not None and compare.path == "material.preset":  # the slides' table
             titles = [_(v.label) + "\n" + table_numbers(v.scene.material.ambient,
                                                         v.scene.material.diffuse,
@@ -157,9 +157,10 @@ def _mouse(host: Host, name: str, kind: str, scene: Scene | None, pos: imgui.ImV
         st.probe.click = (int((io.mouse_pos.x - pos.x) * fb.x),
                           int((io.mouse_pos.y - pos.y) * fb.y))
         host.wake()
-    picking = not tutor and st.compare is not None and st.compare.is_preset
+    compare = st.comparison.compare
+    picking = not tutor and compare is not None and compare.is_preset
     if picking and clicked:
-        st.take_variant(int(name.removeprefix("view")))
+        st.comparison.take(st, int(name.removeprefix("view")))
     if imgui.is_item_active() and imgui.is_mouse_dragging(0, 0.0):
         st.frame.relative_drag = True  # an orbit or a rotation goes on past the screen's edge
         if kind == "screen":
@@ -231,7 +232,7 @@ def view_menu(host: Host, kind: str) -> None:
             imgui.end_menu()
         if st.layout == "compare" and imgui.menu_item(_("back to the tutor's views"), "",
                                                       False)[0]:
-            st.set_compare(None)
+            st.comparison.set(st, None)
         return
     if imgui.begin_menu(_("Models")):
         models_menu_items(st, ask_mesh)

@@ -74,7 +74,7 @@ def tutor_rects(state: AppState, width: float, height: float, commands_min: floa
 def compare_rects(state: AppState, width: float, height: float, commands_min: float = 0.0,
                   commands_width: float = 0.0, commands_floor: float = 0.0) -> dict[str, Rect]:
     """One screen view per variant ("view0", ...) in a row or a grid; else the tutors'."""
-    count = len(state.variants())
+    count = len(state.comparison.variants(state))
     if not count:  # nothing to compare (a value the scene cannot take): the tutor's views
         return tutor_rects(state, width, height, commands_min, commands_width, commands_floor)
     arrange = grid_layout if count > ROW_MAX else compare_layout
