@@ -15,6 +15,7 @@ from test_screenshots import compare_with_reference
 
 from pv112demo.scene import load_scene
 from pv112demo.ui import gestures
+from pv112demo.ui.actions import code_text
 
 pytestmark = pytest.mark.gl
 ROOT = Path(__file__).resolve().parents[1]
@@ -67,7 +68,7 @@ def test_drag_a_command_window_number(app_factory):
     assert st.scene.material.diffuse[0] == pytest.approx(0.43 + 0.25)
     assert st.held is None
     assert np.abs(screen_pixels(app) - before).max() > 20  # the torus got redder
-    assert "{  0.68 ," in app.code()
+    assert "{  0.68 ," in code_text(app.state)
 
 
 def test_drag_a_material_slider(app_factory):
@@ -103,7 +104,7 @@ def test_pages_and_swap_keys(app_factory):
     pos = app_factory("--demo", "position")
     press(pos, pos.keys.S)
     assert pos.state.scene.lights[0].space == "eye"
-    assert pos.code().splitlines()[1].startswith("glLightfv")
+    assert code_text(pos.state).splitlines()[1].startswith("glLightfv")
 
 
 def test_rotate_the_model_in_the_screen_view(app_factory):
@@ -262,7 +263,7 @@ def test_double_click_a_number_to_type_it(app_factory):
         app.render_frame()
     press(app, app.keys.ENTER)
     assert st.scene.lights[0].spot_cutoff == 42.0 and st.editing is None
-    assert "spot_cutoff = 42 ;" in app.code()
+    assert "spot_cutoff = 42 ;" in code_text(app.state)
 
 
 def test_compare_layout_shows_one_live_view_per_value(app_factory):
@@ -341,7 +342,7 @@ def test_ctrl_and_shift_drags_scale_and_move_the_model(app_factory):
     finally:
         app.wnd.modifiers.shift = False
     assert st.scene.model.translation[1] > 0.1  # moved up
-    assert "glScalef( " in app.code() and f"{sx:.6g}"[:4] in app.code()
+    assert "glScalef( " in code_text(app.state) and f"{sx:.6g}"[:4] in code_text(app.state)
 
 
 def test_double_click_picks_the_vertex_under_the_mouse(app_factory, tmp_path):

@@ -27,6 +27,7 @@ from pv112demo.gpu.labels import font_path, label_pixels, measure, rasterize
 from pv112demo.gpu.views import framed_points, world_camera
 from pv112demo.materials import presets
 from pv112demo.scene import Light, Material, Scene, load_scene
+from pv112demo.ui.actions import code_text, view_aspects
 from pv112demo.ui.layout import VIEW_SHARE, layout
 from pv112demo.ui.panels import PANEL_PAGES
 
@@ -190,7 +191,7 @@ def test_undo_and_redo_every_change_one_drag_one_step(app_factory):  # noqa: F81
     assert st.scene.material.shininess == pytest.approx(128.0)
     key(app, "Z", ctrl=True)
     assert st.scene.material.shininess == start.material.shininess
-    assert app.code() == command_text(st.scene, "material")  # the text follows
+    assert code_text(app.state) == command_text(st.scene, "material")  # the text follows
 
 
 # --- drags past the screen's edge -------------------------------------------------------------
@@ -391,7 +392,7 @@ def test_the_spot_page_says_180_as_the_command_window_does(app_factory, monkeypa
     app.render_frame()
     (cutoff,) = [f for f in formats if f[0].endswith("##cutoff")]
     assert cutoff[1] == 180.0 and "180" in cutoff[2] and "90" not in cutoff[2]
-    assert "spot_cutoff = 180 ;" in app.code()
+    assert "spot_cutoff = 180 ;" in code_text(app.state)
     st.scene.lights[0] = dataclasses.replace(st.scene.lights[0], spot_cutoff=30.0)
     formats.clear()
     app.render_frame()
@@ -411,7 +412,7 @@ def test_alpha_below_one_is_said_to_have_no_effect(app_factory, monkeypatch):  #
     monkeypatch.setattr(imgui, "text_wrapped", lambda t: (said.append(t), real(t))[1])
     app.render_frame()
     assert any("alpha 0.55: no visible effect" in t and "GL_BLEND" in t for t in said)
-    assert "/* alpha 0.55 has no effect: GL_BLEND is not enabled */" in app.code()
+    assert "/* alpha 0.55 has no effect: GL_BLEND is not enabled */" in code_text(app.state)
 
 
 def test_colour_editors_count_0_to_1(app_factory, monkeypatch):  # noqa: F811
@@ -466,7 +467,7 @@ def test_the_start_up_world_view_shows_the_eye():
         app = headless_app(["--demo", demo])
         try:
             st = app.state
-            r, s = app._view_aspects()
+            r, s = view_aspects(app)
             view, proj = world_camera(st.scene, r)
             eye = np.array([*st.scene.camera.eye, 1.0])
             c = proj @ view @ eye

@@ -13,13 +13,16 @@ from typing import TYPE_CHECKING
 
 from imgui_bundle import imgui
 
+from pv112demo.commands import command_text, line_text
 from pv112demo.i18n import _
 from pv112demo.scene import TERMS
-from pv112demo.ui import keys, lecture
+from pv112demo.ui import gestures, keys, lecture
+from pv112demo.ui.layout import layout
 from pv112demo.ui.views import per_fragment
 
 if TYPE_CHECKING:
     from pv112demo.ui.app import TutorApp
+    from pv112demo.ui.state import AppState
 
 #: What a key does in a text being typed, not in the window (the lab's editor: its own undo).
 TEXT_KEYS = ("undo", "redo", "escape")
@@ -42,7 +45,7 @@ def window_actions(app: TutorApp) -> dict[str, Callable[..., None]]:
         "flat_smooth": state.toggle_flat_smooth,
         "cycle_normals": state.cycle_show_normals,
         "cycle_weighting": state.cycle_weighting,
-        "copy_code": app.copy_code,
+        "copy_code": lambda: copy_code(app),
         "quit": app.wnd.close,
         "probe": state.toggle_probe_mode,
         "escape": lambda: escape(app),
@@ -63,7 +66,7 @@ def window_actions(app: TutorApp) -> dict[str, Callable[..., None]]:
         "zoom_reset": lambda: state.set_ui_scale(1.0),
         "fullscreen": app.toggle_fullscreen,
         "key_help": state.toggle_key_help,
-        "frame_world": app.frame_world,
+        "frame_world": lambda: frame_world(app),
         "per_fragment": lambda: per_fragment(state),
         "code_form": lambda: state.lab.toggle_code(state),
         "lab": lambda: app.rooms.toggle_lab(state),
@@ -120,6 +123,46 @@ def stop_presenting(app: TutorApp) -> None:
         app.toggle_fullscreen()
     p.fullscreen_by_us = False
     lecture.stop_presenting(app.state)
+
+
+def code_text(state: AppState, exact: bool = False) -> str:
+    """The command window's text (``exact``: every digit of every number), in its form."""
+    if state.lab.code == "modern":
+        return "\n".join(line_text(line, state.scene, exact)
+                         for line in state.command_window_text().lines)
+    return command_text(state.scene, state.demo, state.page, state.light_index, exact)
+
+
+def copy_code(app: TutorApp) -> None:
+    """Put the command window's text on the clipboard (the system's, with glfw).
+
+    Every number with every digit: code that draws exactly this picture.
+    """
+    text = code_text(app.state, exact=True)
+    imgui.set_clipboard_text(text)
+    if app.wnd.name == "glfw":
+        import glfw
+
+        glfw.set_clipboard_string(app.wnd._window, text)  # noqa: SLF001
+    app.state.message = _("the command window's text is on the clipboard")
+
+
+def view_aspects(app: TutorApp) -> tuple[float, float]:
+    """(world view, screen view) width / height, as laid out now."""
+    st = app.state
+    rects = st.frame.rects
+    if "view.world" in rects and "view.screen" in rects:
+        w, s = rects["view.world"], rects["view.screen"]
+    else:
+        r = layout(st.demo, *app.wnd.size, st.ui_scale, st.show_panel)
+        w, s = r["world"], r["screen"]
+    return w.w / max(w.h, 1.0), s.w / max(s.h, 1.0)
+
+
+def frame_world(app: TutorApp) -> None:
+    """``v``: the world view shows the eye, the model and every light."""
+    gestures.frame_world(app.state, *view_aspects(app))
+    app.state.message = _("world view: the eye, the model and every light in view")
 
 
 def key_pressed(app: TutorApp, key: int, modifiers, wanted: bool) -> None:

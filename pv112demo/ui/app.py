@@ -15,15 +15,15 @@ and every word is in the language of ``AppState.lang`` (:mod:`pv112demo.i18n`).
 
 The command line (:mod:`pv112demo.cli`) parses the flags and loads the scene; it hands the
 window an :class:`~pv112demo.ui.state.AppState` through
-:func:`pv112demo.ui.launch.create_app`. The window class
-keeps the set-up, the frame and the events; what it draws is in the modules above, its GL
-plumbing in :mod:`pv112demo.ui.backend`.
+:func:`pv112demo.ui.launch.create_app`. The window class keeps the set-up and forwards the
+events: when it draws and what a frame does is :mod:`pv112demo.ui.redraw`, what its keys and
+menus do :mod:`pv112demo.ui.actions`, what it draws the modules above, its GL plumbing
+:mod:`pv112demo.ui.backend`.
 """
 
 from __future__ import annotations
 
 import logging
-import time
 from collections.abc import Callable
 from pathlib import Path
 
@@ -32,11 +32,10 @@ import numpy as np
 from imgui_bundle import imgui
 
 from pv112demo import i18n
-from pv112demo.commands import command_text
 from pv112demo.gouraud import GouraudCheck
 from pv112demo.i18n import _
-from pv112demo.ui import gestures, keys, tooltips
-from pv112demo.ui.actions import KEYPAD_ENTER, key_pressed, window_actions
+from pv112demo.ui import gestures, keys, redraw, tooltips
+from pv112demo.ui.actions import KEYPAD_ENTER, key_pressed, view_aspects, window_actions
 from pv112demo.ui.backend.canvas import Canvas, Fill
 from pv112demo.ui.backend.context import ImguiContexts
 from pv112demo.ui.backend.imgui_input import ImguiInput
@@ -45,7 +44,6 @@ from pv112demo.ui.backend.present import find_presenter
 from pv112demo.ui.explain_panel import ProbeSession
 from pv112demo.ui.files import FileActions
 from pv112demo.ui.frame import FramePhases
-from pv112demo.ui.layout import layout
 from pv112demo.ui.rooms import Rooms
 from pv112demo.ui.state import AppState
 from pv112demo.ui.style import StyleScale
@@ -85,6 +83,9 @@ class TutorApp(mglw.WindowConfig):
         gouraud: Whether the screen view misses a spot or highlight between vertices.
         presenter: Shows only the changed rectangles of the window's back buffer (GLX with
             ``GLX_MESA_copy_sub_buffer`` on a software rasterizer), or None: the window swaps.
+        exposed: Whether the window system lost the window's pixels since the last frame
+            shown (the presenter then copies all of it).
+        presented_size: The back buffer's size as the window system last saw it (a swap).
         draw_direct: Draw straight into the window's framebuffer, views and all, where it
             keeps its pixels (with a presenter); None: there only; True: the offscreen
             window too (tests: both ways draw the same picture); False: never (class
@@ -117,7 +118,7 @@ class TutorApp(mglw.WindowConfig):
         self.code_font = self.contexts.code_font
         tooltips.configure(imgui.get_style())
         self.style_scale = StyleScale(imgui.get_style())
-        self._apply_scale()
+        self.apply_scale()
         self.gui = ImguiRenderer(self.ctx)
         # The headless window has no key codes; it borrows glfw's so tests can press keys.
         self.keys = self.wnd.keys if self.wnd.name != "headless" else _glfw_keys()
@@ -136,8 +137,8 @@ class TutorApp(mglw.WindowConfig):
         # bit for bit (a view drawn elsewhere in a framebuffer rounds a few pixels otherwise).
         direct = self.presenter is not None or (self.draw_direct is True
                                                 and self.wnd.name == "headless")
-        self._exposed = True
-        self._presented_size = tuple(self.wnd.buffer_size)
+        self.exposed = True
+        self.presented_size = tuple(self.wnd.buffer_size)
         self.views = ViewCache(self.ctx, self.gui, direct=direct)
         self.probe = ProbeSession(self.ctx)
         self.rooms = Rooms(self.ctx, self.gui)
@@ -193,157 +194,42 @@ class TutorApp(mglw.WindowConfig):
             self.state.message = _("this window cannot go fullscreen")
         self.wake()
 
-    def _view_aspects(self) -> tuple[float, float]:
-        """(world view, screen view) width / height, as laid out now."""
-        st = self.state
-        rects = st.frame.rects
-        if "view.world" in rects and "view.screen" in rects:
-            w, s = rects["view.world"], rects["view.screen"]
-        else:
-            r = layout(st.demo, *self.wnd.size, st.ui_scale, st.show_panel)
-            w, s = r["world"], r["screen"]
-        return w.w / max(w.h, 1.0), s.w / max(s.h, 1.0)
-
-    def frame_world(self) -> None:
-        """``v``: the world view shows the eye, the model and every light."""
-        gestures.frame_world(self.state, *self._view_aspects())
-        self.state.message = _("world view: the eye, the model and every light in view")
-
     def _frame_at_start(self) -> None:
         """Frame a start-up world view that misses a light or the eye (``r`` keeps that)."""
         st = self.state
-        if gestures.frame_world(st, *self._view_aspects(), only_out=True):
+        if gestures.frame_world(st, *view_aspects(self), only_out=True):
             st.initial.world_view = st.scene.world_view
             st.history.restart(st.scene)
 
     # -- frames ---------------------------------------------------------------------------------
 
     def wants_frame(self) -> bool:
-        """Whether the next loop iteration must draw (else the window waits for events).
-
-        Also while ImGui still holds input events: it takes a key's press and release, or a
-        typed character, one frame at a time (its trickled input queue), so a fast typist's
-        last keys waited in it, unseen, for the next mouse move. While the desktop's file
-        dialog is showing (its answer comes with no event). And once a minute while
-        presenting, for the clock.
-        """
-        return (self.pending > 0 or self.state.held is not None or self.window_shot is not None
-                or self.contexts.imgui.input_events_queue.size() > 0
-                or self.files.dialog.native is not None  # polled for the desktop's answer
-                or self._clock_text() != self.clock_shown)
-
-    def _clock_text(self) -> str:
-        """The lesson bar's clock as it should read now ("" when none is shown)."""
-        p = self.state.presentation
-        return p.clock_text() if p.on and self.state.lesson is not None else ""
+        """Whether the next loop iteration must draw (:func:`redraw.wants_frame`)."""
+        return redraw.wants_frame(self)
 
     def idle(self) -> None:
-        """Between frames: what is due (the hint's check, the lab's file and battery).
-
-        The Gouraud hint's check once the scene settled; the lab's watched file and its battery.
-        A frame is drawn only if that changed what is shown (the hint's bar comes or goes, the
-        lab's pictures): an idle window draws nothing.
-        """
-        if self.rooms.idle(self.state):
-            self.wake()
-        if self.gouraud.due_in() != 0.0:
-            return
-        st = self.state
-        before = self.gouraud.answer
-        if self.gouraud.check(st.scene, st.version, busy=st.history.gesture) != before:
-            self.wake()
+        """Between frames: what is due (:func:`redraw.idle`)."""
+        redraw.idle(self)
 
     def wait_seconds(self, longest: float = 0.5) -> float:
-        """How long an idle window may wait for events (until something between frames is due).
-
-        The hint's check, the lab's file or battery: the soonest.
-        """
-        dues = [d for d in (self.gouraud.due_in(), self.rooms.due_in(self.state))
-                if d is not None]
-        due = min(dues) if dues else None
-        return longest if due is None else min(longest, max(due, 0.001))
+        """How long an idle window may wait for events (:func:`redraw.wait_seconds`)."""
+        return redraw.wait_seconds(self, longest)
 
     def wake(self, frames: int = SETTLE_FRAMES) -> None:
         """Something happened: draw a few frames."""
         self.pending = max(self.pending, frames)
 
     def on_render(self, time_: float, frame_time: float) -> None:
-        """Draw one frame of the whole window: lay it out, repaint what changed, present."""
-        start = time.perf_counter()
-        self.frames += 1
-        self.pending = max(0, self.pending - 1)
-        st = self.state
-        version = st.version
-        i18n.use(st.lang)  # the language in use is the state's (a lesson may set it)
-        self.contexts.use()
-        self._apply_scale()
-        self.views.render_seconds = 0.0
-        self.views.sync = self.sync_phases
-        self.fills = []
-        self.input.new_frame(frame_time)
-        imgui.new_frame()
-        io = imgui.get_io()
-        st.set_held(any(io.mouse_down[b] for b in range(3)))
-        st.frame.start()
-        self.gouraud.begin_frame()
-        self.clock_shown = self._clock_text()
-        self.draw_ui()
-        imgui.render()
-        self.views.render_requested(self.state)
-        self.rooms.render_requested(self.state)
-        built = time.perf_counter()
-        views_built = self.views.render_seconds  # direct views render in the canvas's draw
-        self.set_relative_mouse(st.frame.relative_drag)
-        self.wnd.use()
-        self.canvas.draw(imgui.get_draw_data(), tuple(self.fills),
-                         self.views.take_changed() | self.rooms.take_changed())
-        if self.sync_phases:
-            self.ctx.finish()
-        drawn = time.perf_counter()
-        self.canvas.present(self.wnd.fbo)
-        if self.sync_phases:
-            self.ctx.finish()
-        end = time.perf_counter()
-        views = self.views.render_seconds
-        self.last_phases = FramePhases(views, built - start - views_built,
-                                       drawn - built - (views - views_built), end - drawn)
-        if self.window_shot is not None:
-            (path, replace), self.window_shot = self.window_shot, None
-            # A failure goes to the status line; a file that appeared meanwhile is kept.
-            self.files.save_png(self.read_window(), path, replace)
-            self.wake()
-        if st.version != version:
-            self.wake()  # the UI changed the scene: show the result, then settle
-        self.last_frame_ms = (time.perf_counter() - start) * 1000.0
+        """moderngl-window's frame: :func:`redraw.draw_frame`."""
+        redraw.draw_frame(self, frame_time)
 
     def swap(self) -> None:
-        """Show the frame just drawn (what ``run_loop`` calls after each; it polls events too).
-
-        With a presenter only the rectangles the canvas repainted are copied to the window
-        (all of it after an expose); otherwise the buffers are swapped.
-        """
-        if self.presenter is None:
-            self.wnd.swap_buffers()
-            return
-        import glfw
-
-        size = self.canvas.size
-        if size != self._presented_size:
-            # The back buffer keeps the size it had until a swap makes the window system look
-            # at the window again (a copy never does): swap once, then draw all of it again.
-            self.wnd.swap_buffers()
-            self._presented_size = size
-            self.canvas.invalidate()
-            self.wake()
-            return
-        w, h = size
-        self.presenter.present([(0, 0, w, h)] if self._exposed else self.canvas.stats.rects, h)
-        self._exposed = False
-        glfw.poll_events()
+        """Show the frame just drawn (:func:`redraw.show_frame`; it polls events too)."""
+        redraw.show_frame(self)
 
     def on_refresh(self) -> None:
         """The window system lost the window's pixels (uncovered, restored): show them again."""
-        self._exposed = True
+        self.exposed = True
         self.wake()
 
     def set_relative_mouse(self, on: bool) -> None:
@@ -381,7 +267,8 @@ class TutorApp(mglw.WindowConfig):
 
     # -- UI -------------------------------------------------------------------------------------
 
-    def _apply_scale(self) -> None:
+    def apply_scale(self) -> None:
+        """The state's UI scale on ImGui's style (each frame: a lesson or a key may set it)."""
         self.style_scale.apply(imgui.get_style(), self.state.ui_scale)
 
     def draw_ui(self) -> None:
@@ -389,29 +276,6 @@ class TutorApp(mglw.WindowConfig):
         if self.wnd.title != (title := f"{TITLES[self.state.demo]} - PV112 lighting tutor"):
             self.wnd.title = title  # a lesson's step may show the other tutor
         self.fills = draw_windows(self, *self.wnd.size)
-
-    def code(self, exact: bool = False) -> str:
-        """The command window's text (``exact``: every digit of every number), in its form."""
-        st = self.state
-        if st.lab.code == "modern":
-            from pv112demo.commands import line_text
-
-            return "\n".join(line_text(line, st.scene, exact)
-                             for line in st.command_window_text().lines)
-        return command_text(st.scene, st.demo, st.page, st.light_index, exact)
-
-    def copy_code(self) -> None:
-        """Put the command window's text on the clipboard (the system's, with glfw).
-
-        Every number with every digit: code that draws exactly this picture.
-        """
-        text = self.code(exact=True)
-        imgui.set_clipboard_text(text)
-        if self.wnd.name == "glfw":
-            import glfw
-
-            glfw.set_clipboard_string(self.wnd._window, text)  # noqa: SLF001
-        self.state.message = _("the command window's text is on the clipboard")
 
     # -- events ---------------------------------------------------------------------------------
     # Every event goes to ImGui and wakes the window for a few frames.
