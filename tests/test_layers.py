@@ -82,3 +82,64 @@ def test_no_import_circle_between_layers_and_modules():
     circles = sorted(g for g in groups if g in reachable({k: v - {k} for k, v in groups.items()},
                                                          g))
     assert not circles, circles
+
+
+
+def _path(module: str) -> Path:
+    path = PACKAGE.joinpath(*module.split("."))
+    return path / "__init__.py" if path.is_dir() else path.with_suffix(".py")
+
+
+def loaded_imports(module: str) -> list[str]:
+    """What a module imports when it is loaded (the package's and others', dotted names).
+
+    The imports at the module's top level (also in a top-level ``if`` or ``try``), not those
+    in functions (run later) nor those for type checkers (``if TYPE_CHECKING``, never run).
+    """
+    found: list[str] = []
+    todo = list(ast.parse(_path(module).read_text("utf-8")).body)
+    while todo:
+        node = todo.pop()
+        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+            todo += node.orelse
+        elif isinstance(node, (ast.If, ast.Try)):
+            todo += [*node.body, *node.orelse, *getattr(node, "finalbody", [])]
+            todo += [s for h in getattr(node, "handlers", []) for s in h.body]
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            found += [node.module, *(f"{node.module}.{a.name}" for a in node.names)]
+        elif isinstance(node, ast.Import):
+            found += [a.name for a in node.names]
+    return found
+
+
+def loaded_modules() -> dict[str, set[str]]:
+    """Each module -> the package's modules it imports when it is loaded."""
+    names = modules().keys()
+    return {name: {f.removeprefix("pv112demo.") for f in loaded_imports(name)} & names - {name}
+            for name in names}
+
+
+def test_no_module_loads_one_that_loads_it_back():
+    # Module by module (the window's ui.* too): a circle here is an import that works only
+    # in one order. The state's parts (lab_state, lecture, compare_session) take the state
+    # as an argument and name AppState for type checkers only.
+    graph = loaded_modules()
+    assert {"ui.lecture", "ui.compare_session", "ui.lab_state"} <= graph["ui.state"]
+    circles = sorted(m for m in graph if m in reachable(graph, m))
+    assert not circles, circles
+
+
+#: What draws or opens a window: the state and its parts load none of it.
+GUI = ("imgui_bundle", "moderngl", "moderngl_window", "glfw", "pv112demo.gpu", "pv112demo.ui.app")
+
+
+def test_the_state_and_its_parts_load_no_gui():
+    # The state object and the sub-objects and actions it is made of (history, probe,
+    # frame facts, presentation, lab, lecture, comparison) are tested without a window and
+    # loaded by the command line before one opens: they import no GUI or GL module.
+    graph = loaded_modules()
+    part = {"ui.state", *reachable(graph, "ui.state")}
+    assert {"ui.lecture", "ui.compare_session", "ui.lab_state", "ui.history"} <= part
+    gui = [f"{name}: {n}" for name in sorted(part) for n in loaded_imports(name)
+           if n.startswith(GUI)]
+    assert not gui, gui
