@@ -164,8 +164,9 @@ def test_step_05_draws_the_cores_dot_products(app_factory, size, scale):
                       "--ui-scale", scale, size=size)
     render(app)
     st = app.state
-    assert st.compare is not None and st.compare.path == "model.normal_matrix"
-    for k, variant in enumerate(st.variants()):
+    compare = st.comparison.compare
+    assert compare is not None and compare.path == "model.normal_matrix"
+    for k, variant in enumerate(st.comparison.variants(st)):
         drawn = st.frame.texts[f"tangent.view{k}"]
         p = tangent_proof(variant.scene.model)  # the panel's own scene's M
         assert drawn[1] == (f"M t · M n = {number(p.mt_dot_mn)}  "
@@ -243,7 +244,7 @@ def test_compare_panels_show_their_models_whole(app_factory, size, scale):
                           size=size)
         st = app.state
         assert st.layout == "compare", step.name
-        for j, variant in enumerate(st.variants()):
+        for j, variant in enumerate(st.comparison.variants(st)):
             r = st.frame.rects[f"view.view{j}"]
             x0, y0, x1, y1 = projected_bounds(variant.scene, r.w, r.h)
             if x0 < 0 or y0 < 0 or x1 > r.w or y1 > r.h:
@@ -260,14 +261,15 @@ def test_the_material_tables_numbers_wrap_rather_than_shrink(app_factory):
     for size, least in (((1280, 720), 16 * TABLE_LEAST - 0.5), ((1920, 1080), 15.5)):
         app = app_factory("--lesson", "pv112-05", "--step", "29", "--lang", "cs", size=size)
         st = app.state
-        assert st.compare is not None and st.compare.path == "material.preset"
-        for k in range(len(st.variants())):
+        compare = st.comparison.compare
+        assert compare is not None and compare.path == "material.preset"
+        for k in range(len(st.comparison.variants(st))):
             strip = st.frame.rects[f"overlay.view{k}.title"]
             lines = st.frame.texts[f"overlay.view{k}.title"]
             font = (strip.h - 8.0) / len(lines)  # the strip's padding: 4 px each side
             assert font >= least, (size, k, font, lines)
             assert strip.inside(st.frame.rects[f"view.view{k}"]), (size, k)
-            m = st.variants()[k].scene.material  # every number whole, only wrapped
+            m = st.comparison.variants(st)[k].scene.material  # every number whole, only wrapped
             assert " ".join(lines[1:]).split() == table_numbers(
                 m.ambient, m.diffuse, m.specular, m.shininess).split(), lines
 
