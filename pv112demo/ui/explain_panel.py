@@ -350,7 +350,10 @@ def draw_rows(explanation: Explanation, state: AppState) -> int:
 
     lines = rows(explanation)
     head, body = lines[0], lines[1:]
-    imgui.text_colored(HEADING, head.text)
+    # wrapped: at 1920x1080, UI scale 2 the line ran past the window ("po fragmentech, př")
+    imgui.push_style_color(imgui.Col_.text, HEADING)
+    imgui.text_wrapped(head.text)
+    imgui.pop_style_color()
     flags = imgui.TableFlags_.row_bg | imgui.TableFlags_.borders_inner_v
     if not imgui.begin_table("explain_rows", 2, flags):
         return 0
