@@ -235,7 +235,7 @@ def from_window(calls: list[tuple[str, str]]) -> list[Line]:
     ``calls``: (ImGui function, text) in the order ``draw_rows`` made them.
     """
     (kind, head), *rest = calls
-    assert kind == "text_colored", calls[:3]
+    assert kind in ("text_colored", "text_wrapped"), calls[:3]  # the heading wraps
     out = [Line("probe", head)]
     assert len(rest) % 2 == 0, rest
     for (_k1, label), (k2, body) in zip(rest[::2], rest[1::2]):
