@@ -31,14 +31,18 @@ MAX_VALUES = 8
 PRESET_PATHS = ("material.preset", "back_material.preset")
 
 #: One-click comparisons of the lecture (the window's panel and view menu offer them):
-#: what a student should see side by side, as ``PATH=V1,V2,...``.
+#: what a student should see side by side, as ``PATH=V1,V2,...``. A label names its slides
+#: by placeholder (:func:`pv112demo.slides.with_slides` fills them where it is shown).
 PRESETS: dict[str, str] = {
-    N_("normal matrix: right vs wrong (slide 5)"): "model.normal_matrix=inverse_transpose,model",
+    N_("normal matrix: right vs wrong (slide {normal_matrix})"):
+        "model.normal_matrix=inverse_transpose,model",
     N_("normal matrix: right, wrong, none"): "model.normal_matrix=inverse_transpose,model,none",
-    N_("vertex normals: average, area, angle (slide 3)"): "model.normals=average,area,angle",
-    N_("flat vs smooth (slides 2, 3)"): "shading.mode=flat,phong",
-    N_("shininess 8, 64, 128 (slide 11)"): "material.shininess=8,64,128",
-    N_("specular: Blinn vs Phong (slides 11, 12)"): "shading.specular=blinn,phong",
+    N_("vertex normals: average, area, angle (slide {vertex_normal})"):
+        "model.normals=average,area,angle",
+    N_("flat vs smooth (slides {face_normal}, {vertex_normal})"): "shading.mode=flat,phong",
+    N_("shininess 8, 64, 128 (slide {shininess})"): "material.shininess=8,64,128",
+    N_("specular: Blinn-Phong vs Phong (slides {phong_specular}, {blinn_phong})"):
+        "shading.specular=blinn,phong",
 }
 
 

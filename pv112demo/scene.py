@@ -432,9 +432,9 @@ class Shading:
     toon_colors: tuple[Vec3, ...] = _f(TOON_COLORS, NumberLists(4, COLOR3),
                                        N_("the four band colours, brightest first"))
     terms: tuple[str, ...] = _f(TERMS, Subset(TERMS),
-                                N_("the terms of the equation drawn (slide 6: each alone or "
-                                   "summed); toon's bands replace the whole equation and ignore "
-                                   "them"))
+                                N_("the terms of the equation drawn (each alone or summed, as "
+                                   "the lecture shows them); toon's bands replace the whole "
+                                   "equation and ignore them"))
 
 
 @dataclass

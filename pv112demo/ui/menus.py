@@ -11,6 +11,7 @@ from pv112demo.compare import PRESETS, parse_compare
 from pv112demo.i18n import N_, _
 from pv112demo.meshes import WEIGHTING_VERTEX
 from pv112demo.scene import SHAPES, Model
+from pv112demo.slides import with_slides
 from pv112demo.ui.state import AppState
 
 #: The built-in shapes as the menus call them (the files' words are the keys).
@@ -68,7 +69,7 @@ def compare_menu_items(state: AppState) -> None:
     """The lecture's comparisons (compare.PRESETS), and stopping the one shown."""
     for label, text in PRESETS.items():
         current = state.compare is not None and state.compare == parse_compare(text)
-        if imgui.menu_item(_(label), "", current)[0]:
+        if imgui.menu_item(with_slides(_(label)), "", current)[0]:
             state.start_compare(text)
     if state.compare is not None and imgui.menu_item(_("stop comparing"), "", False)[0]:
         state.set_compare(None)

@@ -41,6 +41,7 @@ from pv112demo.scene import (
     SceneError,
     validate_scene,
 )
+from pv112demo.slides import with_slides
 from pv112demo.ui import keys
 from pv112demo.ui.explain_panel import term_switches
 from pv112demo.ui.files import FileActions
@@ -456,7 +457,7 @@ def shading_page(state: AppState, info: str, run: Callable[[str], None]) -> None
             state.set_compare(None)
     elif imgui.button(_("components: ambient, diffuse, specular, sum")):
         state.set_compare(COMPONENTS)
-    tip(_("Slide 6: four live screen views, each term alone and their sum"))
+    tip(with_slides(_("Slide {components}: four live screen views, each term alone and their sum")))
     imgui.separator()
     color(state, "shading.background", _("background"))
     if scene.shading.mode == "toon":
@@ -471,7 +472,7 @@ def shading_page(state: AppState, info: str, run: Callable[[str], None]) -> None
                           tuple(sorted(_floats(v), reverse=True)))
         for n in range(4):
             color(state, f"shading.toon_colors[{n}]", _("band {n}").format(n=n))
-    section(_("shaders (slide 2: modern OpenGL has no built-in lighting)"))
+    section(with_slides(_("shaders (slide {lighting}: modern OpenGL has no built-in lighting)")))
     modern = state.lab.code == "modern"
     label = (_("the 1997 calls ({key})") if modern else _("modern OpenGL ({key})")).format(
         key=keys.label("code_form", state.demo))
@@ -565,7 +566,7 @@ def normals_section(state: AppState, run: Callable[[str], None]) -> None:
                             ("model.orientation", (1.0, 0.0, 0.0, 0.0))):
             fields.assign(scene, path, value)
     tip(_("No translation, rotation or scale: M = I"))
-    section(_("normals (slides 2-5)"))
+    section(with_slides(_("normals (slides {face_normal}-{normal_matrix})")))
     combo(state, "model.normal_matrix", _("normal matrix"), NORMAL_MATRICES)
     combo(state, "model.show_normals",
           _("draw ({key})").format(key=keys.label("cycle_normals", state.demo)), SHOW_NORMALS)
@@ -574,7 +575,8 @@ def normals_section(state: AppState, run: Callable[[str], None]) -> None:
     if imgui.button((_("smooth") if flat else _("flat"))
                     + f" ({keys.label('flat_smooth', state.demo)})"):
         run("flat_smooth")
-    tip(_("One click between face normals (flat, slide 2) and vertex normals (smooth, slide 3)"))
+    tip(with_slides(_("One click between face normals (flat, slide {face_normal}) and vertex "
+                      "normals (smooth, slide {vertex_normal})")))
     imgui.same_line()
     weighting = WEIGHTING_NAMES.get(scene.model.normals)
     if imgui.button(_("weighting: {how}").format(
@@ -620,14 +622,14 @@ def compare_page(state: AppState) -> None:
     """Start or stop a comparison: a preset of the lecture's, or any PATH=V1,V2 typed."""
     width = imgui.get_content_region_avail().x - 2 * imgui.get_style().frame_padding.x
     for label, text in PRESETS.items():
-        shown = wrapped(_(label), width)
+        shown = wrapped(with_slides(_(label)), width)
         if imgui.selectable(f"{shown}##{text}", state.compare == parse_compare(text))[0]:
             state.start_compare(text)
         tip(text)
         remember(state, f"compare.{text}")
     imgui.set_next_item_width(-imgui.calc_text_size(_("compare")).x
                               - 3 * imgui.get_style().frame_padding.x)
-    _changed, state.compare_input = imgui.input_text_with_hint("##compare", "PATH=V1,V2,...",
+    _changed, state.compare_input = imgui.input_text_with_hint("##compare", _("PATH=V1,V2,..."),
                                                                state.compare_input)
     tip(_("Any scene value and its values, as in a scene file: material.shininess=8,64,128, "
           "lights[0].position[3]=0,1, model.scale=[1,1,1],[2,0.5,1]"))

@@ -19,6 +19,7 @@ from pv112demo.explain import Explanation
 from pv112demo.i18n import _
 from pv112demo.scene import Scene
 from pv112demo.shading import attenuation_factor, specular_factor, spot_cos_cutoff, spot_factor
+from pv112demo.slides import with_slides
 
 #: Samples per curve: smooth at any panel size, nothing to measure.
 SAMPLES = 361
@@ -124,7 +125,7 @@ def _curves(scene: Scene, light_index: int | None, explanation: Explanation | No
     c = Curve("specular", _("specular, Se {se}").format(se=f"{se:g}"), f"a: ({name} = cos a)^Se",
               a, specular_factor(lit, cos_a, se),
               [(f"Se {s:g}", specular_factor(lit, cos_a, s)) for s in REFERENCE_SHININESS],
-              note=_("faint: Se 8, 64, 128 (slide 11)"), x_max=90.0)
+              note=with_slides(_("faint: Se 8, 64, 128 (slide {shininess})")), x_max=90.0)
     if probed is not None and probed.n_dot_l > 0.0:
         c.mark = (_acos_deg(probed.spec_dot), probed.spec_power)
     out.append(c)
