@@ -17,7 +17,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from pv112demo import fields
+from pv112demo import field_words, fields
 from pv112demo.i18n import N_, _
 from pv112demo.kinds import Choice, KindError, printable, show
 from pv112demo.materials import presets
@@ -48,10 +48,16 @@ PRESETS: dict[str, str] = {
 
 @dataclass(frozen=True)
 class Variant:
-    """One panel of a comparison: its label and its scene."""
+    """One panel of a comparison: its scene, and its label in the language in use."""
 
-    label: str
+    compare: Compare
+    index: int
     scene: Scene
+
+    @property
+    def label(self) -> str:
+        """What the panel is called (made when read: a language switch renames it)."""
+        return self.compare.label(self.index)
 
 
 @dataclass(frozen=True)
@@ -86,15 +92,16 @@ class Compare:
         return self.path in PRESET_PATHS
 
     def label(self, k: int) -> str:
-        """The label of panel k: the given one (translated where shown), or the path and value.
+        """The label of panel k: the given one (translated where shown), or in words.
 
-        The path and value read as typed, the same in every language.
+        In words in the language in use ("shininess = 8", :func:`pv112demo.field_words.label`):
+        a :class:`Variant` asks for it each time it is shown.
         """
         if self.labels is not None:
             return self.labels[k]
         if self.is_preset:
             return presets()[self.values[k]].label
-        return f"{self.path} = {_plain(self.values[k])}"
+        return field_words.label(self.path, self.values[k])
 
     def variants(self, scene: Scene) -> list[Variant]:
         """The scene once per value (copies; ``scene`` is not changed).
@@ -109,7 +116,7 @@ class Compare:
         """
         out = []
         for k, value in enumerate(self.values):
-            name = f"compare {self.path} = {_plain(value)}"
+            name = f"compare {self.path} = {field_words.plain(value)}"
             copy = scene.copy()
             try:
                 if self.is_preset:
@@ -124,7 +131,7 @@ class Compare:
                 raise SceneError(_("compare: {e}").format(e=e)) from None
             except (SceneError, MeshError) as e:
                 raise SceneError(str(e)) from None
-            out.append(Variant(self.label(k), copy))
+            out.append(Variant(self, k, copy))
         return out
 
 
@@ -137,15 +144,6 @@ COMPONENTS = Compare("shading.terms", (("global_ambient", "ambient"), ("diffuse"
                                        ("global_ambient", "ambient", "diffuse", "specular")),
                      (N_("ambient (global + lights)"), N_("diffuse"), N_("specular"),
                       N_("sum")))
-
-
-def _plain(value: Any) -> str:
-    """A value as a label shows it: 8 not 8.0, model not "model"."""
-    if isinstance(value, float) and value == int(value) and abs(value) < 1e15:
-        return str(int(value))
-    if isinstance(value, str):
-        return value
-    return show(list(value) if isinstance(value, tuple) else value)
 
 
 def split_values(text: str) -> list[str]:

@@ -25,8 +25,7 @@ def test_each_variant_changes_only_its_field():
     scene = load_scene(ROOT / "assets/scenes/light_material.toml")
     c = parse_compare("material.shininess=8,64,128")
     variants = c.variants(scene)
-    assert [v.label for v in variants] == ["material.shininess = 8", "material.shininess = 64",
-                                          "material.shininess = 128"]
+    assert [v.label for v in variants] == ["shininess = 8", "shininess = 64", "shininess = 128"]
     for value, v in zip((8.0, 64.0, 128.0), variants):
         expected = scene.copy()
         expected.material.shininess = value
@@ -130,3 +129,52 @@ def test_a_picked_vertex_beyond_the_mesh_is_one_line(tmp_path):
     assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1
     assert "model.picked_vertex = 500: out of range (allowed: -1..83" in p.stderr
     assert not (tmp_path / "x.png").exists()
+
+
+# --- the labels in words, in both languages (issue 24, item 3) --------------------------------
+
+
+@pytest.mark.parametrize("text,en,cs", [
+    ("material.shininess=8,64", ["shininess = 8", "shininess = 64"],
+     ["lesklost = 8", "lesklost = 64"]),
+    ("lights[0].spot_cutoff=30,180", ["spot cutoff angle = 30", "spot cutoff angle = 180"],
+     ["úhel ořezání = 30", "úhel ořezání = 180"]),
+    ("lights[0].attenuation[2]=0,1", ["Kq = 0", "Kq = 1"], ["Kq = 0", "Kq = 1"]),
+    ("light_model.two_side=false,true", ["two-sided lighting = off", "two-sided lighting = on"],
+     ["oboustranné osvětlení = vypnuto", "oboustranné osvětlení = zapnuto"]),
+    ("shading.specular=blinn,phong", ["Blinn-Phong model", "Phong model"],
+     ["Blinn-Phongův model", "Phongův model"]),
+    ("shading.mode=flat,phong", ["flat shading", "Phong shading"],
+     ["ploché stínování", "Phongovo stínování"]),
+    ("model.normal_matrix=inverse_transpose,model",
+     ["normal matrix (M^-1)^T: right", "normal matrix M: wrong"],
+     ["normálová matice (M^-1)^T: správně", "normálová matice M: špatně"]),
+])
+def test_compare_labels_are_words_in_both_languages(text, en, cs):
+    from pv112demo import i18n
+
+    scene = load_scene(ROOT / "assets/scenes/light_material.toml")
+    variants = parse_compare(text).variants(scene)
+    try:
+        i18n.use("en")
+        assert [v.label for v in variants] == en
+        i18n.use("cs")  # the same variants renamed: a language switch needs no new ones
+        assert [v.label for v in variants] == cs
+    finally:
+        i18n.use("en")
+
+
+def test_every_field_path_has_words_and_a_second_light_is_named():
+    from pv112demo import field_words
+    from pv112demo.fields import paths
+
+    # every path a comparison can name has words, but a file's path and the world view (which
+    # is no comparison's panel)
+    left = [p for p in paths() if field_words.field(p) == p
+            and not p.startswith("world_view.") and p not in ("model.path", "model.picked_vertex",
+                                                              "shading.toon_colors")]
+    assert left == []
+    assert field_words.field("lights[1].position[3]") == "light position w (GL_LIGHT1)"
+    assert field_words.field("material.diffuse[0]") == "Kd r"
+    assert field_words.field("model.nonsense") == "model.nonsense"  # no words: the path
+

@@ -58,10 +58,10 @@ def test_compare_labels_of_fractional_values_read_as_typed():
     c = parse_compare(f"lights[0].position[3]={values}")
     scene = load_scene(ROOT / "assets/scenes/light_material.toml")
     labels = [v.label for v in c.variants(scene)]
-    assert labels == [f"lights[0].position[3] = {v}" for v in values.split(",")]
+    assert labels == [f"light position w = {v}" for v in values.split(",")]
     assert [v.scene.lights[0].position[3] for v in c.variants(scene)] == [0, 0.5, 1, 0.25, 0.125]
     c = parse_compare("material.shininess=0.5,8,12.75,128")
-    assert [c.label(k) for k in range(4)] == [f"material.shininess = {v}"
+    assert [c.label(k) for k in range(4)] == [f"shininess = {v}"
                                              for v in ("0.5", "8", "12.75", "128")]
 
 
