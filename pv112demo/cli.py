@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import difflib
 import errno
 import json
 import os
@@ -141,7 +142,20 @@ class OneLineParser(argparse.ArgumentParser):
     """argparse that reports errors in one line (no usage block) and exits with status 2."""
 
     def error(self, message: str) -> None:  # noqa: D102 - argparse's hook
-        raise UsageError(f"{self.prog}: {message} (see --help)")
+        raise UsageError(f"{self.prog}: {message}{self._did_you_mean(message)} (see --help)")
+
+    def _did_you_mean(self, message: str) -> str:
+        """"; did you mean --compare?" for a misspelt flag (``--compre``), else ""."""
+        unknown = "unrecognized arguments: "
+        if not message.startswith(unknown):
+            return ""
+        flags = [f for f in self._option_string_actions if f.startswith("--")]
+        for arg in message[len(unknown):].split():
+            if arg.startswith("--"):
+                close = difflib.get_close_matches(arg.split("=", 1)[0], flags, n=1)
+                if close:
+                    return f"; did you mean {close[0]}?"
+        return ""
 
     def print_help(self, file=None) -> None:  # noqa: D102 - written as all output is
         if file is None or file is sys.stdout:

@@ -83,6 +83,14 @@ def test_screenshot_never_overwrites_silently(tmp_path):
 
 def test_unknown_flag():
     assert_one_line_error(run("--bogus"), "unrecognized arguments: --bogus")
+    assert "did you mean" not in run("--bogus").stderr  # near no flag: no guess
+
+
+@pytest.mark.parametrize("typed, meant", [("--compre", "--compare"), ("--lnag", "--lang"),
+                                          ("--screnshot=x.png", "--screenshot")])
+def test_a_misspelt_flag_gets_a_did_you_mean(typed, meant):
+    p = run(typed, "cs") if "=" not in typed else run(typed)
+    assert_one_line_error(p, f"unrecognized arguments: {typed}", f"did you mean {meant}?")
 
 
 def test_bad_flag_values():
