@@ -149,12 +149,14 @@ class OneLineParser(argparse.ArgumentParser):
         unknown = "unrecognized arguments: "
         if not message.startswith(unknown):
             return ""
-        flags = [f for f in self._option_string_actions if f.startswith("--")]
+        # the names without their dashes: "--" alike in every flag would make any word close
+        names = [f[2:] for f in self._option_string_actions if f.startswith("--")]
         for arg in message[len(unknown):].split():
             if arg.startswith("--"):
-                close = difflib.get_close_matches(arg.split("=", 1)[0], flags, n=1)
+                close = difflib.get_close_matches(arg[2:].split("=", 1)[0], names, n=1,
+                                                  cutoff=0.7)
                 if close:
-                    return f"; did you mean {close[0]}?"
+                    return f"; did you mean --{close[0]}?"
         return ""
 
     def print_help(self, file=None) -> None:  # noqa: D102 - written as all output is
