@@ -50,6 +50,44 @@ def test_folders_are_listed_and_a_save_keeps_its_name(tmp_path):
 
 
 
+@pytest.mark.parametrize("lang", ["en", "cs"])
+def test_the_lists_label_says_what_it_lists(app_factory, tmp_path, monkeypatch, lang):
+    """Folders and files, files, folders or nothing: the line above the list says which, in
+    both languages (it said "files here (.toml)" over a list of folders)."""
+    from test_i18n import Capture
+
+    from pv112demo import i18n
+
+    (tmp_path / "both" / "sub").mkdir(parents=True)
+    (tmp_path / "both" / "a.toml").write_text("")
+    (tmp_path / "files" ).mkdir()
+    (tmp_path / "files" / "a.toml").write_text("")
+    (tmp_path / "folders" / "sub").mkdir(parents=True)
+    (tmp_path / "folders" / "not-a-scene.txt").write_text("")
+    (tmp_path / "none").mkdir()
+    app = app_factory("--demo", "material", "--lang", lang)
+    capture = Capture(monkeypatch)
+    said = {}
+    for folder in ("both", "files", "folders", "none"):
+        app.files.ask_save()
+        app.render_frame()
+        app.files.dialog.request.path = str(tmp_path / folder / "new.toml")
+        capture.texts.clear()
+        for _ in range(2):
+            app.render_frame()
+        said[folder] = [t for fn, t in capture.texts if fn == "text_disabled"][-1]
+        app.files.dialog.request = None
+        app.render_frame()
+    want = {"en": {"both": "folders and files here (.toml):", "files": "files here (.toml):",
+                   "folders": "folders here (no .toml files):",
+                   "none": "nothing here: no folders, no .toml files"},
+            "cs": {"both": "složky a soubory zde (.toml):", "files": "soubory zde (.toml):",
+                   "folders": "složky zde (žádné soubory .toml):",
+                   "none": "nic zde: žádné složky ani soubory .toml"}}[lang]
+    assert said == want
+    assert i18n.language() == lang
+
+
 @pytest.mark.gl
 def test_enter_saves_and_a_long_error_wraps_inside_the_window(app_factory, tmp_path,
                                                               monkeypatch):

@@ -22,14 +22,14 @@ import os
 import shutil
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from imgui_bundle import imgui
 
-from pv112demo.i18n import _
+from pv112demo.i18n import N_, _
 
 #: The environment variable that picks the dialog: "app" (the ImGui one), or "native".
 DIALOGS_ENV = "PV112DEMO_DIALOGS"
@@ -243,13 +243,14 @@ class FileDialog:
         if changed:
             r.confirm = False
             r.error = ""
-        imgui.text_disabled(_("files here ({suffixes}):").format(suffixes=" ".join(r.suffixes)))
+        files = self.files(r.path, r.suffixes, accept=r.accept)
+        here = _folder(r.path)
+        places = ([here.parent] if here is not None and here.parent != here else []) \
+            + self.folders
+        # what the folder holds ("../", the way up, is no folder of it)
+        imgui.text_disabled(listing_label(bool(self.folders), bool(files), r.suffixes))
         if imgui.begin_child("files", imgui.ImVec2(width, 160 * scale),
                              imgui.ChildFlags_.borders):
-            files = self.files(r.path, r.suffixes, accept=r.accept)
-            here = _folder(r.path)
-            places = ([here.parent] if here is not None and here.parent != here else []) \
-                + self.folders
             for k, place in enumerate(places):
                 name = ".." if k == 0 and here is not None and place == here.parent \
                     else place.name
@@ -286,6 +287,21 @@ class FileDialog:
             self.request = None
             imgui.close_current_popup()
         imgui.end_popup()
+
+
+#: What the list under the path shows, said truthfully (it lists folders, files, both or
+#: neither); ``{suffixes}`` the file names' endings.
+LISTING = {
+    (True, True): N_("folders and files here ({suffixes}):"),
+    (False, True): N_("files here ({suffixes}):"),
+    (True, False): N_("folders here (no {suffixes} files):"),
+    (False, False): N_("nothing here: no folders, no {suffixes} files"),
+}
+
+
+def listing_label(folders: bool, files: bool, suffixes: Sequence[str]) -> str:
+    """The line above the list: what it holds (folders, files of ``suffixes``, both, none)."""
+    return _(LISTING[folders, files]).format(suffixes=" ".join(suffixes))
 
 
 def _folder(path_text: str) -> Path | None:
