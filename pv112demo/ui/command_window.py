@@ -20,6 +20,7 @@ from imgui_bundle import imgui
 from pv112demo.commands import COMMAND_PAGES, PAGE_TITLES, Cell, CommandText, Line
 from pv112demo.i18n import _
 from pv112demo.ui import keys, tooltips
+from pv112demo.ui.flow import wrapped
 from pv112demo.ui.layout import Rect
 from pv112demo.ui.state import AppState, Held
 
@@ -394,20 +395,40 @@ def draw_command_window(state: AppState, rects: dict[str, Rect],
                                   text_bottom - start.y)
     # The description line sits at the bottom of the window.
     push_pixels(None, fit.small * DESCRIPTION_RATIO)
-    bottom = imgui.get_window_pos().y + imgui.get_window_size().y - \
-        imgui.get_text_line_height_with_spacing() - imgui.get_style().window_padding.y
-    imgui.set_cursor_screen_pos(imgui.ImVec2(start.x, max(bottom,
-                                                          imgui.get_cursor_screen_pos().y)))
-    text = state.frame.describe(description)
+    # A description wider than the window wraps between words (cut by the window's edge it
+    # ended mid-word); its lines rise from the bottom over a patch of the window's colour,
+    # which hides any code line they reach.
+    text = description_lines(state.frame.describe(description), avail.x)
+    rows = text.count("\n") + 1
+    line = imgui.get_text_line_height_with_spacing()
+    bottom = imgui.get_window_pos().y + imgui.get_window_size().y - rows * line \
+        - imgui.get_style().window_padding.y
+    top = bottom if rows > 1 else max(bottom, imgui.get_cursor_screen_pos().y)
+    if rows > 1:
+        imgui.get_window_draw_list().add_rect_filled(
+            imgui.ImVec2(start.x, top), imgui.ImVec2(start.x + avail.x, top + rows * line),
+            imgui.get_color_u32(imgui.Col_.window_bg))
+    imgui.set_cursor_screen_pos(imgui.ImVec2(start.x, top))
     imgui.text_colored(imgui.ImVec4(*YELLOW), text)
+    rects["commands.description"] = Rect(*imgui.get_item_rect_min(), *imgui.get_item_rect_size())
     width = imgui.calc_text_size(title).x
     right = start.x + avail.x
-    if title and imgui.get_item_rect_max().x + 2 * width / max(len(title), 1) + width < right:
+    if title and rows == 1 and \
+            imgui.get_item_rect_max().x + 2 * width / max(len(title), 1) + width < right:
         imgui.same_line(right - width - start.x + imgui.get_style().window_padding.x)
         imgui.text_colored(imgui.ImVec4(*GREY), title)
     imgui.pop_font()
     imgui.pop_style_var()
     return fit
+
+
+def description_lines(text: str, width: float) -> str:
+    """The description line broken between words into lines at most ``width`` wide.
+
+    At the font in use; a word wider than a whole line stays whole (a GL name breaks after
+    one of its underscores, :func:`pv112demo.ui.flow.wrapped`).
+    """
+    return "\n".join(wrapped(part, width) for part in text.split("\n"))
 
 
 def command_window_menu(state: AppState, run: Callable[[str], None]) -> None:
