@@ -592,8 +592,12 @@ def row_label(row: Row) -> str:
 def text(ex: Explanation) -> str:
     """The explanation as plain text (``--probe X,Y``)."""
     lines = []
-    for r in rows(ex):
-        label = ("  " * r.level + row_label(r)).ljust(18)
+    table = rows(ex)
+    # one column for every label, the longest in the language in use included (Czech's
+    # "globální ambientní" ran into its numbers at a fixed 18)
+    width = max([18, *(len("  " * r.level + row_label(r)) + 1 for r in table)])
+    for r in table:
+        label = ("  " * r.level + row_label(r)).ljust(width)
         off = "" if r.on else "   " + _("[left out by [shading] terms]")
         value = "" if r.value is None or r.label in ("clamped", "drawn") else \
             f" = {_v(r.value)}"

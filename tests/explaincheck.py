@@ -216,10 +216,14 @@ def from_rows(rows) -> list[Line]:
 
 
 def from_text(text: str) -> list[Line]:
-    """The lines of ``--probe``'s text: an 18-character name, the formula, " = (value)"."""
+    """The lines of ``--probe``'s text: a name (a column of at least 18 characters, as wide
+    as the longest name needs), the formula, " = (value)"."""
     out = []
-    for line in text.splitlines():
-        label, rest = line[:18].strip(), line[18:]
+    lines = text.splitlines()
+    width = next(w for w in range(18, 80)
+                 if all(len(line) < w or line[w - 1] == " " for line in lines))
+    for line in lines:
+        label, rest = line[:width].strip(), line[width:]
         rest = rest.removesuffix("   [left out by [shading] terms]")
         value = None
         m = re.fullmatch(rf"(.*) = {VECTOR}", rest)

@@ -294,3 +294,25 @@ def test_the_description_line_keeps_one_line_when_it_fits(app_factory):
 
     assert command_window.description_lines("a b c", 1e6) == "a b c"
     assert box.h < 2.2 * imgui.get_text_line_height_with_spacing() + 40
+
+
+# --- the command line in Czech -----------------------------------------------------------------
+
+
+def test_the_probes_names_keep_their_column_in_czech():
+    """--probe in Czech: every name, the longest ("globální ambientní") too, ends before the
+    column its formula starts in (at a fixed 18 characters it ran into its numbers)."""
+    import subprocess
+    import sys
+
+    p = subprocess.run([sys.executable, str(ROOT / "app.py"), "--lang", "cs", "--demo",
+                        "position", "--probe", "320,240"], cwd=ROOT, capture_output=True,
+                       text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    lines = p.stdout.splitlines()
+    assert any(line.startswith("globální ambientní ") for line in lines), p.stdout
+    column = len(re.match(r"globální ambientní +", next(
+        line for line in lines if line.startswith("globální ambientní"))).group(0))
+    for line in lines:
+        assert line[column - 1] == " " and line[column] != " " or line.startswith("    "), line
+    assert english_in(p.stdout.replace("shaders/", "")) == []
