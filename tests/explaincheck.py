@@ -240,7 +240,7 @@ def from_window(calls: list[tuple[str, str]]) -> list[Line]:
     """
     (kind, head), *rest = calls
     assert kind == "text_colored", calls[:3]
-    out = [Line("probe", head)]
+    out = [Line("probe", head.replace("\n", " "))]  # the heading wraps between words
     assert len(rest) % 2 == 0, rest
     for (_k1, label), (k2, body) in zip(rest[::2], rest[1::2]):
         assert k2 == "text_wrapped", (label, body)

@@ -25,7 +25,7 @@ from pv112demo.modern import TERM_COMMENTS, TERM_STATEMENTS
 from pv112demo.scene import TERMS, Scene
 from pv112demo.transforms import units_per_pixel
 from pv112demo.ui import keys
-from pv112demo.ui.flow import next_on_line
+from pv112demo.ui.flow import next_on_line, wrapped
 from pv112demo.ui.layout import Rect
 from pv112demo.ui.state import AppState
 from pv112demo.ui.tooltips import tip
@@ -236,7 +236,9 @@ def draw_rows(explanation: Explanation, state: AppState) -> int:
 
     lines = rows(explanation)
     head, body = lines[0], lines[1:]
-    imgui.text_colored(HEADING, head.text)
+    # wrapped between words ("Phongovo stínování: po fragmentech" was cut mid-word by the
+    # window's edge at UI scale 2)
+    imgui.text_colored(HEADING, wrapped(head.text, imgui.get_content_region_avail().x))
     flags = imgui.TableFlags_.row_bg | imgui.TableFlags_.borders_inner_v
     if not imgui.begin_table("explain_rows", 2, flags):
         return 0
