@@ -70,6 +70,7 @@ def czech_texts():
     """Every text the window hands ImGui in Czech: both tutors walked (pages, menus, the
     Explain window, the dialogs) and every step of the lesson, three frames each."""
     from pv112demo.cli import headless_app
+    from pv112demo.ui import lecture
     from pv112demo.ui.app import SETTLE_FRAMES
 
     mp = pytest.MonkeyPatch()
@@ -83,7 +84,7 @@ def czech_texts():
                 capture = Capture(mp)
                 if argv[0] == "--lesson":
                     for k in range(len(app.state.lesson.steps)):
-                        app.state.show_step(k)
+                        lecture.show_step(app.state, k)
                         for _frame in range(3):
                             app.render_frame()
                 else:
