@@ -17,7 +17,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from pv112demo import fields
+from pv112demo import field_words, fields
 from pv112demo.i18n import N_, _
 from pv112demo.kinds import Choice, KindError, printable, show
 from pv112demo.materials import presets
@@ -31,23 +31,33 @@ MAX_VALUES = 8
 PRESET_PATHS = ("material.preset", "back_material.preset")
 
 #: One-click comparisons of the lecture (the window's panel and view menu offer them):
-#: what a student should see side by side, as ``PATH=V1,V2,...``.
+#: what a student should see side by side, as ``PATH=V1,V2,...``. A label names its slides
+#: by placeholder (:func:`pv112demo.slides.with_slides` fills them where it is shown).
 PRESETS: dict[str, str] = {
-    N_("normal matrix: right vs wrong (slide 5)"): "model.normal_matrix=inverse_transpose,model",
+    N_("normal matrix: right vs wrong (slide {normal_matrix})"):
+        "model.normal_matrix=inverse_transpose,model",
     N_("normal matrix: right, wrong, none"): "model.normal_matrix=inverse_transpose,model,none",
-    N_("vertex normals: average, area, angle (slide 3)"): "model.normals=average,area,angle",
-    N_("flat vs smooth (slides 2, 3)"): "shading.mode=flat,phong",
-    N_("shininess 8, 64, 128 (slide 11)"): "material.shininess=8,64,128",
-    N_("specular: Blinn vs Phong (slides 11, 12)"): "shading.specular=blinn,phong",
+    N_("vertex normals: average, area, angle (slide {vertex_normal})"):
+        "model.normals=average,area,angle",
+    N_("flat vs smooth (slides {face_normal}, {vertex_normal})"): "shading.mode=flat,phong",
+    N_("shininess 8, 64, 128 (slide {shininess})"): "material.shininess=8,64,128",
+    N_("specular: Blinn-Phong vs Phong (slides {phong_specular}, {blinn_phong})"):
+        "shading.specular=blinn,phong",
 }
 
 
 @dataclass(frozen=True)
 class Variant:
-    """One panel of a comparison: its label and its scene."""
+    """One panel of a comparison: its scene, and its label in the language in use."""
 
-    label: str
+    compare: Compare
+    index: int
     scene: Scene
+
+    @property
+    def label(self) -> str:
+        """What the panel is called (made when read: a language switch renames it)."""
+        return self.compare.label(self.index)
 
 
 @dataclass(frozen=True)
@@ -82,15 +92,16 @@ class Compare:
         return self.path in PRESET_PATHS
 
     def label(self, k: int) -> str:
-        """The label of panel k: the given one (translated where shown), or the path and value.
+        """The label of panel k: the given one (translated where shown), or in words.
 
-        The path and value read as typed, the same in every language.
+        In words in the language in use ("shininess = 8", :func:`pv112demo.field_words.label`):
+        a :class:`Variant` asks for it each time it is shown.
         """
         if self.labels is not None:
             return self.labels[k]
         if self.is_preset:
             return presets()[self.values[k]].label
-        return f"{self.path} = {_plain(self.values[k])}"
+        return field_words.label(self.path, self.values[k])
 
     def variants(self, scene: Scene) -> list[Variant]:
         """The scene once per value (copies; ``scene`` is not changed).
@@ -105,7 +116,7 @@ class Compare:
         """
         out = []
         for k, value in enumerate(self.values):
-            name = f"compare {self.path} = {_plain(value)}"
+            name = f"compare {self.path} = {field_words.plain(value)}"
             copy = scene.copy()
             try:
                 if self.is_preset:
@@ -120,7 +131,7 @@ class Compare:
                 raise SceneError(_("compare: {e}").format(e=e)) from None
             except (SceneError, MeshError) as e:
                 raise SceneError(str(e)) from None
-            out.append(Variant(self.label(k), copy))
+            out.append(Variant(self, k, copy))
         return out
 
 
@@ -133,15 +144,6 @@ COMPONENTS = Compare("shading.terms", (("global_ambient", "ambient"), ("diffuse"
                                        ("global_ambient", "ambient", "diffuse", "specular")),
                      (N_("ambient (global + lights)"), N_("diffuse"), N_("specular"),
                       N_("sum")))
-
-
-def _plain(value: Any) -> str:
-    """A value as a label shows it: 8 not 8.0, model not "model"."""
-    if isinstance(value, float) and value == int(value) and abs(value) < 1e15:
-        return str(int(value))
-    if isinstance(value, str):
-        return value
-    return show(list(value) if isinstance(value, tuple) else value)
 
 
 def split_values(text: str) -> list[str]:

@@ -216,10 +216,14 @@ def from_rows(rows) -> list[Line]:
 
 
 def from_text(text: str) -> list[Line]:
-    """The lines of ``--probe``'s text: an 18-character name, the formula, " = (value)"."""
+    """The lines of ``--probe``'s text: a name (a column of at least 18 characters, as wide
+    as the longest name needs), the formula, " = (value)"."""
     out = []
-    for line in text.splitlines():
-        label, rest = line[:18].strip(), line[18:]
+    lines = text.splitlines()
+    width = next(w for w in range(18, 80)
+                 if all(len(line) < w or line[w - 1] == " " for line in lines))
+    for line in lines:
+        label, rest = line[:width].strip(), line[width:]
         rest = rest.removesuffix("   [left out by [shading] terms]")
         value = None
         m = re.fullmatch(rf"(.*) = {VECTOR}", rest)
@@ -235,8 +239,8 @@ def from_window(calls: list[tuple[str, str]]) -> list[Line]:
     ``calls``: (ImGui function, text) in the order ``draw_rows`` made them.
     """
     (kind, head), *rest = calls
-    assert kind in ("text_colored", "text_wrapped"), calls[:3]  # the heading wraps
-    out = [Line("probe", head)]
+    assert kind == "text_colored", calls[:3]
+    out = [Line("probe", head.replace("\n", " "))]  # the heading wraps between words
     assert len(rest) % 2 == 0, rest
     for (_k1, label), (k2, body) in zip(rest[::2], rest[1::2]):
         assert k2 == "text_wrapped", (label, body)

@@ -26,7 +26,7 @@ from pv112demo.modern import TERM_COMMENTS, TERM_STATEMENTS
 from pv112demo.scene import TERMS, Scene
 from pv112demo.transforms import units_per_pixel
 from pv112demo.ui import keys
-from pv112demo.ui.flow import next_on_line
+from pv112demo.ui.flow import next_on_line, wrapped
 from pv112demo.ui.layout import Rect
 from pv112demo.ui.presenter import push_size
 from pv112demo.ui.state import AppState
@@ -350,10 +350,9 @@ def draw_rows(explanation: Explanation, state: AppState) -> int:
 
     lines = rows(explanation)
     head, body = lines[0], lines[1:]
-    # wrapped: at 1920x1080, UI scale 2 the line ran past the window ("po fragmentech, př")
-    imgui.push_style_color(imgui.Col_.text, HEADING)
-    imgui.text_wrapped(head.text)
-    imgui.pop_style_color()
+    # wrapped between words ("Phongovo stínování: po fragmentech" was cut mid-word by the
+    # window's edge at UI scale 2)
+    imgui.text_colored(HEADING, wrapped(head.text, imgui.get_content_region_avail().x))
     flags = imgui.TableFlags_.row_bg | imgui.TableFlags_.borders_inner_v
     if not imgui.begin_table("explain_rows", 2, flags):
         return 0

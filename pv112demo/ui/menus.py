@@ -11,6 +11,7 @@ from pv112demo.compare import PRESETS, parse_compare
 from pv112demo.i18n import N_, _
 from pv112demo.meshes import WEIGHTING_VERTEX
 from pv112demo.scene import SHAPES, Model
+from pv112demo.slides import with_slides
 from pv112demo.ui.state import AppState
 
 #: The built-in shapes as the menus call them (the files' words are the keys).
@@ -69,7 +70,7 @@ def compare_menu_items(state: AppState) -> None:
     for label, text in PRESETS.items():
         compare = state.comparison.compare
         current = compare is not None and compare == parse_compare(text)
-        if imgui.menu_item(_(label), "", current)[0]:
+        if imgui.menu_item(with_slides(_(label)), "", current)[0]:
             state.comparison.start(state, text)
     if state.comparison.compare is not None and imgui.menu_item(_("stop comparing"), "",
                                                                 False)[0]:
