@@ -43,6 +43,10 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from pv112demo.ui.layout import Rect
 
 ROOT = Path(__file__).resolve().parents[1]
 HARNESS = Path(__file__).resolve().parent / "data" / "tutor_harness.c"
@@ -413,16 +417,49 @@ class WindowDriver:
         self.app.wake()
         self.settle()
 
+    def reach(self, target: str, most: int = 40) -> Rect:
+        """The target's rectangle once it is in sight, the panel's page scrolled to it.
+
+        A panel's page taller than the window (the projector's UI scale 2) holds a slider
+        below its visible part: a press there lands on nothing, and the drag would time idle
+        frames. As a user does, the mouse wheel over the page scrolls it until the target
+        lies wholly inside :func:`visible_area`.
+
+        Raises:
+            KeyError: the layout has no such target.
+            RuntimeError: it cannot be brought into sight.
+        """
+        rects = self.app.state.frame.rects
+        for _ in range(most):
+            rect = rects.get(target)
+            if rect is None:
+                known = ", ".join(sorted(k for k in rects if "." in k)[:40])
+                raise KeyError(f"no {target!r} in this layout's rectangles ({known})")
+            area = visible_area(rects, target, self.wnd.size)
+            if rect.inside(area):
+                return rect
+            if not target.startswith("panel.") or rect.h > area.h:
+                break
+            # One notch of the wheel: down (negative) while the target is below the page.
+            mx, my = area.x + area.w / 2, area.y + area.h / 2
+            self.app.on_mouse_position_event(mx, my, 0, 0)
+            self.app.on_mouse_scroll_event(0.0, -1.0 if rect.y + rect.h > area.y + area.h
+                                           else 1.0)
+            self.frame()
+            self.settle()
+        raise RuntimeError(f"{target!r} at {rect} cannot be brought inside the visible "
+                           f"{area} of a {self.wnd.size[0]}x{self.wnd.size[1]} window")
+
     def run(self, case: Case, frames: int, warm: int) -> dict:
         """Warm up, then time ``frames`` frames of the case's gesture."""
         app, st = self.app, self.app.state
         self.prepare(case)
         x = y = 0.0
+        pressed: dict = {}
         if case.gesture == "drag":
-            rect = st.frame.rects.get(case.target)
-            if rect is None:
-                known = ", ".join(sorted(k for k in st.frame.rects if "." in k)[:40])
-                raise KeyError(f"no {case.target!r} in this layout's rectangles ({known})")
+            rect = self.reach(case.target)
+            pressed = {"target_rect": asdict(rect), "visible_rect": asdict(
+                visible_area(st.frame.rects, case.target, self.wnd.size))}
             x, y = rect.x + rect.w / 2, rect.y + rect.h / 2
             app.on_mouse_position_event(x, y, 0, 0)
             self.frame()
@@ -491,7 +528,7 @@ class WindowDriver:
                 "view_renders": renders, "idle_frames": self.idle_frames(),
                 "phases_ms": {k: statistics.median(v) for k, v in phases.items()},
                 "phases_sync_ms": {k: statistics.median(v) for k, v in synced.items()},
-                "view_pixels": self.view_pixels()}
+                "view_pixels": self.view_pixels(), **pressed}
 
     def view_pixels(self) -> int:
         """The pixels of the 3D views as laid out now (the tutor's: its report's ``view``)."""
@@ -503,6 +540,22 @@ class WindowDriver:
         """Close the window."""
         self.app.close()
         self.wnd.destroy()
+
+
+def visible_area(rects: dict, target: str, size: tuple[int, int]) -> Rect:
+    """Where ``target`` (a key of ``state.frame.rects``) can be seen and pressed.
+
+    A panel widget (``panel.*``): the panel page's visible part (its scrolling child window,
+    inside the window); anything else: the window of ``size``.
+    """
+    from pv112demo.ui.layout import Rect
+
+    window = Rect(0.0, 0.0, float(size[0]), float(size[1]))
+    page = rects.get("panel.page") if target.startswith("panel.") else None
+    if page is None:
+        return window
+    x, y = max(page.x, 0.0), max(page.y, 0.0)
+    return Rect(x, y, min(page.x + page.w, window.w) - x, min(page.y + page.h, window.h) - y)
 
 
 def worker_main(demo: str, size: tuple[int, int], ui_scale: float) -> int:

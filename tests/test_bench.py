@@ -206,3 +206,35 @@ def test_the_real_window_is_timed_without_the_tutors_and_says_so(tmp_path):
     report = "\n".join(bench.tutors_report(result))
     assert "not measured" in report and "Start to the first frame" in report
     assert "GPU finished after each phase" in report
+
+
+@pytest.mark.xvfb
+def test_every_drag_target_is_pressed_where_it_can_be_seen_and_changes_the_scene():
+    # At the projector's size and UI scale 2 the panel's Se slider lay below the page's
+    # visible part: the press landed on nothing and its rows timed idle frames.
+    import shutil
+
+    if shutil.which("Xvfb") is None:
+        pytest.skip("Xvfb not installed (apt-get install xvfb)")
+    from pv112demo.bench_real import SIZES, Worker, XServer, tutor_cases
+    from pv112demo.ui.layout import Rect
+
+    server = XServer()
+    try:
+        for size, scale in SIZES:
+            for demo in ("material", "position"):
+                cases = [c for c in tutor_cases(size, scale) if c.demo == demo
+                         and c.mode == "gouraud" and c.gesture == "drag"]
+                worker = Worker((demo, size, scale), server.env())
+                try:
+                    for case in cases:
+                        answer = worker.run(case, frames=3, warm=1)
+                        target, seen = (Rect(**answer[k]) for k in ("target_rect",
+                                                                     "visible_rect"))
+                        assert target.inside(seen), (case.name, target, seen)
+                        assert seen.inside(Rect(0, 0, *size)), (case.name, seen)
+                        assert answer["changes"] == answer["frames"] == 3, case.name
+                finally:
+                    worker.close()
+    finally:
+        server.close()

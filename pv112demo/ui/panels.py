@@ -748,6 +748,10 @@ def draw_panel(state: AppState, files: FileActions, run: Callable[[str], None],
     page_buttons(state)
     imgui.separator()
     if imgui.begin_child("page", imgui.ImVec2(0, 0)):
+        # The page's visible part: a widget outside it is scrolled away (the benchmark
+        # scrolls to its slider first, as a user does).
+        lo, size = imgui.get_window_pos(), imgui.get_window_size()
+        state.frame.rects["panel.page"] = Rect(lo.x, lo.y, size.x, size.y)
         page = state.panel_page
         if page == "light":
             light_page(state)
