@@ -21,7 +21,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from pv112demo import __version__, fields, i18n
+from pv112demo import fields, i18n
 from pv112demo.commands import CODE_FORMS
 from pv112demo.compare import COMPONENTS, Compare, parse_compare
 from pv112demo.i18n import N_
@@ -221,6 +221,23 @@ def list_fields() -> str:
                         "component of a vector: position[3])"])
 
 
+class _VersionAction(argparse.Action):
+    """``--version``: argparse's, with the version read only when asked (see pv112demo)."""
+
+    def __init__(self, option_strings: list[str], dest: str = argparse.SUPPRESS,
+                 default: str = argparse.SUPPRESS,
+                 help: str = "show program's version number and exit") -> None:  # noqa: A002
+        super().__init__(option_strings=option_strings, dest=dest, default=default, nargs=0,
+                         help=help)
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
+                 values: object, option_string: str | None = None) -> None:
+        from pv112demo import __version__
+
+        print(f"{PROG} {__version__}")
+        parser.exit()
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The app's flags (moderngl-window's generic ones are not offered: we open the window)."""
     parser = OneLineParser(
@@ -228,7 +245,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="PV112 lighting tutors: Light & Material and Light Positioning.\n"
         "Opens a window, unless a flag below that skips it is given.",
         epilog=_epilog())
-    parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
+    parser.add_argument("--version", action=_VersionAction)
     parser.add_argument("--list-fields", action="store_true",
                         help="print every field path (what --compare, a lesson's step and the "
                         "command window name) with what it allows, and exit")

@@ -20,9 +20,10 @@ ROOT = Path(__file__).resolve().parents[1]
 
 #: Loaded only when first wanted: the probe and its explanation (a click in probe mode),
 #: trimesh and scipy (a mesh file, the normals lab), the lab's grader and mistake catalogue.
+#: The package's version (importlib.metadata, with email, zipfile and csv): ``--version``.
 #: (The TOML parser is not among them: the demos' scenes are files.)
 LATER = ("pv112demo.explain", "pv112demo.gpu.probe", "trimesh", "scipy",
-         "pv112demo.lab.grade", "pv112demo.lab.mistakes")
+         "pv112demo.lab.grade", "pv112demo.lab.mistakes", "importlib.metadata")
 
 PROGRAM = """
 import json, sys
@@ -46,3 +47,17 @@ def test_first_frames_load_nothing_for_later() -> None:
     assert p.returncode == 0, p.stderr[-2000:]
     loaded = json.loads(p.stdout.strip().splitlines()[-1])
     assert loaded == {"material": [], "position": []}
+
+
+def test_the_window_modules_load_beside_the_window_and_give_the_gil_back() -> None:
+    import sys as sys_
+
+    from pv112demo.ui.launch import _WindowModules
+
+    interval = sys_.getswitchinterval()
+    modules = _WindowModules()
+    assert sys_.getswitchinterval() <= interval  # handed over often while the window opens
+    from pv112demo.ui.app import TutorApp
+
+    assert modules.window_class() is TutorApp
+    assert sys_.getswitchinterval() == interval

@@ -22,7 +22,6 @@ plumbing in :mod:`pv112demo.ui.backend`.
 
 from __future__ import annotations
 
-import logging
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -35,7 +34,7 @@ from pv112demo import i18n
 from pv112demo.commands import command_text
 from pv112demo.gouraud import GouraudCheck
 from pv112demo.i18n import _
-from pv112demo.ui import gestures, keys, tooltips
+from pv112demo.ui import gestures, keys, tooltips, window_spec
 from pv112demo.ui.actions import KEYPAD_ENTER, key_pressed, window_actions
 from pv112demo.ui.backend.canvas import Canvas, Fill
 from pv112demo.ui.backend.context import ImguiContexts
@@ -56,7 +55,7 @@ TITLES = {"material": "Light & Material", "position": "Light Positioning"}
 #: Frames drawn after an event, so ImGui's hover and active states settle before idling.
 SETTLE_FRAMES = 3
 FONT_SIZE = 16.0
-WINDOW_SIZE = (1280, 720)
+WINDOW_SIZE = window_spec.WINDOW_SIZE
 
 
 def _glfw_keys():
@@ -94,14 +93,15 @@ class TutorApp(mglw.WindowConfig):
 
     draw_direct: bool | None = None
 
-    gl_version = (3, 3)
-    title = "PV112 lighting tutor"
+    # What the window opens with (pv112demo.ui.window_spec: read before this module loads).
+    gl_version = window_spec.GL_VERSION
+    title = window_spec.TITLE
     window_size = WINDOW_SIZE
-    aspect_ratio = None  # a fixed ratio letterboxes the viewport and shifts mouse coordinates
-    resizable = True
-    vsync = True
-    samples = 0
-    log_level = logging.WARNING
+    aspect_ratio = window_spec.ASPECT_RATIO
+    resizable = window_spec.RESIZABLE
+    vsync = window_spec.VSYNC
+    samples = window_spec.SAMPLES
+    log_level = window_spec.LOG_LEVEL
 
     def __init__(self, state: AppState, **kwargs) -> None:
         super().__init__(**kwargs)

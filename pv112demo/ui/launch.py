@@ -9,18 +9,68 @@ lesson's export). The window class itself is :class:`pv112demo.ui.app.TutorApp`.
 from __future__ import annotations
 
 import os
+import sys
+import threading
 import time
 import warnings
 import weakref
 from collections.abc import Iterator, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import moderngl_window as mglw
 import numpy as np
 
 from pv112demo.gpu.headless import ContextError, create_context, remedy
-from pv112demo.ui.app import SETTLE_FRAMES, WINDOW_SIZE, TutorApp
+from pv112demo.ui import window_spec as spec
 from pv112demo.ui.state import AppState
+from pv112demo.ui.window_spec import WINDOW_SIZE
+
+if TYPE_CHECKING:
+    from pv112demo.ui.app import TutorApp
+
+#: While the window opens, the GIL is handed over this often (seconds): glfw's calls return
+#: to a main thread that waits for the importing thread to let go of it (Python's default,
+#: 5 ms, would be paid after every one of them).
+_SWITCH_INTERVAL = 0.0005
+
+
+class _WindowModules(threading.Thread):
+    """Imports the window class's modules (:mod:`pv112demo.ui.app`: ImGui, the interface).
+
+    Started just before the window is made: glfw and the driver making the window and its
+    context run in C without Python's lock, so the import runs beside them on the other core
+    instead of after them (about 0.1 s of the start). Nothing else is done here: the window,
+    its context and everything GL stay on the main thread (macOS and Windows want windows
+    made there).
+    """
+
+    def __init__(self) -> None:
+        super().__init__(name="pv112demo-window-modules", daemon=True)
+        self.error: BaseException | None = None
+        self.interval = sys.getswitchinterval()
+        sys.setswitchinterval(min(self.interval, _SWITCH_INTERVAL))
+        self.start()
+
+    def run(self) -> None:  # noqa: D102
+        try:
+            import pv112demo.ui.app  # noqa: F401
+        except BaseException as e:  # raised again where the window class is wanted
+            self.error = e
+
+    def wait(self) -> None:
+        """Until the import is done; then the GIL's switch interval is Python's again."""
+        self.join()
+        sys.setswitchinterval(self.interval)
+
+    def window_class(self) -> type[TutorApp]:
+        """The window class, once imported (an import's error raised here, on the main thread)."""
+        self.wait()
+        if self.error is not None:
+            raise self.error
+        from pv112demo.ui.app import TutorApp
+
+        return TutorApp
 
 
 def _headless_window_cls() -> type:
@@ -51,32 +101,15 @@ def create_app(state: AppState, window: str = "glfw", size: tuple[int, int] = WI
     Raises:
         ContextError: the window or its OpenGL context cannot be made, in one line.
     """
-    mglw.setup_basic_logging(TutorApp.log_level)
-    window_cls = (_headless_window_cls() if window == "headless"
-                  else mglw.get_local_window_cls(window))
-    # glfw says why it failed in warnings (lines of their own on stderr): kept until it is
-    # known whether the window opened, then put into the one line or passed on.
-    with warnings.catch_warnings(record=True) as said:
-        warnings.simplefilter("always")
-        try:
-            wnd = window_cls(
-                title=TutorApp.title, size=size, fullscreen=fullscreen,
-                resizable=TutorApp.resizable, visible=True, gl_version=TutorApp.gl_version,
-                aspect_ratio=TutorApp.aspect_ratio, vsync=TutorApp.vsync,
-                samples=TutorApp.samples, cursor=True,
-                context_creation_func=TutorApp.init_mgl_context,
-            )
-        except ContextError:  # the headless context's own line, with the remedy
-            raise
-        except Exception as e:  # glfw, EGL and glcontext raise whatever they raise
-            reasons = [str(w.message) for w in said] + [str(e) or type(e).__name__]
-            reason = " ".join(" ".join(reasons).split())
-            hint = f" {remedy()}" if window == "headless" else ""
-            raise ContextError(f"cannot open a {window} window with OpenGL "
-                               f"{'.'.join(map(str, TutorApp.gl_version))}: {reason}{hint}"
-                               ) from None
-    for w in said:  # the window opened: its warnings are not ours to swallow
-        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    mglw.setup_basic_logging(spec.LOG_LEVEL)
+    modules = _WindowModules()
+    try:
+        window_cls = (_headless_window_cls() if window == "headless"
+                      else mglw.get_local_window_cls(window))
+        wnd = _open_window(window, window_cls, size, fullscreen)
+    finally:
+        modules.wait()  # also when the window cannot open: its line, not an import's
+    app_cls = modules.window_class()
     monitor = None
     if window == "glfw":
         from pv112demo.ui import hidpi
@@ -86,7 +119,7 @@ def create_app(state: AppState, window: str = "glfw", size: tuple[int, int] = WI
         if monitor is not None and not fullscreen:
             hidpi.fit_window(wnd, monitor)  # 1280x720 at 150 % is taller than a 1080p screen
     mglw.activate_context(window=wnd)
-    app = TutorApp(state, ctx=wnd.ctx, wnd=wnd, timer=mglw.timers.clock.Timer())
+    app = app_cls(state, ctx=wnd.ctx, wnd=wnd, timer=mglw.timers.clock.Timer())
     wnd._config = weakref.ref(app)  # noqa: SLF001 - as moderngl-window does
     if window == "glfw":
         hidpi.install(wnd, app.on_framebuffer_size, app.on_content_scale)
@@ -100,6 +133,72 @@ def create_app(state: AppState, window: str = "glfw", size: tuple[int, int] = WI
     return app
 
 
+def _open_window(window: str, window_cls: type, size: tuple[int, int],
+                 fullscreen: bool) -> mglw.BaseWindow:
+    """The window and its context (:func:`create_app`'s first half), or one line why not."""
+    # glfw says why it failed in warnings (lines of their own on stderr): kept until it is
+    # known whether the window opened, then put into the one line or passed on.
+    with warnings.catch_warnings(record=True) as said:
+        warnings.simplefilter("always")
+        try:
+            wnd = window_cls(
+                title=spec.TITLE, size=size, fullscreen=fullscreen,
+                resizable=spec.RESIZABLE, visible=True, gl_version=spec.GL_VERSION,
+                aspect_ratio=spec.ASPECT_RATIO, vsync=spec.VSYNC, samples=spec.SAMPLES,
+                cursor=True, context_creation_func=_glfw_context if window == "glfw" else None,
+            )
+        except ContextError:  # the headless context's own line, with the remedy
+            raise
+        except Exception as e:  # glfw, EGL and glcontext raise whatever they raise
+            reasons = [str(w.message) for w in said] + [str(e) or type(e).__name__]
+            reason = " ".join(" ".join(reasons).split())
+            hint = f" {remedy()}" if window == "headless" else ""
+            raise ContextError(f"cannot open a {window} window with OpenGL "
+                               f"{'.'.join(map(str, spec.GL_VERSION))}: {reason}{hint}"
+                               ) from None
+    for w in said:  # the window opened: its warnings are not ours to swallow
+        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    return wnd
+
+
+class _GlfwLoader:
+    """moderngl's GL function loader through ``glfwGetProcAddress``, for a glfw window.
+
+    moderngl's own looks for libEGL, then libGL, with ``ctypes.util.find_library`` (two
+    ``ldconfig -p`` subprocesses, and libEGL loaded, at every start); glfw knows the context
+    it made and finds its functions on every platform (GLX, EGL, WGL, CGL).
+    """
+
+    def load_opengl_function(self, name: str) -> int:
+        """The address of the GL function ``name`` in the current context (0: none)."""
+        import glfw
+
+        return glfw.get_proc_address(name) or 0
+
+    # As moderngl's own loader: glfw makes the window's context current (``wnd.use()``).
+    def __enter__(self) -> None:
+        pass
+
+    def __exit__(self, *args: object) -> None:
+        pass
+
+    def release(self) -> None:
+        """Nothing to release: glfw owns the context."""
+
+
+def _glfw_context():
+    """The glfw window's moderngl context (its context current), at least :data:`GL_VERSION`."""
+    import moderngl
+
+    moderngl.init_context(_GlfwLoader())
+    ctx = moderngl.get_context()
+    major, minor = spec.GL_VERSION
+    if ctx.version_code < major * 100 + minor * 10:  # as moderngl.create_context(require=)
+        raise ValueError(f"Requested OpenGL version {major * 100 + minor * 10}, got version "
+                         f"{ctx.version_code}")
+    return ctx
+
+
 def window_shots(state: AppState, size: tuple[int, int] = WINDOW_SIZE,
                  steps: Sequence[int] | None = None) -> Iterator[np.ndarray]:
     """The whole window rendered offscreen, (H, W, 4) uint8: once, or once per lesson step.
@@ -110,6 +209,8 @@ def window_shots(state: AppState, size: tuple[int, int] = WINDOW_SIZE,
         steps: The lesson's steps to show one after another in the one window (None: the
             window as it is).
     """
+    from pv112demo.ui.app import SETTLE_FRAMES
+
     app = create_app(state, "headless", size)
     try:
         for k in (steps if steps is not None else [None]):

@@ -48,12 +48,25 @@ class SubBufferPresenter:
                 self.presented += (x1 - x0) * (y1 - y0)
 
 
-def _libgl():
-    name = ctypes.util.find_library("GL") or "libGL.so.1"
+def _library(soname: str, name: str):
+    """A shared library by its usual soname (the window has loaded it already), else searched.
+
+    ``ctypes.util.find_library`` runs ``ldconfig -p`` in a subprocess: some milliseconds of
+    the start each time, for a library that the process holds already.
+    """
     try:
-        return ctypes.CDLL(name)
+        return ctypes.CDLL(soname)
+    except OSError:
+        pass
+    found = ctypes.util.find_library(name)
+    try:
+        return ctypes.CDLL(found) if found else None
     except OSError:
         return None
+
+
+def _libgl():
+    return _library("libGL.so.1", "GL")
 
 
 def find_presenter(wnd, renderer: str) -> SubBufferPresenter | None:
@@ -91,9 +104,8 @@ def find_presenter(wnd, renderer: str) -> SubBufferPresenter | None:
 
 
 def _default_screen(display: int) -> int:
-    try:
-        x11 = ctypes.CDLL(ctypes.util.find_library("X11") or "libX11.so.6")
-    except OSError:
+    x11 = _library("libX11.so.6", "X11")
+    if x11 is None:
         return 0
     x11.XDefaultScreen.argtypes = [ctypes.c_void_p]
     return int(x11.XDefaultScreen(display))
