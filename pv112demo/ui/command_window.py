@@ -12,8 +12,10 @@ unlimited, as Blender does), so a drag does not stop at the edge of the screen.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import lru_cache
+from typing import NamedTuple
 
 from imgui_bundle import imgui
 
@@ -71,7 +73,23 @@ class Fit:
     column_width: float
 
 
-def _block_starts(lines: list[Line]) -> list[int]:
+class _Shape(NamedTuple):
+    """What the fitting reads of a line: its size and whether a group of lines starts there.
+
+    With the lines' widths it decides the layout; a drag that changes a number's digits but
+    not its width (a monospaced font) changes neither, so the fitting below is kept per
+    shape and widths (``lru_cache``), not made again for every scene version.
+    """
+
+    size: str
+    block: bool
+
+
+def _shape(lines: Sequence[Line]) -> tuple[_Shape, ...]:
+    return tuple(_Shape(line.size, line.block) for line in lines)
+
+
+def _block_starts(lines: Sequence[Line | _Shape]) -> list[int]:
     """Indices where a group of lines begins: where a column may start."""
     return [n for n in range(1, len(lines)) if lines[n].block]
 
@@ -119,6 +137,12 @@ def least_height(lines: list[Line], widths: list[float], width: float, spacing: 
     column's width at ``size`` or a little less (down to ``give`` of it: two columns read
     better than one as tall again); the lowest of those.
     """
+    return _least_height(_shape(lines), tuple(widths), width, spacing, scale, size, give)
+
+
+@lru_cache(maxsize=256)
+def _least_height(lines: tuple[_Shape, ...], widths: tuple[float, ...], width: float,
+                  spacing: float, scale: float, size: float, give: float) -> float:
     def widest(part: list[Line], part_widths: list[float]) -> float:
         return max((w * (1.0 if line.size == "large" else SMALL_RATIO)
                     for line, w in zip(part, part_widths)), default=1e-6)
@@ -142,6 +166,12 @@ def least_width(lines: list[Line], widths: list[float], spacing: float, scale: f
 
     Two columns split at the block boundary that balances them best, else one column.
     """
+    return _least_width(_shape(lines), tuple(widths), spacing, scale, size)
+
+
+@lru_cache(maxsize=256)
+def _least_width(lines: tuple[_Shape, ...], widths: tuple[float, ...], spacing: float,
+                 scale: float, size: float) -> float:
     def widest(part: list[Line], part_widths: list[float]) -> float:
         return max((w * (1.0 if line.size == "large" else SMALL_RATIO)
                     for line, w in zip(part, part_widths)), default=0.0) * size / FILL
@@ -171,6 +201,12 @@ def fit_text(lines: list[Line], widths: list[float], width: float, height: float
         spacing: ImGui's item spacing between lines (pixels).
         scale: The UI scale (the cap on the size grows with it).
     """
+    return _fit_text(_shape(lines), tuple(widths), width, height, spacing, scale)
+
+
+@lru_cache(maxsize=256)
+def _fit_text(lines: tuple[_Shape, ...], widths: tuple[float, ...], width: float,
+              height: float, spacing: float, scale: float) -> Fit:
     cap = LARGE * scale * MAX_GROWTH
     best = Fit(_largest(lines, widths, width, height, spacing, cap), 0.0, len(lines), width)
     gap = 2.0 * spacing + LARGE * scale * 0.5
