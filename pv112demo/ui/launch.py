@@ -39,8 +39,9 @@ class _WindowModules(threading.Thread):
     """Imports the window class's modules (:mod:`pv112demo.ui.app`: ImGui, the interface).
 
     Started just before the window is made: glfw and the driver making the window and its
-    context run in C without Python's lock, so the import runs beside them on the other core
-    instead of after them (about 0.1 s of the start). Nothing else is done here: the window,
+    context run in C without Python's lock (glfw.init and glfw.create_window: some 0.08 s on
+    this machine when it is quiet), so the import can run beside them on another core instead
+    of after them. Nothing else is done here: the window,
     its context and everything GL stay on the main thread (macOS and Windows want windows
     made there).
     """
