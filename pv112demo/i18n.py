@@ -30,7 +30,6 @@ import re
 import struct
 import subprocess
 import sys
-from importlib import resources
 
 DOMAIN = "pv112demo"
 #: The languages offered, the source language first.
@@ -228,6 +227,8 @@ def _core_foundation_languages() -> list[str] | None:  # pragma: no cover - macO
 
 def po_path(lang: str):
     """The ``.po`` file of a language (a Traversable: a real path in a checkout or a wheel)."""
+    from importlib import resources  # only for a catalogue: the English start does without
+
     return resources.files("pv112demo").joinpath("locale", lang, "LC_MESSAGES", f"{DOMAIN}.po")
 
 

@@ -12,7 +12,6 @@ This module imports nothing of pv112demo (``setup.py`` loads it on its own at bu
 
 from __future__ import annotations
 
-from importlib import resources
 from pathlib import Path
 
 #: Each resource folder: name -> (its folder in the source tree, relative to the checkout;
@@ -50,6 +49,9 @@ def resource_dir(name: str) -> Path:
         folder = _CHECKOUT / source
     else:
         # An installed wheel is a folder on disk, so the Traversable is a real path.
+        # (Imported here: a checkout's start does without it and what it imports.)
+        from importlib import resources
+
         folder = Path(str(resources.files("pv112demo").joinpath(packaged)))
     if not folder.is_dir():
         raise FileNotFoundError(f"pv112demo's {name} folder is missing ({folder}): reinstall "

@@ -37,7 +37,6 @@ import errno
 import os
 import signal
 import stat
-import tempfile
 import threading
 import time
 from collections.abc import Iterator, Sequence
@@ -494,6 +493,8 @@ def _set_mode(fd: int, tmp: str, mode: int) -> None:
 
 def _temporary(t: _Target, data: bytes) -> str:
     """``data`` in a new temporary beside the target, with the target's mode, fsynced."""
+    import tempfile  # a save's, not the start's (tempfile imports random, shutil)
+
     fd, tmp = tempfile.mkstemp(dir=t.path.parent, prefix=_tmp_prefix(t.path.name),
                                suffix=_TMP_SUFFIX)
     try:

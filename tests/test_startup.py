@@ -21,9 +21,11 @@ ROOT = Path(__file__).resolve().parents[1]
 #: Loaded only when first wanted: the probe and its explanation (a click in probe mode),
 #: trimesh and scipy (a mesh file, the normals lab), the lab's grader and mistake catalogue.
 #: The package's version (importlib.metadata, with email, zipfile and csv): ``--version``.
+#: importlib.resources: an installed wheel's files and a catalogue's (English needs none).
 #: (The TOML parser is not among them: the demos' scenes are files.)
 LATER = ("pv112demo.explain", "pv112demo.gpu.probe", "trimesh", "scipy",
-         "pv112demo.lab.grade", "pv112demo.lab.mistakes", "importlib.metadata")
+         "pv112demo.lab.grade", "pv112demo.lab.mistakes", "importlib.metadata",
+         "importlib.resources")
 
 PROGRAM = """
 import json, sys

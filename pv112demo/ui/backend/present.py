@@ -17,7 +17,6 @@ keeps the canvas's texture and swaps.
 from __future__ import annotations
 
 import ctypes
-import ctypes.util
 from collections.abc import Sequence
 
 #: Renderers that rasterize on the CPU (``GL_RENDERER`` starts with one of them).
@@ -58,7 +57,9 @@ def _library(soname: str, name: str):
         return ctypes.CDLL(soname)
     except OSError:
         pass
-    found = ctypes.util.find_library(name)
+    from ctypes.util import find_library  # (it imports tempfile, shutil: not every start)
+
+    found = find_library(name)
     try:
         return ctypes.CDLL(found) if found else None
     except OSError:
