@@ -13,13 +13,16 @@ from typing import TYPE_CHECKING
 
 from imgui_bundle import imgui
 
+from pv112demo.commands import command_text, line_text
 from pv112demo.i18n import _
 from pv112demo.scene import TERMS
-from pv112demo.ui import keys
+from pv112demo.ui import gestures, keys, lecture
+from pv112demo.ui.layout import layout
 from pv112demo.ui.views import per_fragment
 
 if TYPE_CHECKING:
     from pv112demo.ui.app import TutorApp
+    from pv112demo.ui.state import AppState
 
 #: What a key does in a text being typed, not in the window (the lab's editor: its own undo).
 TEXT_KEYS = ("undo", "redo", "escape")
@@ -42,20 +45,20 @@ def window_actions(app: TutorApp) -> dict[str, Callable[..., None]]:
         "flat_smooth": state.toggle_flat_smooth,
         "cycle_normals": state.cycle_show_normals,
         "cycle_weighting": state.cycle_weighting,
-        "copy_code": app.copy_code,
+        "copy_code": lambda: copy_code(app),
         "quit": app.wnd.close,
         "probe": state.toggle_probe_mode,
         "escape": lambda: escape(app),
         "present_start": lambda: present(app, True),
         "present_here": lambda: present(app, False),
-        "blackout": state.blackout,
-        "jump_digit": state.jump_digit,
-        "jump_go": state.jump,
-        "notes": state.toggle_notes,
-        "step_next": lambda: state.step_by(1),
-        "step_previous": lambda: state.step_by(-1),
-        "step_first": lambda: state.show_step(0),
-        "step_last": lambda: state.show_step(-1),
+        "blackout": lambda: lecture.blackout(state),
+        "jump_digit": lambda digit: lecture.jump_digit(state, digit),
+        "jump_go": lambda: lecture.jump(state),
+        "notes": lambda: lecture.toggle_notes(state),
+        "step_next": lambda: lecture.step_by(state, 1),
+        "step_previous": lambda: lecture.step_by(state, -1),
+        "step_first": lambda: lecture.show_step(state, 0),
+        "step_last": lambda: lecture.show_step(state, -1),
         "undo": state.undo,
         "redo": state.redo,
         "zoom_in": lambda: state.zoom_ui(1),
@@ -63,7 +66,7 @@ def window_actions(app: TutorApp) -> dict[str, Callable[..., None]]:
         "zoom_reset": lambda: state.set_ui_scale(1.0),
         "fullscreen": app.toggle_fullscreen,
         "key_help": state.toggle_key_help,
-        "frame_world": app.frame_world,
+        "frame_world": lambda: frame_world(app),
         "per_fragment": lambda: per_fragment(state),
         "code_form": lambda: state.lab.toggle_code(state),
         "lab": lambda: app.rooms.toggle_lab(state),
@@ -107,7 +110,7 @@ def escape(app: TutorApp) -> None:
 def present(app: TutorApp, from_start: bool) -> None:
     """F5 / Shift F5: presentation mode, fullscreen (if it is not yet)."""
     p = app.state.presentation
-    app.state.present(from_start)
+    lecture.present(app.state, from_start)
     if not app.fullscreen:
         app.toggle_fullscreen()
         p.fullscreen_by_us = app.fullscreen
@@ -119,7 +122,47 @@ def stop_presenting(app: TutorApp) -> None:
     if p.fullscreen_by_us and app.fullscreen:
         app.toggle_fullscreen()
     p.fullscreen_by_us = False
-    app.state.stop_presenting()
+    lecture.stop_presenting(app.state)
+
+
+def code_text(state: AppState, exact: bool = False) -> str:
+    """The command window's text (``exact``: every digit of every number), in its form."""
+    if state.lab.code == "modern":
+        return "\n".join(line_text(line, state.scene, exact)
+                         for line in state.command_window_text().lines)
+    return command_text(state.scene, state.demo, state.page, state.light_index, exact)
+
+
+def copy_code(app: TutorApp) -> None:
+    """Put the command window's text on the clipboard (the system's, with glfw).
+
+    Every number with every digit: code that draws exactly this picture.
+    """
+    text = code_text(app.state, exact=True)
+    imgui.set_clipboard_text(text)
+    if app.wnd.name == "glfw":
+        import glfw
+
+        glfw.set_clipboard_string(app.wnd._window, text)  # noqa: SLF001
+    app.state.message = _("the command window's text is on the clipboard")
+
+
+def view_aspects(app: TutorApp) -> tuple[float, float]:
+    """(world view, screen view) width / height, as laid out now."""
+    st = app.state
+    rects = st.frame.rects
+    if "view.world" in rects and "view.screen" in rects:
+        w, s = rects["view.world"], rects["view.screen"]
+    else:
+        r = layout(st.demo, *app.wnd.size, st.ui_scale, st.show_panel)
+        w, s = r["world"], r["screen"]
+    return w.w / max(w.h, 1.0), s.w / max(s.h, 1.0)
+
+
+def frame_world(app: TutorApp) -> None:
+    """``v``: the world view shows the eye, the model and every light."""
+    gestures.frame_world(app.state, *view_aspects(app))
+    app.state.message = _("world view: the eye, the model and every light in view")
 
 
 def key_pressed(app: TutorApp, key: int, modifiers, wanted: bool) -> None:
