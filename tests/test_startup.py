@@ -50,16 +50,3 @@ def test_first_frames_load_nothing_for_later() -> None:
     loaded = json.loads(p.stdout.strip().splitlines()[-1])
     assert loaded == {"material": [], "position": []}
 
-
-def test_the_window_modules_load_beside_the_window_and_give_the_gil_back() -> None:
-    import sys as sys_
-
-    from pv112demo.ui.launch import _WindowModules
-
-    interval = sys_.getswitchinterval()
-    modules = _WindowModules()
-    assert sys_.getswitchinterval() <= interval  # handed over often while the window opens
-    from pv112demo.ui.app import TutorApp
-
-    assert modules.window_class() is TutorApp
-    assert sys_.getswitchinterval() == interval

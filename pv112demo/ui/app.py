@@ -94,7 +94,7 @@ class TutorApp(mglw.WindowConfig):
 
     draw_direct: bool | None = None
 
-    # What the window opens with (pv112demo.ui.window_spec: read before this module loads).
+    # What the window opens with (pv112demo.ui.window_spec).
     gl_version = window_spec.GL_VERSION
     title = window_spec.TITLE
     window_size = WINDOW_SIZE

@@ -9,14 +9,11 @@ lesson's export). The window class itself is :class:`pv112demo.ui.app.TutorApp`.
 from __future__ import annotations
 
 import os
-import sys
-import threading
 import time
 import warnings
 import weakref
 from collections.abc import Iterator, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import moderngl_window as mglw
 import numpy as np
@@ -24,55 +21,9 @@ import numpy as np
 from pv112demo.gpu.headless import ContextError, create_context, remedy
 from pv112demo.ui import lecture
 from pv112demo.ui import window_spec as spec
+from pv112demo.ui.app import SETTLE_FRAMES, TutorApp
 from pv112demo.ui.state import AppState
 from pv112demo.ui.window_spec import WINDOW_SIZE
-
-if TYPE_CHECKING:
-    from pv112demo.ui.app import TutorApp
-
-#: While the window opens, the GIL is handed over this often (seconds): glfw's calls return
-#: to a main thread that waits for the importing thread to let go of it (Python's default,
-#: 5 ms, would be paid after every one of them).
-_SWITCH_INTERVAL = 0.0005
-
-
-class _WindowModules(threading.Thread):
-    """Imports the window class's modules (:mod:`pv112demo.ui.app`: ImGui, the interface).
-
-    Started just before the window is made: glfw and the driver making the window and its
-    context run in C without Python's lock (glfw.init and glfw.create_window: some 0.08 s on
-    this machine when it is quiet), so the import can run beside them on another core instead
-    of after them. Nothing else is done here: the window,
-    its context and everything GL stay on the main thread (macOS and Windows want windows
-    made there).
-    """
-
-    def __init__(self) -> None:
-        super().__init__(name="pv112demo-window-modules", daemon=True)
-        self.error: BaseException | None = None
-        self.interval = sys.getswitchinterval()
-        sys.setswitchinterval(min(self.interval, _SWITCH_INTERVAL))
-        self.start()
-
-    def run(self) -> None:  # noqa: D102
-        try:
-            import pv112demo.ui.app  # noqa: F401
-        except BaseException as e:  # raised again where the window class is wanted
-            self.error = e
-
-    def wait(self) -> None:
-        """Until the import is done; then the GIL's switch interval is Python's again."""
-        self.join()
-        sys.setswitchinterval(self.interval)
-
-    def window_class(self) -> type[TutorApp]:
-        """The window class, once imported (an import's error raised here, on the main thread)."""
-        self.wait()
-        if self.error is not None:
-            raise self.error
-        from pv112demo.ui.app import TutorApp
-
-        return TutorApp
 
 
 def _headless_window_cls() -> type:
@@ -104,14 +55,9 @@ def create_app(state: AppState, window: str = "glfw", size: tuple[int, int] = WI
         ContextError: the window or its OpenGL context cannot be made, in one line.
     """
     mglw.setup_basic_logging(spec.LOG_LEVEL)
-    modules = _WindowModules()
-    try:
-        window_cls = (_headless_window_cls() if window == "headless"
-                      else mglw.get_local_window_cls(window))
-        wnd = _open_window(window, window_cls, size, fullscreen)
-    finally:
-        modules.wait()  # also when the window cannot open: its line, not an import's
-    app_cls = modules.window_class()
+    window_cls = (_headless_window_cls() if window == "headless"
+                  else mglw.get_local_window_cls(window))
+    wnd = _open_window(window, window_cls, size, fullscreen)
     monitor = None
     if window == "glfw":
         from pv112demo.ui import hidpi
@@ -121,7 +67,7 @@ def create_app(state: AppState, window: str = "glfw", size: tuple[int, int] = WI
         if monitor is not None and not fullscreen:
             hidpi.fit_window(wnd, monitor)  # 1280x720 at 150 % is taller than a 1080p screen
     mglw.activate_context(window=wnd)
-    app = app_cls(state, ctx=wnd.ctx, wnd=wnd, timer=mglw.timers.clock.Timer())
+    app = TutorApp(state, ctx=wnd.ctx, wnd=wnd, timer=mglw.timers.clock.Timer())
     wnd._config = weakref.ref(app)  # noqa: SLF001 - as moderngl-window does
     if window == "glfw":
         hidpi.install(wnd, app.on_framebuffer_size, app.on_content_scale)
@@ -211,8 +157,6 @@ def window_shots(state: AppState, size: tuple[int, int] = WINDOW_SIZE,
         steps: The lesson's steps to show one after another in the one window (None: the
             window as it is).
     """
-    from pv112demo.ui.app import SETTLE_FRAMES
-
     app = create_app(state, "headless", size)
     try:
         for k in (steps if steps is not None else [None]):

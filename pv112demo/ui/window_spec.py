@@ -1,10 +1,8 @@
-"""What the window is opened with: read before the window class's modules are loaded.
+"""What the window is opened with: its size, OpenGL version, title and flags.
 
-:func:`pv112demo.ui.launch.create_app` opens the glfw window and its OpenGL context while
-another thread imports :mod:`pv112demo.ui.app` (ImGui and the rest of the interface: most of
-the start's import time; glfw's C calls let that thread run). So the window's parameters live
-here, in a module that imports nothing heavy, and :class:`~pv112demo.ui.app.TutorApp`'s
-``WindowConfig`` attributes read them from here.
+One home, in a module that imports nothing: :class:`~pv112demo.ui.app.TutorApp`'s
+``WindowConfig`` attributes read it, and :func:`pv112demo.ui.launch.create_app` opens the
+window with it.
 """
 
 from __future__ import annotations
