@@ -20,8 +20,10 @@ import numpy as np
 
 from pv112demo.gpu.headless import ContextError, create_context, remedy
 from pv112demo.ui import lecture
-from pv112demo.ui.app import SETTLE_FRAMES, WINDOW_SIZE, TutorApp
+from pv112demo.ui import window_spec as spec
+from pv112demo.ui.app import SETTLE_FRAMES, TutorApp
 from pv112demo.ui.state import AppState
+from pv112demo.ui.window_spec import WINDOW_SIZE
 
 
 def _headless_window_cls() -> type:
@@ -52,32 +54,10 @@ def create_app(state: AppState, window: str = "glfw", size: tuple[int, int] = WI
     Raises:
         ContextError: the window or its OpenGL context cannot be made, in one line.
     """
-    mglw.setup_basic_logging(TutorApp.log_level)
+    mglw.setup_basic_logging(spec.LOG_LEVEL)
     window_cls = (_headless_window_cls() if window == "headless"
                   else mglw.get_local_window_cls(window))
-    # glfw says why it failed in warnings (lines of their own on stderr): kept until it is
-    # known whether the window opened, then put into the one line or passed on.
-    with warnings.catch_warnings(record=True) as said:
-        warnings.simplefilter("always")
-        try:
-            wnd = window_cls(
-                title=TutorApp.title, size=size, fullscreen=fullscreen,
-                resizable=TutorApp.resizable, visible=True, gl_version=TutorApp.gl_version,
-                aspect_ratio=TutorApp.aspect_ratio, vsync=TutorApp.vsync,
-                samples=TutorApp.samples, cursor=True,
-                context_creation_func=TutorApp.init_mgl_context,
-            )
-        except ContextError:  # the headless context's own line, with the remedy
-            raise
-        except Exception as e:  # glfw, EGL and glcontext raise whatever they raise
-            reasons = [str(w.message) for w in said] + [str(e) or type(e).__name__]
-            reason = " ".join(" ".join(reasons).split())
-            hint = f" {remedy()}" if window == "headless" else ""
-            raise ContextError(f"cannot open a {window} window with OpenGL "
-                               f"{'.'.join(map(str, TutorApp.gl_version))}: {reason}{hint}"
-                               ) from None
-    for w in said:  # the window opened: its warnings are not ours to swallow
-        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    wnd = _open_window(window, window_cls, size, fullscreen)
     monitor = None
     if window == "glfw":
         from pv112demo.ui import hidpi
@@ -99,6 +79,72 @@ def create_app(state: AppState, window: str = "glfw", size: tuple[int, int] = WI
     wnd.swap_buffers()
     wnd.set_default_viewport()
     return app
+
+
+def _open_window(window: str, window_cls: type, size: tuple[int, int],
+                 fullscreen: bool) -> mglw.BaseWindow:
+    """The window and its context (:func:`create_app`'s first half), or one line why not."""
+    # glfw says why it failed in warnings (lines of their own on stderr): kept until it is
+    # known whether the window opened, then put into the one line or passed on.
+    with warnings.catch_warnings(record=True) as said:
+        warnings.simplefilter("always")
+        try:
+            wnd = window_cls(
+                title=spec.TITLE, size=size, fullscreen=fullscreen,
+                resizable=spec.RESIZABLE, visible=True, gl_version=spec.GL_VERSION,
+                aspect_ratio=spec.ASPECT_RATIO, vsync=spec.VSYNC, samples=spec.SAMPLES,
+                cursor=True, context_creation_func=_glfw_context if window == "glfw" else None,
+            )
+        except ContextError:  # the headless context's own line, with the remedy
+            raise
+        except Exception as e:  # glfw, EGL and glcontext raise whatever they raise
+            reasons = [str(w.message) for w in said] + [str(e) or type(e).__name__]
+            reason = " ".join(" ".join(reasons).split())
+            hint = f" {remedy()}" if window == "headless" else ""
+            raise ContextError(f"cannot open a {window} window with OpenGL "
+                               f"{'.'.join(map(str, spec.GL_VERSION))}: {reason}{hint}"
+                               ) from None
+    for w in said:  # the window opened: its warnings are not ours to swallow
+        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    return wnd
+
+
+class _GlfwLoader:
+    """moderngl's GL function loader through ``glfwGetProcAddress``, for a glfw window.
+
+    moderngl's own looks for libEGL, then libGL, with ``ctypes.util.find_library`` (two
+    ``ldconfig -p`` subprocesses, and libEGL loaded, at every start); glfw knows the context
+    it made and finds its functions on every platform (GLX, EGL, WGL, CGL).
+    """
+
+    def load_opengl_function(self, name: str) -> int:
+        """The address of the GL function ``name`` in the current context (0: none)."""
+        import glfw
+
+        return glfw.get_proc_address(name) or 0
+
+    # As moderngl's own loader: glfw makes the window's context current (``wnd.use()``).
+    def __enter__(self) -> None:
+        pass
+
+    def __exit__(self, *args: object) -> None:
+        pass
+
+    def release(self) -> None:
+        """Nothing to release: glfw owns the context."""
+
+
+def _glfw_context():
+    """The glfw window's moderngl context (its context current), at least :data:`GL_VERSION`."""
+    import moderngl
+
+    moderngl.init_context(_GlfwLoader())
+    ctx = moderngl.get_context()
+    major, minor = spec.GL_VERSION
+    if ctx.version_code < major * 100 + minor * 10:  # as moderngl.create_context(require=)
+        raise ValueError(f"Requested OpenGL version {major * 100 + minor * 10}, got version "
+                         f"{ctx.version_code}")
+    return ctx
 
 
 def window_shots(state: AppState, size: tuple[int, int] = WINDOW_SIZE,
