@@ -10,6 +10,7 @@ The plain panel functions draw the explanation (:func:`pv112demo.explain.rows`, 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import TYPE_CHECKING
 
@@ -27,6 +28,7 @@ from pv112demo.transforms import units_per_pixel
 from pv112demo.ui import keys
 from pv112demo.ui.flow import next_on_line, wrapped
 from pv112demo.ui.layout import Rect
+from pv112demo.ui.presenter import push_size
 from pv112demo.ui.state import AppState
 from pv112demo.ui.tooltips import tip
 
@@ -64,6 +66,10 @@ class ProbeSession:
         self.explanation: Explanation | None = None
         self.updates = 0
         self._key: tuple | None = None
+        #: How far below the explanation's top its first colour's numbers end (pixels, as
+        #: last drawn): its text keeps that height, the plots go below (at 1920x1080, UI
+        #: scale 2, the point's and the normal's wrapped rows had left them out of sight).
+        self.numbers_at = 0.0
 
     @property
     def prober(self) -> Prober:
@@ -147,7 +153,8 @@ def view_overlay(explanation: Explanation, scene: Scene, kind: str,
 
 
 def draw_vectors(explanation: Explanation | None, scene: Scene, kind: str, rect: Rect,
-                 pixels: tuple[int, int]) -> overlays.Overlay | None:
+                 pixels: tuple[int, int], rects: dict[str, Rect] | None = None,
+                 keep_off: list[Rect] = ()) -> overlays.Overlay | None:
     """The probed point's arrows, arcs and labels over a view's image.
 
     Args:
@@ -156,6 +163,11 @@ def draw_vectors(explanation: Explanation | None, scene: Scene, kind: str, rect:
         kind: "screen" or "world": which camera the view has.
         rect: Where the view's image is in the window.
         pixels: The view's size in pixels (its render target).
+        rects: Where each label was put is written here ("probe.<kind>.label.<text>"), and
+            each line of the arrows and arcs ("probe.<kind>.line.<n>": its start, and its end
+            minus its start as a signed width and height).
+        keep_off: More that the labels keep off (the world view's own labels, in the view's
+            pixels).
 
     Returns:
         What was drawn, in the view's pixels (tests), or None.
@@ -171,17 +183,118 @@ def draw_vectors(explanation: Explanation | None, scene: Scene, kind: str, rect:
     dl = imgui.get_window_draw_list()
     dl.push_clip_rect(imgui.ImVec2(rect.x, rect.y), imgui.ImVec2(rect.x + rect.w, rect.y + rect.h),
                       True)
+    lines = []
     for a, b, color in overlay.segments:
-        dl.add_line(at(a), at(b), _u32(color), 2.0)
+        pa, pb = at(a), at(b)
+        dl.add_line(pa, pb, _u32(color), 2.0)
+        lines.append((np.array([pa.x, pa.y]), np.array([pb.x, pb.y])))
     shadow = _u32((0.0, 0.0, 0.0, 0.85))
-    for p, label, color in overlay.labels:
-        q = at(p)
-        dl.add_text(imgui.ImVec2(q.x + 1, q.y + 1), shadow, label)
-        dl.add_text(q, _u32(color), label)
+    # the view's title strip and its probe button, as last drawn
+    avoid = [r for k, r in (rects or {}).items()
+             if k.startswith("overlay.") and k.endswith(".title") and overlaps(r, rect)
+             or k == "button.probe" and kind == "screen"]
+    avoid += [Rect(rect.x + r.x * sx, rect.y + r.y * sy, r.w * sx, r.h * sy) for r in keep_off]
+    centre = at(overlay.point) if overlay.point is not None else None
+    anchors = [(np.array([at(p).x, at(p).y]), label) for p, label, _c in overlay.labels]
+    placed = place_labels(anchors,
+                          None if centre is None else np.array([centre.x, centre.y]), lines,
+                          imgui.calc_text_size, rect, avoid)
+    for (_p, label, color), r in zip(overlay.labels, placed):
+        dl.add_text(imgui.ImVec2(r.x + 1, r.y + 1), shadow, label)
+        dl.add_text(imgui.ImVec2(r.x, r.y), _u32(color), label)
+        if rects is not None:
+            rects[f"probe.{kind}.label.{label}"] = r
+    if rects is not None:
+        for key in [k for k in rects if k.startswith(f"probe.{kind}.line.")]:
+            del rects[key]
+        for n, (a, b) in enumerate(lines):  # (start, end - start): signed, not a box
+            rects[f"probe.{kind}.line.{n}"] = Rect(float(a[0]), float(a[1]),
+                                                    float(b[0] - a[0]), float(b[1] - a[1]))
     if overlay.point is not None:
         dl.add_circle(at(overlay.point), 4.0, _u32((1.0, 1.0, 1.0, 1.0)), 12, 2.0)
     dl.pop_clip_rect()
     return overlay
+
+
+def crosses(r: Rect, a: np.ndarray, b: np.ndarray, samples: int = 24) -> bool:
+    """Whether the segment a-b passes through the rectangle (sampled along its length)."""
+    for t in np.linspace(0.0, 1.0, samples):
+        p = a + t * (b - a)
+        if r.x < p[0] < r.x + r.w and r.y < p[1] < r.y + r.h:
+            return True
+    return False
+
+
+def overlaps(a: Rect, b: Rect) -> bool:
+    """Whether two rectangles share any area."""
+    return a.x < b.x + b.w and b.x < a.x + a.w and a.y < b.y + b.h and b.y < a.y + a.h
+
+
+#: Where a label tries to go: lines further out along its direction, and lines aside.
+LABEL_STEPS = (0.0, 0.6, 1.2, 2.0, 3.0, -1.0, -2.0)
+LABEL_ASIDE = (0.0, 1.1, -1.1, 2.2, -2.2)
+
+
+def _label_box(anchor: np.ndarray, u: np.ndarray, w: float, h: float, step: float,
+               aside: float) -> Rect:
+    """A w x h label beyond ``anchor`` along ``u``.
+
+    Its near edge a quarter line away, then ``step`` lines further out and ``aside`` lines
+    to the side.
+    """
+    reach = abs(u[0]) * w / 2 + abs(u[1]) * h / 2 + 0.25 * h + step * h
+    c = anchor + reach * u + aside * h * np.array([-u[1], u[0]])
+    return Rect(float(c[0] - w / 2), float(c[1] - h / 2), w, h)
+
+
+def place_labels(labels: list[tuple[np.ndarray, str]], centre: np.ndarray | None,
+                 lines: list[tuple[np.ndarray, np.ndarray]], measure, bounds: Rect,
+                 avoid: list[Rect] = ()) -> list[Rect]:
+    """Where each label goes, beyond its anchor (an arrow's tip, an arc's middle).
+
+    At a large UI scale the labels' text is larger than the overlay's spacing assumed: "L0"
+    was drawn on "N", "40.4°" on "7.3°" and on their arcs. Each label tries places further
+    out along its direction (away from the probed point) and to either side, and keeps the
+    best: off the labels before it, inside the view and off its title, over the fewest
+    lines, nearest its anchor.
+
+    Args:
+        labels: (anchor in window pixels, text).
+        centre: The probed point (labels point away from it), or None.
+        lines: The drawn lines (start, end) in window pixels.
+        measure: The text's size (``imgui.calc_text_size``).
+        bounds: The view: labels stay inside it.
+        avoid: What labels keep off (the view's title, its probe button).
+    """
+    placed: list[Rect] = []
+    # the lines sampled once (numpy: a label's options are checked against all at once)
+    t = np.linspace(0.0, 1.0, 24)[None, :, None]
+    if lines:
+        starts = np.array([a for a, _b in lines], float)[:, None, :]
+        ends = np.array([b for _a, b in lines], float)[:, None, :]
+        points = (starts + t * (ends - starts)).reshape(-1, 2)
+        owner = np.repeat(np.arange(len(lines)), t.shape[1])
+    else:
+        points, owner = np.zeros((0, 2)), np.zeros(0, int)
+
+    def crossed(r: Rect) -> int:
+        inside = ((points[:, 0] > r.x) & (points[:, 0] < r.x + r.w)
+                  & (points[:, 1] > r.y) & (points[:, 1] < r.y + r.h))
+        return int(np.unique(owner[inside]).size)
+
+    for anchor, text in labels:
+        size = measure(text)
+        d = anchor - centre if centre is not None else np.array([1.0, 0.0])
+        n = float(np.linalg.norm(d))
+        u = d / n if n > 1e-6 else np.array([1.0, 0.0])
+        options = [_label_box(anchor, u, float(size.x), float(size.y), step, aside)
+                   for step in LABEL_STEPS for aside in LABEL_ASIDE]
+        costs = [1000.0 * sum(overlaps(r, q) for q in placed)
+                 + 300.0 * (not r.inside(bounds) or any(overlaps(r, q) for q in avoid))
+                 + 10.0 * crossed(r) + k
+                 for k, r in enumerate(options)]
+        placed.append(options[int(np.argmin(costs))])
+    return placed
 
 
 def probe_button(state: AppState, run: Callable[[str], None], view: Rect) -> None:
@@ -214,8 +327,9 @@ def term_switches(state: AppState, run: Callable[[str], None]) -> None:
     for k, term in enumerate(TERMS):
         key = keys.label(f"term_{term}", state.demo)
         label = f"{key} {_(TERM_LABELS[term])}"
-        if k:  # wrap rather than run out of the window
-            next_on_line(imgui.calc_text_size(label).x + imgui.get_frame_height() * 1.5)
+        if k:  # wrap rather than run out of the window (the box, its gap, the label)
+            next_on_line(imgui.calc_text_size(label).x + imgui.get_frame_height()
+                         + imgui.get_style().item_inner_spacing.x)
         changed, _on = imgui.checkbox(f"{label}##term_{term}", term in on)
         tip(_("Draw the {term} term or leave it out (key {key}; [shading] terms in a scene "
               "file)").format(term=_(TERM_LABELS[term]), key=key))
@@ -301,27 +415,67 @@ def draw_rows(explanation: Explanation, state: AppState) -> int:
 
 
 #: The least height of one falloff plot, in lines of the panel's text (title, ticks, label and
-#: a curve between them).
+#: a curve between them), and its least width (its x ticks "0 40 80 120 160" apart).
 CURVE_LINES = 6.5
+CURVE_EMS = 8.0
+#: The plots' text (title, ticks) against the explanation's: a plot's least size follows it
+#: (at the explanation's 32 px, at 1920x1080 UI scale 2, the least plot was 208 px tall).
+PLOT_TEXT = 0.75
+#: The least height of the explanation's text above the plots, in lines; and at least down to
+#: its first colour's numbers (:attr:`ProbeSession.numbers_at`).
+TEXT_LINES = 5.0
+
+
+def explain_sizes(avail: tuple[float, float], font: float, spacing: tuple[float, float],
+                  count: int, text_least: float = 0.0
+                  ) -> tuple[bool, int, tuple[float, float], tuple[float, float]]:
+    """Where the explanation's text and the ``count`` plots go in ``avail`` (w, h) pixels.
+
+    Side by side where the window is wide and the plots' column holds them at their least
+    size (CURVE_EMS x CURVE_LINES of their text, PLOT_TEXT of ``font``); else the text
+    above, the plots below in two columns (one where two would be narrower than their
+    least), each at least its least height. Where the text's least (TEXT_LINES) and the
+    plots' do not fit, the two are taller than ``avail`` together and the Explain window
+    scrolls: at 1280x720, UI scale 2 the plots had been strips 110 px tall, their ticks on
+    each other.
+
+    Returns:
+        (side by side, columns, the text's (w, h), the plots' (w, h)).
+    """
+    w, h = avail
+    sx, sy = spacing
+    small = PLOT_TEXT * font
+    least_w, least_h = CURVE_EMS * small, CURVE_LINES * small
+    notes = (4 - count) * 2 * (small + sy)  # two lines for each factor that does not apply
+    line = font + sy
+
+    def need(columns: int) -> float:
+        rows = math.ceil(count / columns)
+        return rows * least_h + (rows - 1) * sy + notes + 2 * sy
+
+    side = w * 0.44 - sx
+    if w > 1.6 * h and side >= 2 * least_w + sx and need(2) <= h:
+        return True, 2, (w * 0.56, h), (side, h)
+    columns = 2 if w >= 2 * least_w + sx else 1
+    plots = max(need(columns), h * 0.48)
+    least = max(TEXT_LINES * line, text_least)
+    plots = max(need(columns), min(plots, h - least - sy))
+    text = max(least, h - plots - sy)
+    return False, columns, (w, text), (w, plots)
 
 
 def draw_explain(state: AppState, session: ProbeSession, run: Callable[[str], None]) -> None:
     """The Explain window's body: the term switches, the explanation, the curves."""
-    from pv112demo.ui.plots import draw_curves
+    from pv112demo.ui.plots import draw_curves, drawn_count
 
     term_switches(state, run)
     avail = imgui.get_content_region_avail()
-    wide = avail.x > 1.6 * avail.y
-    if wide:
-        text_size = imgui.ImVec2(avail.x * 0.56, avail.y)
-        curves_size = (avail.x * 0.44 - imgui.get_style().item_spacing.x, avail.y)
-    else:
-        # two rows of plots, each a few lines tall: at a large UI scale half the column
-        # left them strips whose ticks overlapped (the text above scrolls instead)
-        least = 2 * CURVE_LINES * imgui.get_font_size() + imgui.get_style().item_spacing.y
-        share = min(max(avail.y * 0.48, least), avail.y * 0.7)
-        text_size = imgui.ImVec2(avail.x, avail.y - share)
-        curves_size = (avail.x, share - imgui.get_style().item_spacing.y)
+    style = imgui.get_style()
+    font = imgui.get_font_size()
+    wide, columns, (tw, th), curves_size = explain_sizes(
+        (avail.x, avail.y), font, (style.item_spacing.x, style.item_spacing.y),
+        drawn_count(state.scene, state.current_light()), session.numbers_at)
+    text_size = imgui.ImVec2(tw, th)
     ex = session.explanation
     if imgui.begin_child("explain_text", text_size):
         if ex is None:
@@ -334,12 +488,25 @@ def draw_explain(state: AppState, session: ProbeSession, run: Callable[[str], No
             state.frame.rects["explain.rows"] = Rect(*imgui.get_cursor_screen_pos(), text_size.x,
                                                text_size.y)
             draw_rows(ex, state)
+            number = state.frame.rects.get("explain.number")
+            if number is not None:
+                top = state.frame.rects["explain.rows"].y
+                session.numbers_at = number.y + number.h - top + imgui.get_scroll_y() \
+                    + 2 * style.window_padding.y
     imgui.end_child()
     if wide:
         imgui.same_line()
     pos = imgui.get_cursor_screen_pos()
     state.frame.rects["explain.curves"] = Rect(pos.x, pos.y, *curves_size)
+    push_size(PLOT_TEXT * font)
+    small = imgui.get_font_size()
+    for key in [k for k in state.frame.rects if k.startswith("explain.plot.")]:
+        del state.frame.rects[key]  # as drawn this frame: none scrolled out of sight
     if imgui.begin_child("explain_curves", imgui.ImVec2(*curves_size)):
         inner = imgui.get_content_region_avail()
-        draw_curves(state.scene, state.current_light(), ex, inner.x, inner.y)
+        where = draw_curves(state.scene, state.current_light(), ex, inner.x, inner.y, columns,
+                            (CURVE_EMS * small, CURVE_LINES * small))
+        for key, rect in where.items():
+            state.frame.rects[f"explain.plot.{key}"] = Rect(*rect)
     imgui.end_child()
+    imgui.pop_font()

@@ -16,16 +16,19 @@ import dataclasses
 
 from imgui_bundle import imgui
 
+from pv112demo.gpu.views import LABEL_MOST
 from pv112demo.i18n import N_, _
 from pv112demo.materials import table_numbers
 from pv112demo.scene import Scene
 from pv112demo.ui import gestures, keys
 from pv112demo.ui.backend.imgui_renderer import image
 from pv112demo.ui.explain_panel import CLICK_SLOP, draw_vectors, probe_button
+from pv112demo.ui.flow import wrapped
 from pv112demo.ui.host import Host
 from pv112demo.ui.layout import Rect
 from pv112demo.ui.lesson_bar import TEXT as LESSON_TEXT
 from pv112demo.ui.menus import compare_menu_items, models_menu_items
+from pv112demo.ui.presentation import UI_SIZE
 from pv112demo.ui.presenter import push_size
 from pv112demo.ui.state import AppState
 
@@ -57,15 +60,45 @@ def compare_view(host: Host, name: str, title: str) -> None:
                                                         v.scene.material.specular,
                                                         v.scene.material.shininess)
                       for v in variants]
-            # every cell's numbers at one size: that of the widest
+            # every cell's numbers at one size: that of the widest; where a line would need
+            # the text below TABLE_LEAST of its size, it wraps between its numbers instead
+            # (at 1280x720 the 19 cells' digits were 9 px: the font at TITLE_LEAST)
+            # (and not where the wrapped lines would cover more than TABLE_COVER of the cell)
+            avail = imgui.get_content_region_avail()
+            room = avail.x - 8.0 * host.state.ui_scale
+            wrapped_titles = [wrap_lines(t, room / TABLE_LEAST) for t in titles]
+            tallest = max(imgui.calc_text_size(t).y for t in wrapped_titles) * TABLE_LEAST
+            if tallest <= TABLE_COVER * avail.y:
+                titles = wrapped_titles
             widest = max(imgui.calc_text_size(t).x for t in titles)
             draw_view(host, name, variant.scene, "screen", titles[k], widest)
         else:
             draw_view(host, name, variant.scene, "screen", _(variant.label))
+        if compare is not None and compare.path == "model.normal_matrix":  # slide 7's proof
+            from pv112demo.ui.tangent_view import draw_tangent_proof
+
+            draw_tangent_proof(host.state, name, variant.scene,
+                               host.state.frame.rects[f"view.{name}"])
 
 
 #: The least a view's title is shrunk to fit its view (its font's share).
 TITLE_LEAST = 0.6
+#: ... and the material table's numbers (wrapped rather than smaller, while the wrapped
+#: lines cover at most TABLE_COVER of the cell's height).
+TABLE_LEAST = 0.85
+TABLE_COVER = 0.7
+
+
+def wrap_lines(text: str, width: float) -> str:
+    """Each line of ``text`` wrapped between its words to ``width`` pixels (the font now)."""
+    out = []
+    for line in text.split("\n"):
+        if imgui.calc_text_size(line).x <= width:
+            out.append(line)
+        else:  # the continuation indented under the first number
+            first, *rest = wrapped(line, width).split("\n")
+            out += [first, *("   " + r for r in rest)]
+    return "\n".join(out)
 
 
 def view_title(rect: Rect, title: str, scale: float, widest: float | None = None) -> Rect:
@@ -126,9 +159,15 @@ def draw_view(host: Host, name: str, scene: Scene | None = None, kind: str | Non
     rects = st.frame.rects
     rect = rects[f"view.{name}"] = Rect(pos.x, pos.y, size[0], size[1])
     if tutor:
-        draw_vectors(host.probe.explanation, st.scene, kind, rect, pixels)
-    rects[f"overlay.{name}.title"] = view_title(rect, title or _(VIEW_TITLES[name]), st.ui_scale,
-                                                  title_width)
+        # the labels at the Explain window's size, not over LABEL_MOST of a low view
+        push_size(min(st.frame.sizes.panel, max(UI_SIZE, LABEL_MOST * rect.h)))
+        own = [Rect(p.x, p.y, p.w, p.h) for p in views.world_renderer.placed_labels()] \
+            if kind == "world" else []
+        draw_vectors(host.probe.explanation, st.scene, kind, rect, pixels, st.frame.rects, own)
+        imgui.pop_font()
+    shown = title or _(VIEW_TITLES[name])
+    rects[f"overlay.{name}.title"] = view_title(rect, shown, st.ui_scale, title_width)
+    st.frame.texts[f"overlay.{name}.title"] = shown.split("\n")
     imgui.set_cursor_screen_pos(pos)
     imgui.set_next_item_allow_overlap()  # the probe button sits on top of the view
     imgui.invisible_button(f"##mouse_{name}", imgui.ImVec2(*size),

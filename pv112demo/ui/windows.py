@@ -48,7 +48,7 @@ from pv112demo.ui.layout import (
     layout,
 )
 from pv112demo.ui.lesson_bar import bar_height, draw_bar
-from pv112demo.ui.panels import PANEL_PAGES, draw_panel
+from pv112demo.ui.panels import PANEL_PAGES, controls_size, draw_panel
 from pv112demo.ui.presentation import UI_SIZE, Sizes
 from pv112demo.ui.presenter import draw_presentation, push_size
 from pv112demo.ui.state import AppState
@@ -171,6 +171,8 @@ def commands_window(host: Host, name: str, title: str) -> None:
 
 def explain_window(host: Host, name: str, title: str) -> None:
     """The Explain window: the equation at the probed pixel (at the panels' text size)."""
+    lo, size = imgui.get_window_pos(), imgui.get_window_size()
+    host.state.frame.rects["window.explain"] = Rect(lo.x, lo.y, size.x, size.y)
     push_size(host.state.frame.sizes.panel)
     draw_explain(host.state, host.probe, host.run)
     imgui.pop_font()
@@ -194,6 +196,11 @@ def panel_window(host: Host, name: str, title: str) -> None:
     st = host.state
     lo, size = imgui.get_window_pos(), imgui.get_window_size()
     st.frame.rects["window.panel"] = Rect(lo.x, lo.y, size.x, size.y)
+    style = imgui.get_style()
+    inner = size.x - 2 * style.window_padding.x - style.scrollbar_size - style.item_spacing.x
+    # the panel's text as large as its width lets its rows be whole (one home: the sizes)
+    st.frame.sizes = dataclasses.replace(st.frame.sizes, controls=controls_size(
+        st.frame.sizes.controls, inner, UI_SIZE * min(st.ui_scale, 1.0)))
     push_size(st.frame.sizes.controls)
     if st.message:
         imgui.text_wrapped(printable(st.message, 2000))  # one paragraph, controls escaped
