@@ -317,3 +317,26 @@ def test_the_probes_names_keep_their_column_in_czech():
     for line in lines:
         assert line[column - 1] == " " and line[column] != " " or line.startswith("    "), line
     assert english_in(p.stdout.replace("shaders/", "")) == []
+
+
+# --- the world view's own labels (drawn by GL, not ImGui: the walk above does not read them) ----
+
+
+def test_the_world_views_labels_are_the_panels_words_in_czech():
+    """The world view names the eye and the center as the Camera page does, in the language
+    in use (they said "eye" and "center" in Czech mode)."""
+    from pv112demo.gpu.gizmos import build_gizmos
+    from pv112demo.scene import Scene
+
+    words = i18n.catalogue("cs")
+    czech = {words[(None, "eye")][0], words[(None, "center")][0]}
+    texts = {}
+    for lang in ("en", "cs"):
+        i18n.use(lang)
+        try:
+            texts[lang] = {label.text for label in build_gizmos(Scene(), 4 / 3).labels}
+        finally:
+            i18n.use("en")
+    assert {"eye", "center"} <= texts["en"]
+    assert czech <= texts["cs"], (czech, texts["cs"])
+    assert not {"eye", "center"} & texts["cs"]

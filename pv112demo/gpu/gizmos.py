@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from pv112demo.i18n import _
 from pv112demo.scene import Camera, Scene
 from pv112demo.shading import light_in_world
 from pv112demo.transforms import cross3, eye_frame, vector_norm
@@ -213,11 +214,11 @@ def build_gizmos(scene: Scene, screen_aspect: float) -> Gizmos:
     for vec, name in ((s, "x"), (u, "y"), (-f, "z")):
         g.line(eye, eye + EYE_AXIS * vec, RED)
         g.labels.append(Label(name, eye + (EYE_AXIS + 0.02) * vec, YELLOW))
-    g.labels.append(Label("eye", eye - 0.7 * EYE_AXIS * u, YELLOW))
+    g.labels.append(Label(_("eye"), eye - 0.7 * EYE_AXIS * u, YELLOW))  # as the panel names it
     # The view direction: a blue arrow as long as eye-to-center, "center" at its tip.
     g.line(eye, center, BLUE)
     _arrowhead(g, center, center - eye, 0.1, BLUE)
-    g.labels.append(Label("center", center, YELLOW))
+    g.labels.append(Label(_("center"), center, YELLOW))
     # The frustum: both planes translucent (the far one hid the view behind it).
     near, far = frustum_corners(cam, screen_aspect)
     edge = frustum_color(scene)

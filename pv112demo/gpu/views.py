@@ -24,6 +24,7 @@ import math
 import moderngl
 import numpy as np
 
+from pv112demo import i18n
 from pv112demo.gpu.gizmos import (
     EYE_AXIS,
     build_gizmos,
@@ -353,7 +354,7 @@ class WorldViewRenderer:
         m = scene.model
         # (and the functions that make them: what they made is what is kept)
         key = (repr((scene.camera, scene.lights, m.scale, m.translation, scene.world_view,
-                     screen_aspect, size, labels, label_least)),
+                     screen_aspect, size, labels, label_least)), i18n.language(),
                build_gizmos, world_camera, place_labels, label_pixels, measure)
         if self._memo is not None and self._memo[0] == key:
             return self._memo[1]
