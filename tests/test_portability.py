@@ -476,3 +476,21 @@ def test_ci_run_and_shaders_keep_lf_on_a_windows_checkout():
         return
     for line in p.stdout.strip().splitlines():
         assert line.endswith(": eol: lf"), line
+
+
+def test_the_windows_context_falls_back_to_modernGLs_own_loader(monkeypatch):
+    """The glfw window's context is made through glfwGetProcAddress where moderngl has
+    init_context; a moderngl without it (pyproject allows any from 5.10, a student's may be
+    older than this machine's 5.13) gets moderngl's own create_context with the same least
+    version, not an AttributeError at every start."""
+    import moderngl
+
+    from pv112demo.ui import launch
+    from pv112demo.ui.window_spec import GL_VERSION
+
+    made = []
+    monkeypatch.delattr(moderngl, "init_context", raising=False)
+    monkeypatch.setattr(moderngl, "create_context", lambda require: made.append(require) or
+                        "the context")
+    assert launch._glfw_context() == "the context"
+    assert made == [GL_VERSION[0] * 100 + GL_VERSION[1] * 10]

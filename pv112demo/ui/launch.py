@@ -138,9 +138,11 @@ def _glfw_context():
     """The glfw window's moderngl context (its context current), at least :data:`GL_VERSION`."""
     import moderngl
 
+    major, minor = spec.GL_VERSION
+    if not hasattr(moderngl, "init_context"):  # an older moderngl: its own loader
+        return moderngl.create_context(require=major * 100 + minor * 10)
     moderngl.init_context(_GlfwLoader())
     ctx = moderngl.get_context()
-    major, minor = spec.GL_VERSION
     if ctx.version_code < major * 100 + minor * 10:  # as moderngl.create_context(require=)
         raise ValueError(f"Requested OpenGL version {major * 100 + minor * 10}, got version "
                          f"{ctx.version_code}")
