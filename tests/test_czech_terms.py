@@ -340,3 +340,20 @@ def test_the_world_views_labels_are_the_panels_words_in_czech():
     assert {"eye", "center"} <= texts["en"]
     assert czech <= texts["cs"], (czech, texts["cs"])
     assert not {"eye", "center"} & texts["cs"]
+
+
+def test_a_started_comparisons_status_line_is_in_words():
+    """The status line of a comparison names it as its panels do ("porovnávám lesklost = 8,
+    lesklost = 32"), not by its field path (material.shininess=8,32)."""
+    from pv112demo.scene import Scene
+    from pv112demo.ui.state import AppState
+
+    try:
+        for lang, words in (("en", "shininess = 8, shininess = 32"),
+                            ("cs", "lesklost = 8, lesklost = 32")):
+            i18n.use(lang)
+            state = AppState.create(Scene(), "material")
+            assert state.comparison.start(state, "material.shininess=8,32")
+            assert words in state.message and "material.shininess" not in state.message
+    finally:
+        i18n.use("en")

@@ -57,7 +57,8 @@ class CompareSession:
             return False
         self.set(state, compare)
         state.message = _("comparing {what} (stop: the panel's Model & normals page or the "
-                          "view's menu)").format(what=printable(text))
+                          "view's menu)").format(
+            what=printable(", ".join(compare.label(k) for k in range(len(compare.values)))))
         return True
 
     def take(self, state: AppState, k: int) -> None:
